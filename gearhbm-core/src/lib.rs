@@ -16,6 +16,8 @@ extern crate alloc;
 #[cfg(feature = "alloc")]
 pub mod bearings;
 #[cfg(feature = "alloc")]
+pub mod contact;
+#[cfg(feature = "alloc")]
 pub mod error;
 pub mod fixed;
 #[cfg(feature = "alloc")]
