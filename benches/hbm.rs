@@ -31,7 +31,10 @@ const SPEEDS: [f64; 6] = [500.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0];
 const TIME_ORDER: usize = 8;
 
 fn model() -> GearModel {
-    Case::load(Path::new(CASE)).expect("nasa-like case").model
+    Case::load(Path::new(CASE))
+        .expect("nasa-like case")
+        .model()
+        .clone()
 }
 
 fn galerkin(n: usize) -> SolverOptions {

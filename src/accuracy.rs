@@ -21,21 +21,6 @@ pub fn error(x: &Series, reference: &Series) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Largest error of mesh orders 1..4 relative to the largest of `|δ_1..δ_4|`: the scale
-/// of an absolute error spread over all harmonics, as aliasing from the jumps is.
-pub fn error_scaled(x: &Series, reference: &Series) -> f64 {
-    let scale = (1..=ORDERS_MEASURED)
-        .map(|n| reference.amplitude(n))
-        .fold(0.0, f64::max);
-    (1..=ORDERS_MEASURED)
-        .map(|n| {
-            let (a, b) = x.coef(n);
-            let (ra, rb) = reference.coef(n);
-            (a - ra).hypot(b - rb) / scale
-        })
-        .fold(0.0, f64::max)
-}
-
 /// The time-domain reference at `rpm` (shooting; 16 harmonics).
 pub fn reference(model: &GearModel, rpm: f64) -> Result<Series> {
     Ok(Solver::new(

@@ -18,7 +18,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("error: {}", e.0);
+            eprintln!("error: {e}");
             ExitCode::from(1)
         }
     }

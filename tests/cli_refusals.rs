@@ -1,22 +1,16 @@
 //! Every refusal rule of INTERFACE.md: the command exits non-zero, names the key, and
 //! writes nothing (stdout empty, no output file).
 
+mod support;
+
 use std::path::PathBuf;
-use std::process::Command;
+
+use support::{assert_refused, bin, run};
 
 const BASE: &str = include_str!("../examples/cases/nasa-like.toml");
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearhbm"))
-}
-
-/// Writes `text` as a case file and returns its path.
 fn write_case(name: &str, text: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("refusals");
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(format!("{name}.toml"));
-    std::fs::write(&p, text).unwrap();
-    p
+    support::write_case("refusals", name, text)
 }
 
 /// The base case with `from` replaced by `to` (which must occur).
@@ -31,19 +25,7 @@ fn edit(from: &str, to: &str) -> String {
 #[track_caller]
 fn refused(name: &str, text: &str, args: &[&str], needle: &str) {
     let p = write_case(name, text);
-    let out = bin()
-        .arg(args[0])
-        .arg(&p)
-        .args(&args[1..])
-        .output()
-        .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{name}: accepted; stderr {stderr}");
-    assert!(out.stdout.is_empty(), "{name}: wrote to stdout");
-    assert!(
-        stderr.contains(needle),
-        "{name}: message {stderr:?} does not contain {needle:?}"
-    );
+    assert_refused(name, &run(&p, args), needle);
 }
 
 #[track_caller]

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use gearhbm::accuracy::{error, error_scaled};
+use gearhbm::accuracy::error;
 use gearhbm::case::Case;
 use gearhbm::core::hbm::{Method, SolverOptions, Variant};
 use gearhbm::core::series::Series;
@@ -25,7 +25,7 @@ struct Row {
 fn study(file: &str, case: &'static str, rpm: f64) -> Row {
     let c = Case::load(Path::new(file)).unwrap();
     let reference = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Time, 8, Variant::Exact),
     )
     .unwrap()
@@ -36,7 +36,7 @@ fn study(file: &str, case: &'static str, rpm: f64) -> Row {
         ORDERS
             .iter()
             .map(|&n| {
-                let s = Solver::new(&c.model, SolverOptions::given(m, n, v)).unwrap();
+                let s = Solver::new(c.model(), SolverOptions::given(m, n, v)).unwrap();
                 f(&s.solve(rpm).unwrap().dte, &reference)
             })
             .collect()
@@ -165,13 +165,13 @@ fn exact_converges_cubically_truncated_stalls_at_mu_over_n() {
 /// predicts and not a bug in the assembly.
 #[test]
 fn truncated_floor_is_friction() {
-    let mut c = Case::load(Path::new("examples/cases/unequal.toml")).unwrap();
-    let mut input = c.input.clone();
-    input.friction_coefficient = 0.0;
-    c.model = gearhbm::core::model::GearModel::new(&input).unwrap();
+    let c = Case::load(Path::new("examples/cases/unequal.toml"))
+        .unwrap()
+        .with("mesh.friction_coefficient", 0.0)
+        .unwrap();
     let rpm = 1500.0;
     let reference = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Time, 8, Variant::Exact),
     )
     .unwrap()
@@ -180,7 +180,7 @@ fn truncated_floor_is_friction() {
     .dte;
     let t64 = error(
         &Solver::new(
-            &c.model,
+            c.model(),
             SolverOptions::given(Method::Galerkin, 64, Variant::Truncated),
         )
         .unwrap()
@@ -192,4 +192,19 @@ fn truncated_floor_is_friction() {
     let with_friction = &study("examples/cases/unequal.toml", "unequal", rpm).truncated[4];
     println!("T at N = 64: μ = 0 error {t64:.2e}, μ = 0.06 error {with_friction:.2e}");
     assert!(t64 < 0.1 * with_friction);
+}
+
+/// Largest error of mesh orders 1..4 relative to the largest of `|δ_1..δ_4|`: the scale
+/// of an absolute error spread over all harmonics, as aliasing from the jumps is.
+fn error_scaled(x: &Series, reference: &Series) -> f64 {
+    let scale = (1..=gearhbm::accuracy::ORDERS_MEASURED)
+        .map(|n| reference.amplitude(n))
+        .fold(0.0, f64::max);
+    (1..=gearhbm::accuracy::ORDERS_MEASURED)
+        .map(|n| {
+            let (a, b) = x.coef(n);
+            let (ra, rb) = reference.coef(n);
+            (a - ra).hypot(b - rb) / scale
+        })
+        .fold(0.0, f64::max)
 }

@@ -1,8 +1,11 @@
 //! The plot commands: well-formed SVG with the expected series, and CSV beside each
 //! figure equal to what the solver returns. Few speeds, so it stays fast.
 
+mod support;
+
 use std::path::Path;
-use std::process::Command;
+
+use support::bin;
 
 use gearhbm::case::Case;
 use gearhbm::core::hbm::{Method, SolverOptions, Variant};
@@ -10,10 +13,6 @@ use gearhbm::core::solver::{Solver, speed_grid};
 use gearhbm::plot::{self, fig3, fig4, style::Scale};
 
 const CASE: &str = "examples/cases/nasa-like.toml";
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearhbm"))
-}
 
 /// `(panel, series, x, y)` rows of a figure CSV.
 fn parse_rows(csv_text: &str) -> Vec<(String, String, f64, f64)> {
@@ -105,7 +104,7 @@ fn sweep_plot_svg_and_csv_match_the_solver() {
     let rows = parse_rows(&csv_text);
     let c = Case::load(Path::new(CASE)).unwrap();
     let solver = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Galerkin, 8, Variant::Exact),
     )
     .unwrap();
@@ -118,8 +117,14 @@ fn sweep_plot_svg_and_csv_match_the_solver() {
             assert!((amp - sol.dte.amplitude(n)).abs() <= 1e-12 * amp.abs().max(1e-30));
         }
     }
-    // stdout still carries the sweep CSV
-    assert!(String::from_utf8_lossy(&out.stdout).starts_with("speed_rpm,mesh_hz"));
+    // without --output the figure and its CSV are the output: nothing on stdout, the
+    // files named on stderr
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("s.svg"));
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -127,7 +132,7 @@ fn sweep_plot_svg_and_csv_match_the_solver() {
 fn sweep_plot_png_and_log_linear_switch() {
     let c = Case::load(Path::new(CASE)).unwrap();
     let solver = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Galerkin, 8, Variant::Exact),
     )
     .unwrap();
@@ -140,8 +145,8 @@ fn sweep_plot_png_and_log_linear_switch() {
             "x",
             "nasa-like",
             "galerkin E, N = 8",
-            &c.model,
-            c.bearings.as_ref(),
+            c.model(),
+            c.bearings(),
             &sols,
             scale,
         )
@@ -183,8 +188,8 @@ fn sweep_plot_refuses_and_writes_nothing() {
 #[test]
 fn figure3_csv_is_the_solver_output() {
     let c = Case::load(Path::new(CASE)).unwrap();
-    let default = c.solver.options().unwrap();
-    let d = fig3::compute(&c.model, &default, 500.0).unwrap();
+    let default = *c.options();
+    let d = fig3::compute(c.model(), &default, 500.0).unwrap();
     let f = fig3::figure3("nasa-like", &d).unwrap();
     let doc = roxmltree::Document::parse(&f.svg).unwrap();
     // (a): four time histories, each with its legend line
@@ -195,7 +200,7 @@ fn figure3_csv_is_the_solver_output() {
     assert!(svg_has(&f.svg, "stroke-dasharray"));
     let rows = parse_rows(&f.csv);
     let reference = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Time, 16, Variant::Exact),
     )
     .unwrap()
@@ -203,7 +208,7 @@ fn figure3_csv_is_the_solver_output() {
     .unwrap()
     .dte;
     let five = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Fixed, 5, Variant::Truncated),
     )
     .unwrap()
@@ -235,10 +240,10 @@ fn svg_has(svg: &str, s: &str) -> bool {
 #[test]
 fn figure4_csv_is_the_solver_output() {
     let c = Case::load(Path::new(CASE)).unwrap();
-    let default = c.solver.options().unwrap();
+    let default = *c.options();
     let pb = indicatif::ProgressBar::hidden();
-    let d = fig4::compute(&c.model, &default, (2000.0, 6000.0), 3, 2, &pb).unwrap();
-    let f = fig4::figure4("nasa-like", &c.model, &d).unwrap();
+    let d = fig4::compute(c.model(), &default, (2000.0, 6000.0), 3, 2, &pb).unwrap();
+    let f = fig4::figure4("nasa-like", c.model(), &d).unwrap();
     let doc = roxmltree::Document::parse(&f.svg).unwrap();
     // 4 panels × (HBM line + legend line)
     assert_eq!(polylines(&doc, "#1F5FB4").len(), 8);
@@ -250,7 +255,7 @@ fn figure4_csv_is_the_solver_output() {
     assert_eq!(crosses, 4 * (2 + 1) * 2);
     let rows = parse_rows(&f.csv);
     let time = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Time, 8, Variant::Exact),
     )
     .unwrap();
@@ -266,7 +271,7 @@ fn figure4_csv_is_the_solver_output() {
 #[test]
 fn figure1_and_accuracy_are_well_formed() {
     let c = Case::load(Path::new(CASE)).unwrap();
-    let f = plot::fig1::figure1("nasa-like", &c.model).unwrap();
+    let f = plot::fig1::figure1("nasa-like", c.model()).unwrap();
     let doc = roxmltree::Document::parse(&f.svg).unwrap();
     assert_eq!(
         polylines(&doc, "#1F5FB4").len(),
@@ -276,12 +281,12 @@ fn figure1_and_accuracy_are_well_formed() {
     let rows = parse_rows(&f.csv);
     for (tau, k) in series(&rows, "a", "k1(τ)") {
         if tau < 1.0 {
-            let exact = c.model.pairs[1].k.eval(tau);
-            let left = c.model.pairs[1].k.eval_left(tau);
+            let exact = c.model().pairs[1].k.eval(tau);
+            let left = c.model().pairs[1].k.eval_left(tau);
             assert!(k == exact || k == left, "k1({tau})");
         }
     }
-    let s = gearhbm::accuracy::study(&c.model, 2000.0, &[8, 32]).unwrap();
+    let s = gearhbm::accuracy::study(c.model(), 2000.0, &[8, 32]).unwrap();
     let f = plot::accuracy::figure_accuracy("nasa-like", std::slice::from_ref(&s)).unwrap();
     roxmltree::Document::parse(&f.svg).unwrap();
     let rows = parse_rows(&f.csv);
@@ -377,13 +382,13 @@ fn figures_command_skips_the_bearing_figures_without_bearings() {
 #[test]
 fn figure5b_csv_is_loa_natural_frequencies() {
     let c = Case::load(Path::new(CASE)).unwrap();
-    let b = c.bearings.clone().unwrap();
-    let f = plot::fig5b::figure5b("nasa-like", &c.model, &b, (0.05, 100.0), 5).unwrap();
+    let b = c.bearings().cloned().unwrap();
+    let f = plot::fig5b::figure5b("nasa-like", c.model(), &b, (0.05, 100.0), 5).unwrap();
     let doc = roxmltree::Document::parse(&f.svg).unwrap();
     // f_N1 (blue): curve + legend line
     assert_eq!(polylines(&doc, "#1F5FB4").len(), 2);
     let rows = parse_rows(&f.csv);
-    let km = c.model.mean_mesh_stiffness();
+    let km = c.model().mean_mesh_stiffness();
     for (i, name) in ["f_N1", "f_N2", "f_N3"].iter().enumerate() {
         let s = series(&rows, "a", name);
         assert_eq!(s.len(), 5);
@@ -393,7 +398,7 @@ fn figure5b_csv_is_loa_natural_frequencies() {
             bb.stiffness_y_pinion = r * km;
             bb.stiffness_x_gear = r * km;
             bb.stiffness_y_gear = r * km;
-            let w = gearhbm::core::modes::loa_natural_frequencies(km, c.model.m_e, &bb).unwrap();
+            let w = gearhbm::core::modes::loa_natural_frequencies(km, c.model().m_e, &bb).unwrap();
             assert_eq!(hz, w[i] / std::f64::consts::TAU);
         }
     }
@@ -409,12 +414,20 @@ fn figure5b_csv_is_loa_natural_frequencies() {
 fn figures_6_to_10_csv_are_the_one_way_and_6dof_solutions() {
     use gearhbm::plot::{fig6, fig7_10, section4};
     let c = Case::load(Path::new(CASE)).unwrap();
-    let b = c.bearings.clone().unwrap();
+    let b = c.bearings().cloned().unwrap();
     let pb = indicatif::ProgressBar::hidden();
-    let d =
-        section4::compute(&c.model, &b, &section4::RATIOS, (3000.0, 9000.0), 3, 2, &pb).unwrap();
+    let d = section4::compute(
+        c.model(),
+        &b,
+        &section4::RATIOS,
+        (3000.0, 9000.0),
+        3,
+        2,
+        &pb,
+    )
+    .unwrap();
     assert_eq!(d.len(), 2);
-    let f = fig6::figure6("nasa-like", &c.model, &d).unwrap();
+    let f = fig6::figure6("nasa-like", c.model(), &d).unwrap();
     roxmltree::Document::parse(&f.svg).unwrap();
     let rows = parse_rows(&f.csv);
     // per panel: 4 SDOF lines and 4 6DOF marker series
@@ -427,17 +440,17 @@ fn figures_6_to_10_csv_are_the_one_way_and_6dof_solutions() {
         assert_eq!(names.len(), 8, "{names:?}");
     }
     let time = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Time, section4::ORDER, Variant::Exact),
     )
     .unwrap();
     let gal = Solver::new(
-        &c.model,
+        c.model(),
         SolverOptions::given(Method::Galerkin, section4::ORDER, Variant::Exact),
     )
     .unwrap();
     for (panel, ratio) in [("a", 100.0), ("b", 0.37)] {
-        let bb = section4::scaled(&c.model, &b, ratio);
+        let bb = section4::scaled(c.model(), &b, ratio);
         let six = series(&rows, panel, "6DOF δ₂");
         assert_eq!(six.len(), 2);
         let r = time.solve_sixdof(&bb, six[1].0).unwrap();
@@ -452,13 +465,13 @@ fn figures_6_to_10_csv_are_the_one_way_and_6dof_solutions() {
         (1, fig7_10::Axis::X, "fig9_xp_kb0p37"),
         (1, fig7_10::Axis::Y, "fig10_yp_kb0p37"),
     ] {
-        let f = fig7_10::figure_bearing("nasa-like", &c.model, &d[k], axis).unwrap();
+        let f = fig7_10::figure_bearing("nasa-like", c.model(), &d[k], axis).unwrap();
         assert_eq!(f.stem, stem);
         let doc = roxmltree::Document::parse(&f.svg).unwrap();
         // 4 panels × (one-way line + legend line)
         assert_eq!(polylines(&doc, "#1F5FB4").len(), 8, "{stem}");
         let rows = parse_rows(&f.csv);
-        let bb = section4::scaled(&c.model, &b, section4::RATIOS[k]);
+        let bb = section4::scaled(c.model(), &b, section4::RATIOS[k]);
         let pick = |m: &gearhbm::core::bearings::BearingMotion, n: usize| match axis {
             fig7_10::Axis::X => m.xp.amplitude(n),
             fig7_10::Axis::Y => m.yp.amplitude(n),
@@ -467,7 +480,7 @@ fn figures_6_to_10_csv_are_the_one_way_and_6dof_solutions() {
             let ow = series(&rows, panel, "one-way coupling (SDOF)");
             assert_eq!(ow.len(), 3);
             let s = gal.solve(ow[2].0).unwrap();
-            let m = section4::one_way(&c.model, &bb, &s).unwrap();
+            let m = section4::one_way(c.model(), &bb, &s).unwrap();
             assert_eq!(ow[2].1, pick(&m, n));
             let six = series(&rows, panel, "6DOF shooting");
             assert_eq!(six.len(), 2);

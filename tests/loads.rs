@@ -41,7 +41,7 @@ fn quadrature(f: &dyn Fn(f64) -> f64, knots: &[f64], h: usize) -> Vec<(f64, f64)
 #[test]
 fn loads_and_friction_match_pointwise_quadrature() {
     let c = Case::load(Path::new("examples/cases/nasa-like.toml")).unwrap();
-    let m = &c.model;
+    let m = c.model();
     let n = 8;
     let solver = Solver::new(
         m,
@@ -62,7 +62,7 @@ fn loads_and_friction_match_pointwise_quadrature() {
     let friction = ls.friction_forces(&sol);
     let d = sol.dte.clone();
     let dd = d.derivative();
-    let mu = c.input.friction_coefficient;
+    let mu = c.input().friction_coefficient;
     for (i, p) in m.pairs.iter().enumerate() {
         let knots = merge_knots(p.k.knots(), p.s.knots());
         let load = |t: f64| p.k.eval(t) * d.eval(t) + p.c.eval(t) * dd.eval(t) / tc;

@@ -22,10 +22,10 @@ fn case() -> Case {
 fn galerkin_exact_n64_matches_reference() {
     let c = case();
     let e = expected();
-    let op = galerkin_operator(&c.model, Variant::Exact, 64, 1).unwrap();
+    let op = galerkin_operator(c.model(), Variant::Exact, 64, 1).unwrap();
     for s in e["speeds"].as_array().unwrap() {
         let rpm = s["speed_rpm"].as_f64().unwrap();
-        let tc = c.model.mesh_period_rpm(rpm);
+        let tc = c.model().mesh_period_rpm(rpm);
         let d = op.at(tc).solve().unwrap();
         let amp = s["dte_amplitude"].as_array().unwrap();
         let ph = s["dte_phase"].as_array().unwrap();
@@ -65,7 +65,7 @@ fn solve_with(
         coefficients: Some(coefficients.into()),
         ..Default::default()
     };
-    let solver = gearhbm::core::solver::Solver::new(&c.model, sec.options().unwrap()).unwrap();
+    let solver = gearhbm::core::solver::Solver::new(c.model(), sec.options().unwrap()).unwrap();
     e["speeds"]
         .as_array()
         .unwrap()
@@ -143,7 +143,8 @@ fn transient_fft_agrees_with_shooting() {
     let c = case();
     for (rpm, shoot) in solve_with("time", 8, "exact") {
         let (d, periods) =
-            gearhbm::core::reference::transient_dte(&c.model, rpm, 8, 1e-13, 20_000, 4096).unwrap();
+            gearhbm::core::reference::transient_dte(c.model(), rpm, 8, 1e-13, 20_000, 4096)
+                .unwrap();
         let scale = shoot.dte.amplitude(1);
         for n in 0..=8 {
             let (a, b) = d.coef(n);
@@ -165,7 +166,7 @@ fn transient_fft_agrees_with_shooting() {
 fn unstable_speed_is_reported_not_hidden() {
     let c = case();
     let auto =
-        gearhbm::core::solver::Solver::new(&c.model, gearhbm::core::hbm::SolverOptions::default())
+        gearhbm::core::solver::Solver::new(c.model(), gearhbm::core::hbm::SolverOptions::default())
             .unwrap();
     let inside = auto.solve_with_stability(31_500.0).unwrap();
     let st = inside.stability.as_ref().unwrap();
@@ -180,7 +181,7 @@ fn unstable_speed_is_reported_not_hidden() {
     // the time reference computes the unstable periodic solution too, and agrees (the
     // automatic order's estimate is 1e-4, so 1e-3 on δ₁ has a margin of 10)
     let ts = gearhbm::core::solver::Solver::new(
-        &c.model,
+        c.model(),
         gearhbm::case::SolverSection {
             order: Some(gearhbm::case::OrderValue::Number(16)),
             method: Some("time".into()),

@@ -19,7 +19,7 @@ use gearhbm::core::hbm::Variant;
 use gearhbm::core::hbm::galerkin::galerkin_operator;
 use gearhbm::core::loads::LoadSeries;
 use gearhbm::core::modes::{
-    CriticalSpeed, critical_speeds, identical_closed_form, in_band, loa_natural_frequencies, modes,
+    CriticalSpeed, critical_speeds, identical_closed_form, loa_natural_frequencies, modes,
 };
 use gearhbm::core::sixdof::solve_sixdof;
 use gearhbm::core::solution::Solution;
@@ -34,26 +34,37 @@ fn nasa() -> Case {
 
 /// nasa-like with every bearing stiffness set to `ratio · k_m`.
 fn with_bearings(ratio: f64) -> (Case, Bearings) {
-    let mut c = nasa();
-    let km = c.model.mean_mesh_stiffness();
-    let b = c.bearings.as_mut().unwrap();
-    b.stiffness_x_pinion = ratio * km;
-    b.stiffness_y_pinion = ratio * km;
-    b.stiffness_x_gear = ratio * km;
-    b.stiffness_y_gear = ratio * km;
-    let b = b.clone();
+    let c = nasa();
+    let km = c.model().mean_mesh_stiffness();
+    let k = toml::Value::Float(ratio * km);
+    let c = c
+        .with_all([
+            ("bearings.stiffness_x", k.clone()),
+            ("bearings.stiffness_y", k.clone()),
+            ("bearings.stiffness_x_gear", k.clone()),
+            ("bearings.stiffness_y_gear", k),
+        ])
+        .unwrap();
+    let b = c.bearings().cloned().unwrap();
     (c, b)
 }
 
+/// Whether pinion speed `rpm` lies inside any band of `speeds`.
+fn in_band(speeds: &[CriticalSpeed], rpm: f64) -> bool {
+    speeds
+        .iter()
+        .any(|c| rpm >= c.band_rpm[0] && rpm <= c.band_rpm[1])
+}
+
 fn bands(c: &Case, b: &Bearings) -> Vec<CriticalSpeed> {
-    let m = modes(&c.model, Some(b)).unwrap();
-    critical_speeds(&m, c.input.pair.pinion_teeth, 4, 0.1).unwrap()
+    let m = modes(c.model(), Some(b)).unwrap();
+    critical_speeds(&m, c.input().pair.pinion_teeth, 4, 0.1).unwrap()
 }
 
 /// One-way: Galerkin (exact coefficients) `δ`, exact loads, complex receptance.
 fn one_way(c: &Case, b: &Bearings, rpm: f64) -> BearingMotion {
-    let tc = c.model.mesh_period_rpm(rpm);
-    let op = galerkin_operator(&c.model, Variant::Exact, N, 1).unwrap();
+    let tc = c.model().mesh_period_rpm(rpm);
+    let op = galerkin_operator(c.model(), Variant::Exact, N, 1).unwrap();
     let dte = op.at(tc).solve().unwrap();
     let sol = Solution {
         speed_rpm: rpm,
@@ -67,7 +78,7 @@ fn one_way(c: &Case, b: &Bearings, rpm: f64) -> BearingMotion {
         converged: None,
         stability: None,
     };
-    let ls = LoadSeries::new(&c.model, N).unwrap();
+    let ls = LoadSeries::new(c.model(), N).unwrap();
     b.respond(
         &ls.mesh_loads(&sol),
         &ls.friction_forces(&sol),
@@ -79,7 +90,7 @@ fn one_way(c: &Case, b: &Bearings, rpm: f64) -> BearingMotion {
 /// printed per order.
 fn compare(c: &Case, b: &Bearings, rpm: f64) -> (f64, f64) {
     let ow = one_way(c, b, rpm);
-    let six = solve_sixdof(&c.model, b, rpm, N, &ShootingOptions::default()).unwrap();
+    let six = solve_sixdof(c.model(), b, rpm, N, &ShootingOptions::default()).unwrap();
     let (mut ex, mut ey) = (0.0f64, 0.0f64);
     for n in 1..=4 {
         let rx = ow.xp.amplitude(n) / six.motion.xp.amplitude(n) - 1.0;
@@ -119,8 +130,8 @@ fn outside(cs: &[CriticalSpeed], lo: f64, hi: f64, step: f64) -> Vec<f64> {
 
 /// Speeds outside the `±margin` bands of mesh orders 1–4.
 fn outside_margin(c: &Case, b: &Bearings, margin: f64, lo: f64, hi: f64, step: f64) -> Vec<f64> {
-    let m = modes(&c.model, Some(b)).unwrap();
-    let cs = critical_speeds(&m, c.input.pair.pinion_teeth, 4, margin).unwrap();
+    let m = modes(c.model(), Some(b)).unwrap();
+    let cs = critical_speeds(&m, c.input().pair.pinion_teeth, 4, margin).unwrap();
     outside(&cs, lo, hi, step)
 }
 
@@ -211,10 +222,10 @@ fn soft_bearings_agree_away_and_depart_near_modes() {
 fn closed_form_agrees_with_eigenproblem() {
     for ratio in [0.05, 0.37, 1.0, 10.0, 100.0] {
         let (c, b) = with_bearings(ratio);
-        let km = c.model.mean_mesh_stiffness();
-        let mut cf = identical_closed_form(km, c.model.m_e, b.mass_pinion, b.stiffness_x_pinion);
+        let km = c.model().mean_mesh_stiffness();
+        let mut cf = identical_closed_form(km, c.model().m_e, b.mass_pinion, b.stiffness_x_pinion);
         cf.sort_by(|x, y| x.total_cmp(y));
-        let ev = loa_natural_frequencies(km, c.model.m_e, &b).unwrap();
+        let ev = loa_natural_frequencies(km, c.model().m_e, &b).unwrap();
         for (x, y) in cf.iter().zip(&ev) {
             let rel = (x / y - 1.0).abs();
             eprintln!("K_B/k_m = {ratio}: {x} vs {y} rad/s, rel {rel:.1e}");
@@ -230,7 +241,7 @@ fn nasa_like_modes_match_expected() {
     let text = std::fs::read_to_string("tests/data/nasa-like.expected.json").unwrap();
     let e: serde_json::Value = serde_json::from_str(&text).unwrap();
     let e = &e["modes"];
-    let m = modes(&c.model, c.bearings.as_ref()).unwrap();
+    let m = modes(c.model(), c.bearings()).unwrap();
     let rel = |a: f64, b: &serde_json::Value| (a / b.as_f64().unwrap() - 1.0).abs();
     assert!(rel(m.mean_mesh_stiffness, &e["mean_mesh_stiffness"]) < 1e-9);
     assert!(rel(m.sdof_hz, &e["sdof_hz"]) < 1e-9);
@@ -248,10 +259,10 @@ fn nasa_like_modes_match_expected() {
 #[test]
 fn bearing_statics_friction_identity_and_phase_branch() {
     let c = nasa();
-    let b = c.bearings.clone().unwrap();
+    let b = c.bearings().cloned().unwrap();
     let rpm = 2000.0;
-    let tc = c.model.mesh_period_rpm(rpm);
-    let op = galerkin_operator(&c.model, Variant::Exact, N, 1).unwrap();
+    let tc = c.model().mesh_period_rpm(rpm);
+    let op = galerkin_operator(c.model(), Variant::Exact, N, 1).unwrap();
     let sol = Solution {
         speed_rpm: rpm,
         mesh_period: tc,
@@ -264,13 +275,13 @@ fn bearing_statics_friction_identity_and_phase_branch() {
         converged: None,
         stability: None,
     };
-    let ls = LoadSeries::new(&c.model, N).unwrap();
+    let ls = LoadSeries::new(c.model(), N).unwrap();
     let loads = ls.mesh_loads(&sol);
     let fr = ls.friction_forces(&sol);
     let m = b.respond(&loads, &fr, std::f64::consts::TAU / tc);
     let n0: f64 = loads.iter().map(|l| l.mean).sum();
     assert!((m.xp.mean / (-n0 / b.stiffness_x_pinion) - 1.0).abs() < 1e-12);
-    let mu = c.input.friction_coefficient;
+    let mu = c.input().friction_coefficient;
     for q in 0..=2 * N {
         let (a, bb) = loads[0].coef(q);
         let (fa, fb) = fr[0].coef(q);

@@ -16,7 +16,7 @@ fn solve(c: &Case, method: Method, n: usize, points: usize, nu: usize, rpm: f64)
         points,
         subharmonic: nu,
     };
-    Solver::new(&c.model, o)
+    Solver::new(c.model(), o)
         .unwrap()
         .solve(rpm)
         .unwrap()

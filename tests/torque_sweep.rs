@@ -1,30 +1,16 @@
 //! `[mesh.stiffness] kind = "geometry"`, `torque-sweep` and `mesh-table` end to end.
 
+mod support;
+
 use std::path::PathBuf;
-use std::process::Command;
+
+use support::run;
 
 const PERFECT: &str = include_str!("../examples/cases/geometry.toml");
 const RELIEF: &str = include_str!("../examples/cases/geometry-relief.toml");
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_gearhbm"))
-}
-
 fn write_case(name: &str, text: &str) -> PathBuf {
-    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("torque_sweep");
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(format!("{name}.toml"));
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-fn run(case: &PathBuf, args: &[&str]) -> std::process::Output {
-    bin()
-        .arg(args[0])
-        .arg(case)
-        .args(&args[1..])
-        .output()
-        .unwrap()
+    support::write_case("torque_sweep", name, text)
 }
 
 fn rows(csv: &str) -> (Vec<String>, Vec<Vec<f64>>) {
@@ -69,8 +55,9 @@ fn perfect_involute_scales_with_torque_relief_does_not() {
         String::from_utf8_lossy(&out.stderr)
     );
     let (h, d) = rows(&String::from_utf8(out.stdout).unwrap());
-    assert_eq!(h[..3], ["torque", "dte_mean", "dte_amp_1"]);
-    assert_eq!(h.len(), 2 + 5 + 5);
+    // at N = 5 the default --harmonics 8 gives the 5 harmonics there are, no padding
+    assert_eq!(h[..4], ["torque_nm", "order", "dte_mean", "dte_amp_1"]);
+    assert_eq!(h.len(), 3 + 5 + 5);
     assert_eq!(d.len(), 3);
     let (a1, r1) = (col(&h, "dte_amp_1"), col(&h, "yp_over_xp_1"));
     assert!((d[2][a1] / d[0][a1] - 6.0).abs() < 1e-9);
@@ -154,14 +141,8 @@ fn refused(name: &str, text: &str, args: &[&str], needle: &str) {
         a.extend(["--output", &of]);
     }
     let out = run(&p, &a);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{name}: accepted");
-    assert!(out.stdout.is_empty(), "{name}: wrote to stdout");
+    support::assert_refused(name, &out, needle);
     assert!(!out_file.exists(), "{name}: wrote the output file");
-    assert!(
-        stderr.contains(needle),
-        "{name}: {stderr:?} lacks {needle:?}"
-    );
 }
 
 #[test]
@@ -229,7 +210,7 @@ fn refusals_name_the_key_and_write_nothing() {
         "one_step",
         PERFECT,
         &["torque-sweep", "--from", "5", "--to", "10", "--steps", "1"],
-        "--steps 1",
+        "1 gives one value",
     );
     refused(
         "not_geometry",

@@ -43,6 +43,8 @@ pub mod quadrature;
 #[cfg(feature = "alloc")]
 pub mod reference;
 #[cfg(feature = "alloc")]
+pub mod response;
+#[cfg(feature = "alloc")]
 pub mod series;
 #[cfg(feature = "alloc")]
 pub mod sixdof;

@@ -161,13 +161,6 @@ pub fn critical_speeds(
     Ok(out)
 }
 
-/// Whether pinion speed `rpm` lies inside any band of `speeds`.
-pub fn in_band(speeds: &[CriticalSpeed], rpm: f64) -> bool {
-    speeds
-        .iter()
-        .any(|c| rpm >= c.band_rpm[0] && rpm <= c.band_rpm[1])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

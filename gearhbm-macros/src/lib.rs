@@ -19,10 +19,10 @@
 //! crate (`$crate`) so that the generated code is fully qualified and compiles in
 //! `no_std` crates, inside `gearhbm-core` and under a renamed dependency.
 //!
-//! The pipeline mirrors `serde_derive`: [`parse`] (DSL → declarations and syntax trees),
-//! [`check`] (every semantic error, spanned and combined), [`model`] (symbolic expansion
-//! into terms and exact Fourier algebra), [`cse`] (hoisting of products, coefficient
-//! series and the balance itself), [`codegen`] (Rust code and the formula text).
+//! The pipeline mirrors `serde_derive`: `parse` (DSL → declarations and syntax trees),
+//! `check` (every semantic error, spanned and combined), `model` (symbolic expansion
+//! into terms and exact Fourier algebra), `cse` (hoisting of products, coefficient
+//! series and the balance itself), `codegen` (Rust code and the formula text).
 
 mod check;
 mod codegen;

@@ -2,11 +2,14 @@
 //! SVG (and PNG with `--png`) with a CSV beside it. Everything is computed and rendered
 //! first; the directory and files are written only when all of it succeeded.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use clap::Args;
+use gearhbm_case::Case;
 
-use super::common::{CliError, SolverArgs, load, speed};
+use super::args::SolverArgs;
+use super::error::{CliError, Result};
+use super::progress::progress;
 use crate::plot::fig7_10::{Axis, figure_bearing};
 use crate::plot::{self, Figure, Skipped, accuracy, fig1, fig3, fig4, fig5b, fig6, section4};
 
@@ -27,55 +30,71 @@ pub const BEARING_FIGURES: [&str; 6] = [
 /// Torques of Fig. 11 (`--fig11`).
 pub const FIG11_TORQUES: usize = 12;
 
-/// Options of `figures`.
-pub struct FiguresArgs<'a> {
-    pub case: &'a Path,
-    pub out: &'a Path,
+/// Arguments of `figures`.
+#[derive(Args, Debug)]
+pub struct FiguresArgs {
+    /// Case file (TOML); needs [load] speed_rpm (the speed of Fig. 3 and the accuracy
+    /// figure).
+    pub case: PathBuf,
+    /// Directory to write the figures to (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Also write each figure as PNG.
+    #[arg(long)]
     pub png: bool,
+    /// No progress bar.
+    #[arg(long)]
     pub quiet: bool,
+    /// Speeds of the harmonic balance lines of Fig. 4 and Figs. 6-10 (at least 2).
+    #[arg(long, default_value_t = 160)]
     pub steps: usize,
+    /// Speeds of the time-domain markers of Fig. 4 (at least 2).
+    #[arg(long, default_value_t = 40)]
     pub time_steps: usize,
-    /// Speeds of the 6DOF markers of Figs. 6–10 (per bearing ratio).
+    /// Speeds of the 6DOF markers of Figs. 6-10, per bearing stiffness ratio (at least 2).
+    #[arg(long, default_value_t = 30)]
     pub sixdof_steps: usize,
-    /// Also Fig. 11 from geometry.toml and geometry-relief.toml beside the case.
-    pub fig11: bool,
-    pub solver: &'a SolverArgs,
+    /// Also draw Fig. 11 (|y_p,n|/|x_p,n| against torque) from two cases with
+    /// [mesh.stiffness] kind = "geometry", overlaid (e.g. a perfect involute and one with
+    /// tip relief).
+    #[arg(long, num_args = 2, value_names = ["CASE_A", "CASE_B"])]
+    pub fig11: Option<Vec<PathBuf>>,
+    #[command(flatten)]
+    pub solver: SolverArgs,
 }
 
-/// A progress bar on stderr, hidden with `quiet` or when stderr is not a terminal.
-pub fn progress(len: u64, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if let Ok(s) =
-        ProgressStyle::with_template("{msg:32} [{bar:30}] {pos}/{len} time-domain solves, {eta}")
-    {
-        pb.set_style(s.progress_chars("=> "));
-    }
-    pb
-}
+/// Largest speed count of the figures: their solves are kept for drawing.
+const MAX_STEPS: usize = 100_000;
 
 /// Computes every figure this build can draw.
-pub fn compute(a: &FiguresArgs<'_>) -> Result<(Vec<Figure>, Vec<Skipped>), CliError> {
-    if a.steps < 2 || a.time_steps < 2 || a.sixdof_steps < 2 {
-        return Err(CliError(
-            "--steps, --time-steps and --sixdof-steps: must be at least 2".into(),
-        ));
+pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
+    for (flag, v) in [
+        ("--steps", a.steps),
+        ("--time-steps", a.time_steps),
+        ("--sixdof-steps", a.sixdof_steps),
+    ] {
+        if !(2..=MAX_STEPS).contains(&v) {
+            return Err(CliError::flag(
+                flag,
+                format!("must be between 2 and {MAX_STEPS}, got {v}"),
+            ));
+        }
     }
-    let case = load(a.case)?;
-    let name = plot::case_name(a.case);
-    let default = a.solver.apply(&case.solver)?.options()?;
-    let rpm = speed(&case, None).unwrap_or(500.0);
-    let model = &case.model;
+    let overrides = a.solver.overrides();
+    let case = Case::load(&a.case)?.with_solver(&overrides)?;
+    let name = plot::case_name(&a.case);
+    let default = *case.options();
+    let rpm = case.speed(None)?;
+    let model = case.model();
     let accuracy_speeds = [rpm, 4.0 * rpm];
-    let sixdof_solves = if case.bearings.is_some() {
+    let sixdof_solves = if case.bearings().is_some() {
         section4::RATIOS.len() * a.sixdof_steps
     } else {
         0
     };
     let pb = progress(
         (a.time_steps + 1 + accuracy_speeds.len() + sixdof_solves) as u64,
+        "time-domain solves",
         a.quiet,
     );
 
@@ -95,13 +114,16 @@ pub fn compute(a: &FiguresArgs<'_>) -> Result<(Vec<Figure>, Vec<Skipped>), CliEr
     let mut studies = Vec::new();
     for &r in &accuracy_speeds {
         pb.set_message(format!("accuracy vs N at {r:.0} rpm"));
-        studies.push(crate::accuracy::study(model, r, &accuracy::ORDERS)?);
+        studies.push(
+            crate::accuracy::study(model, r, &accuracy::ORDERS)
+                .map_err(|source| gearhbm_case::CaseError::Solve { rpm: r, source })?,
+        );
         pb.inc(1);
     }
     let fa = accuracy::figure_accuracy(&name, &studies)?;
     let mut figs = vec![f1, f3, f4, fa];
     let mut skipped = Vec::new();
-    match &case.bearings {
+    match case.bearings() {
         Some(b) => {
             figs.push(fig5b::figure5b(&name, model, b, fig5b::RANGE, 120)?);
             pb.set_message("Figs. 6-10: 6DOF shooting");
@@ -125,13 +147,12 @@ pub fn compute(a: &FiguresArgs<'_>) -> Result<(Vec<Figure>, Vec<Skipped>), CliEr
             reason: NO_BEARINGS,
         })),
     }
-    if a.fig11 {
+    if let Some(cases) = &a.fig11 {
         pb.set_message("Fig. 11: torque sweeps");
-        let dir = a.case.parent().unwrap_or(Path::new("."));
         figs.push(super::torque_sweep::figure11_pair(
-            dir,
+            cases,
             FIG11_TORQUES,
-            a.solver,
+            &overrides,
         )?);
     }
     pb.finish_and_clear();
@@ -139,18 +160,22 @@ pub fn compute(a: &FiguresArgs<'_>) -> Result<(Vec<Figure>, Vec<Skipped>), CliEr
 }
 
 /// Runs `figures`: what to print on stdout (the files written, the figures skipped).
-pub fn run(a: &FiguresArgs<'_>) -> Result<String, CliError> {
+pub fn run(a: &FiguresArgs) -> Result<String> {
     let (figs, skipped) = compute(a)?;
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     for f in &figs {
-        files.extend(plot::files(f, a.out, a.png)?);
+        files.extend(plot::files(f, &a.out, a.png)?);
     }
-    std::fs::create_dir_all(a.out)
-        .map_err(|e| CliError(format!("cannot create {}: {e}", a.out.display())))?;
+    std::fs::create_dir_all(&a.out).map_err(|source| CliError::Write {
+        path: a.out.clone(),
+        source,
+    })?;
     let mut out = String::new();
     for (p, bytes) in &files {
-        std::fs::write(p, bytes)
-            .map_err(|e| CliError(format!("cannot write {}: {e}", p.display())))?;
+        std::fs::write(p, bytes).map_err(|source| CliError::Write {
+            path: p.clone(),
+            source,
+        })?;
         out.push_str(&format!("wrote {}\n", p.display()));
     }
     for s in &skipped {

@@ -1,183 +1,184 @@
-//! `torque-sweep`: the mesh stiffness recomputed per torque from the gear geometry, and
-//! the DTE (and bearing) mesh harmonics at one speed for each (the paper's Fig. 11);
-//! `mesh-table`: the generated per-pair stiffness, load shares and the loaded static
-//! transmission error at one torque.
-//!
-//! Everything is computed before anything is written.
+//! `gearhbm torque-sweep CASE --from T1 --to T2 --steps K`: the mesh stiffness
+//! recomputed per torque from the gear geometry and the DTE (and bearing) mesh harmonics
+//! at one speed for each (the paper's Fig. 11).
 
-use gearhbm_core::model::GearModel;
-use gearhbm_core::solver::speed_grid;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use gearhbm_case::Case;
 use rayon::prelude::*;
 
-use super::common::{CliError, SolverArgs, reports, solver, speed};
-use crate::case::Case;
+use super::args::{DEFAULT_HARMONICS, RangeArgs, SolverArgs};
+use super::error::{CliError, Result};
+use super::output::{deliver, write_files};
+use crate::report::{number, optional};
 
-/// The case at pinion torque `t` (N m): stiffness tables from the geometry at `t`, the
-/// gear torque scaled with it when `[load] torque_gear` is given.
-pub fn at_torque(case: &Case, t: f64) -> Result<Case, CliError> {
-    let (mesh, _) = case.mesh_geometry.as_ref().ok_or_else(|| {
-        CliError(
-            "this command needs the gear geometry: [mesh.stiffness] kind = \"geometry\" (tables of the other kinds hold for one torque only)"
-                .into(),
-        )
-    })?;
-    let sm = mesh
-        .static_mesh(t)
-        .map_err(|e| CliError(format!("at torque {t} N m: {e}")))?;
-    let mut input = case.input.clone();
-    input.stiffness = sm.stiffness_input();
-    let scale = t / case.input.torque_pinion;
-    input.torque_pinion = t;
-    input.torque_gear = case.input.torque_gear.map(|g| g * scale);
-    let model = GearModel::new(&input).map_err(|e| CliError(format!("at torque {t} N m: {e}")))?;
-    let mut c = case.clone();
-    c.input = input;
-    c.model = model;
-    c.mesh_geometry = Some((mesh.clone(), sm));
-    Ok(c)
-}
-
-fn check_torque(key: &str, t: f64) -> Result<(), CliError> {
-    if t.is_finite() && t > 0.0 {
-        Ok(())
-    } else {
-        Err(CliError(format!(
-            "{key}: must be a positive finite pinion torque in N m, got {t}"
-        )))
-    }
+/// Arguments of `torque-sweep`.
+#[derive(Args, Debug)]
+pub struct TorqueSweepArgs {
+    /// Case file (TOML) with [mesh.stiffness] kind = "geometry".
+    pub case: PathBuf,
+    /// Pinion torques in N m.
+    #[command(flatten)]
+    pub range: RangeArgs,
+    /// Pinion speed, rpm (default: [load] speed_rpm).
+    #[arg(long, allow_negative_numbers = true)]
+    pub speed_rpm: Option<f64>,
+    /// DTE mesh harmonics per CSV row, H, whatever the order.
+    #[arg(long, value_name = "H", default_value_t = DEFAULT_HARMONICS)]
+    pub harmonics: usize,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// Also draw |y_p,n|/|x_p,n| against torque (Fig. 11) to FILE (SVG, or PNG when it
+    /// ends in .png), with its data in FILE's stem .csv; needs [bearings].
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub solver: SolverArgs,
 }
 
 /// One torque's results.
 pub struct TorqueRow {
     /// Pinion torque, N m.
     pub torque: f64,
+    /// Harmonic order used.
+    pub order: usize,
     /// Mean DTE, m.
     pub mean: f64,
     /// `|δ_n|`, m, `n = 1..N`.
     pub amp: Vec<f64>,
-    /// With `[bearings]`: `|y_p,n| / |x_p,n|`, `n = 1..N`.
-    pub ratio: Option<Vec<f64>>,
+    /// With `[bearings]`: `|y_p,n| / |x_p,n|`, `n = 1..N` (absent where `x_p,n = 0`).
+    pub ratio: Option<Vec<Option<f64>>>,
 }
 
-/// The solves of `torque-sweep`, one per torque.
-pub fn torque_rows(
-    case: &Case,
-    from: f64,
-    to: f64,
-    steps: usize,
-    speed_rpm: Option<f64>,
-    args: &SolverArgs,
-) -> Result<Vec<TorqueRow>, CliError> {
-    check_torque("--from", from)?;
-    check_torque("--to", to)?;
-    if steps == 0 {
-        return Err(CliError("--steps: must be at least 1".into()));
+fn check_torque(flag: &'static str, t: f64) -> Result<()> {
+    if t.is_finite() && t > 0.0 {
+        Ok(())
+    } else {
+        Err(CliError::flag(
+            flag,
+            format!("must be a positive finite pinion torque in N m, got {t}"),
+        ))
     }
-    if steps == 1 && from != to {
-        return Err(CliError(
-            "--steps 1 gives one torque: --from and --to must then be equal".into(),
+}
+
+/// The case at pinion torque `t`, refused without the gear geometry.
+pub fn at_torque(case: &Case, t: f64) -> Result<Case> {
+    if case.mesh_geometry().is_none() {
+        return Err(CliError::Refused(
+            "this command needs the gear geometry: [mesh.stiffness] kind = \"geometry\" (tables of the other kinds hold for one torque only)"
+                .into(),
         ));
     }
-    let rpm = speed(case, speed_rpm)?;
-    // refuse a case without geometry (or a bad solver section) before any work
-    solver(&at_torque(case, from)?, args)?;
-    speed_grid(from, to, steps)
+    Ok(case.at_torque(t)?)
+}
+
+/// The solves of `torque-sweep`, one per torque, at pinion speed `rpm`.
+pub fn torque_rows(case: &Case, torques: &[f64], rpm: f64) -> Result<Vec<TorqueRow>> {
+    torques
         .par_iter()
-        .map(|&t| -> Result<TorqueRow, CliError> {
+        .map(|&t| -> Result<TorqueRow> {
             let c = at_torque(case, t)?;
-            let s = solver(&c, args)?;
-            let sol = s
-                .solve(rpm)
-                .map_err(|e| CliError(format!("at torque {t} N m: {e}")))?;
-            let n = sol.order;
-            let amp = (1..=n).map(|q| sol.dte.amplitude(q)).collect();
-            let mean = sol.dte.mean;
-            let mut r = reports(&c, vec![sol])?;
-            let r = r.remove(0);
-            let ratio = r.bearings.as_ref().map(|b| {
-                (1..=n)
-                    .map(|q| b.yp.amplitude(q) / b.xp.amplitude(q))
-                    .collect()
-            });
+            let r = c.solve(rpm)?;
+            let s = &r.solution;
+            let n = s.order;
+            let nu = s.subharmonic.max(1);
             Ok(TorqueRow {
                 torque: t,
-                mean,
-                amp,
-                ratio,
+                order: n,
+                mean: s.dte.mean,
+                amp: (1..=n).map(|q| s.dte.amplitude(q)).collect(),
+                ratio: r.bearings.as_ref().map(|b| b.yp_over_xp(n / nu, nu)),
             })
         })
         .collect()
 }
 
-/// One CSV row per torque of [`torque_rows`]: `torque, dte_mean, dte_amp_1..N` and,
-/// with `[bearings]`, `yp_over_xp_1..N` (`|y_p,n| / |x_p,n|` at mesh order `n`).
-pub fn torque_csv(case: &Case, rows: &[TorqueRow]) -> Result<String, CliError> {
-    let n = rows.iter().map(|r| r.amp.len()).max().unwrap_or(0);
-    let bearings = case.bearings.is_some();
-    let mut header = vec!["torque".to_string(), "dte_mean".to_string()];
-    header.extend((1..=n).map(|q| format!("dte_amp_{q}")));
+/// `torque_nm, order, dte_mean, dte_amp_1..H` and, with `[bearings]`,
+/// `yp_over_xp_1..H` (`|y_p,n| / |x_p,n|` at mesh order `n`; empty where `x_p,n = 0`).
+pub fn torque_csv(rows: &[TorqueRow], harmonics: usize, bearings: bool) -> Result<String> {
+    let h = harmonics;
+    let mut header = vec![
+        "torque_nm".to_string(),
+        "order".to_string(),
+        "dte_mean".to_string(),
+    ];
+    header.extend((1..=h).map(|q| format!("dte_amp_{q}")));
     if bearings {
-        header.extend((1..=n).map(|q| format!("yp_over_xp_{q}")));
+        header.extend((1..=h).map(|q| format!("yp_over_xp_{q}")));
     }
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(&header)?;
-    let pad = |v: &[f64]| -> Vec<String> {
-        (0..n)
-            .map(|j| v.get(j).copied().unwrap_or(0.0).to_string())
-            .collect()
-    };
     for r in rows {
-        let mut rec = vec![r.torque.to_string(), r.mean.to_string()];
-        rec.extend(pad(&r.amp));
-        if let Some(x) = &r.ratio {
-            rec.extend(pad(x));
+        let mut rec = vec![number(r.torque), r.order.to_string(), number(r.mean)];
+        rec.extend((0..h).map(|j| number(r.amp.get(j).copied().unwrap_or(0.0))));
+        if bearings {
+            let ratio = r.ratio.as_deref().unwrap_or(&[]);
+            rec.extend((0..h).map(|j| optional(ratio.get(j).copied().flatten())));
         }
         w.write_record(&rec)?;
     }
-    Ok(String::from_utf8(
-        w.into_inner().map_err(|e| CliError(e.to_string()))?,
-    )?)
+    let bytes = w.into_inner().map_err(|e| CliError::Plot(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| CliError::Plot(e.to_string()))
 }
 
 /// `(torque, |y_p,n|/|x_p,n|)` per torque, for Fig. 11 (refused without `[bearings]`).
-pub fn ratio_curves(
-    label: &str,
-    rows: &[TorqueRow],
-) -> Result<crate::plot::fig11::TorqueCurves, CliError> {
+pub fn ratio_curves(label: &str, rows: &[TorqueRow]) -> Result<crate::plot::fig11::TorqueCurves> {
     let points = rows
         .iter()
         .map(|r| {
-            r.ratio.clone().map(|v| (r.torque, v)).ok_or_else(|| {
-                CliError(
-                    "--plot draws |y_p,n|/|x_p,n|: the case needs [bearings]; nothing was written"
-                        .into(),
-                )
-            })
+            r.ratio
+                .as_ref()
+                .map(|v| (r.torque, v.clone()))
+                .ok_or_else(|| {
+                    CliError::Refused(
+                        "--plot draws |y_p,n|/|x_p,n|: the case needs [bearings]".into(),
+                    )
+                })
         })
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_>>()?;
     Ok(crate::plot::fig11::TorqueCurves {
         label: label.into(),
         points,
     })
 }
 
-/// The files of `torque-sweep --plot FILE`: the figure (SVG, or PNG when FILE ends in
-/// `.png`) and its CSV beside it, rendered in memory.
-pub fn plot_files(
-    case_path: &std::path::Path,
+/// Runs `torque-sweep`.
+pub fn run(a: &TorqueSweepArgs) -> Result<String> {
+    let case = Case::load(&a.case)?.with_solver(&a.solver.overrides())?;
+    if a.harmonics == 0 {
+        return Err(CliError::flag("--harmonics", "must be at least 1"));
+    }
+    let torques = a.range.values(check_torque)?;
+    let rpm = case.speed(a.speed_rpm)?;
+    // refuse a case without geometry (or a bad solver section) before any work
+    at_torque(&case, torques[0])?.solver()?;
+    let rows = torque_rows(&case, &torques, rpm)?;
+    let h = super::args::csv_harmonics(a.harmonics, case.options());
+    let text = torque_csv(&rows, h, case.bearings().is_some())?;
+    if let Some(p) = &a.plot {
+        write_files(&plot_files(&a.case, &rows, rpm, p)?)?;
+    }
+    deliver(text, a.output.as_deref())
+}
+
+/// The files of `torque-sweep --plot FILE`: the figure and its CSV beside it.
+fn plot_files(
+    case_path: &Path,
     rows: &[TorqueRow],
     rpm: f64,
-    path: &std::path::Path,
-) -> Result<Vec<(std::path::PathBuf, Vec<u8>)>, CliError> {
+    path: &Path,
+) -> Result<Vec<(PathBuf, Vec<u8>)>> {
     let stem = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
-        .ok_or_else(|| CliError(format!("--plot {}: not a file name", path.display())))?;
+        .ok_or_else(|| CliError::flag("--plot", format!("{}: not a file name", path.display())))?;
     let name = crate::plot::case_name(case_path);
     let title =
         format!("{name}: Fig. 11, |y_p|/|x_p| per mesh order against torque at {rpm:.0} rpm");
     let fig = crate::plot::fig11::figure11(&stem, &title, &[ratio_curves("", rows)?])?;
-    let dir = path.parent().unwrap_or(std::path::Path::new(""));
+    let dir = path.parent().unwrap_or(Path::new(""));
     let png = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
@@ -188,61 +189,29 @@ pub fn plot_files(
         .collect())
 }
 
-/// Fig. 11 of `figures --fig11`: `geometry.toml` (perfect involute) and
-/// `geometry-relief.toml` (tip relief) from `dir`, overlaid, over `steps` torques from a
-/// quarter to twice the first case's `[load] torque_pinion`, each at its `[load]` speed.
+/// Fig. 11 of `figures --fig11 A B`: case `A` (e.g. the perfect involute) and case `B`
+/// (e.g. with tip relief) overlaid, over `steps` torques from a quarter to twice the
+/// first case's `[load] torque_pinion`, each at its own `[load]` speed.
 pub fn figure11_pair(
-    dir: &std::path::Path,
+    cases: &[PathBuf],
     steps: usize,
-    args: &SolverArgs,
-) -> Result<crate::plot::Figure, CliError> {
-    let cases = [
-        ("geometry.toml", "perfect involute"),
-        ("geometry-relief.toml", "tip relief"),
-    ];
+    overrides: &gearhbm_case::SolverOverrides,
+) -> Result<crate::plot::Figure> {
     let mut curves = Vec::new();
     let mut t0 = None;
     let mut rpm = 0.0;
-    for (file, label) in cases {
-        let c = super::common::load(&dir.join(file))?;
-        let t = *t0.get_or_insert(c.input.torque_pinion);
-        rpm = speed(&c, None)?;
-        let rows = torque_rows(&c, 0.25 * t, 2.0 * t, steps, None, args)?;
-        curves.push(ratio_curves(label, &rows)?);
+    for path in cases {
+        let c = Case::load(path)?.with_solver(overrides)?;
+        let t = *t0.get_or_insert(c.input().torque_pinion);
+        rpm = c.speed(None)?;
+        let torques = gearhbm_core::solver::speed_grid(0.25 * t, 2.0 * t, steps);
+        let rows = torque_rows(&c, &torques, rpm)?;
+        curves.push(ratio_curves(&crate::plot::case_name(path), &rows)?);
     }
-    let title = format!(
-        "Fig. 11, |y_p|/|x_p| per mesh order against torque at {rpm:.0} rpm: perfect involute vs tip relief"
-    );
+    let title = format!("Fig. 11, |y_p|/|x_p| per mesh order against torque at {rpm:.0} rpm");
     Ok(crate::plot::fig11::figure11(
         "fig11_yp_over_xp_torque",
         &title,
         &curves,
-    )?)
-}
-
-/// `tau, k0..kS, share0..shareS, ste` at pinion torque `torque` (default `[load]`).
-pub fn mesh_table(case: &Case, torque: Option<f64>) -> Result<String, CliError> {
-    let t = torque.unwrap_or(case.input.torque_pinion);
-    check_torque("--torque", t)?;
-    let c = at_torque(case, t)?;
-    let Some((_, sm)) = &c.mesh_geometry else {
-        return Err(CliError("no mesh geometry".into()));
-    };
-    let pairs = sm.k.len();
-    let mut header = vec!["tau".to_string()];
-    header.extend((0..pairs).map(|i| format!("k{i}")));
-    header.extend((0..pairs).map(|i| format!("share{i}")));
-    header.push("ste".into());
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(&header)?;
-    for j in 0..sm.tau.len() {
-        let mut rec = vec![sm.tau[j].to_string()];
-        rec.extend(sm.k.iter().map(|c| c[j].to_string()));
-        rec.extend(sm.share.iter().map(|c| c[j].to_string()));
-        rec.push(sm.ste[j].to_string());
-        w.write_record(&rec)?;
-    }
-    Ok(String::from_utf8(
-        w.into_inner().map_err(|e| CliError(e.to_string()))?,
     )?)
 }

@@ -8,10 +8,11 @@ use super::{Figure, figure};
 /// Mesh orders drawn.
 pub const ORDERS: usize = 4;
 
-/// One case: its label and `(torque, [|y_p,n|/|x_p,n|, n = 1..])` per torque.
+/// One case: its label and `(torque, [|y_p,n|/|x_p,n|, n = 1..])` per torque; a ratio
+/// of zero amplitudes is `None` and not drawn.
 pub struct TorqueCurves {
     pub label: String,
-    pub points: Vec<(f64, Vec<f64>)>,
+    pub points: Vec<(f64, Vec<Option<f64>>)>,
 }
 
 pub fn figure11(stem: &str, title: &str, cases: &[TorqueCurves]) -> Result<Figure, String> {
@@ -46,7 +47,11 @@ pub fn figure11(stem: &str, title: &str, cases: &[TorqueCurves]) -> Result<Figur
             .unwrap_or(0)
             .min(ORDERS);
         for n in 1..=orders {
-            let pts: Vec<(f64, f64)> = c.points.iter().map(|(t, v)| (*t, v[n - 1])).collect();
+            let pts: Vec<(f64, f64)> = c
+                .points
+                .iter()
+                .filter_map(|(t, v)| v[n - 1].map(|r| (*t, r)))
+                .collect();
             let label = if c.label.is_empty() {
                 format!("n = {n}")
             } else {

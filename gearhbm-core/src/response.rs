@@ -1,0 +1,130 @@
+//! Everything reported for one speed: the solved DTE with the mesh loads, friction
+//! forces and bearing motion derived from it (docs/model.md §8).
+
+use alloc::vec::Vec;
+
+use crate::bearings::{BearingMotion, Bearings};
+use crate::error::Result;
+use crate::loads::LoadSeries;
+use crate::model::GearModel;
+use crate::series::Series;
+use crate::sixdof::SixDofResponse;
+use crate::solution::Solution;
+
+/// Which equations produced a [`Response`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    /// The SDOF equation in the DTE; bearing motion by one-way coupling.
+    Sdof,
+    /// The 6DOF model (docs/model.md §9) by shooting; the DTE is the composite
+    /// `δ_c = δ_t + x_p − x_g` and the bearing motion is the model's own.
+    SixDof,
+}
+
+impl ModelKind {
+    /// `"sdof"` or `"6dof"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Sdof => "sdof",
+            ModelKind::SixDof => "6dof",
+        }
+    }
+}
+
+/// The periodic response at one speed with its derived outputs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Response {
+    /// The solved DTE `δ` (m) and how it was found.
+    pub solution: Solution,
+    /// Dynamic normal load of each pair `N_i = k_i (δ − ε) + (c_i/t_c)(δ′ − ε′)`
+    /// (Eq. 18), N, `2N` harmonics; empty when not requested.
+    pub loads: Vec<Series>,
+    /// Friction force of each pair `F_fi = μ s_i N_i` (Eq. 19), N, `3N` harmonics;
+    /// empty when not requested.
+    pub friction: Vec<Series>,
+    /// Bearing displacements `x_p, y_p, x_g, y_g` (m), with bearings.
+    pub bearings: Option<BearingMotion>,
+    /// Which equations were solved.
+    pub model: ModelKind,
+}
+
+/// Derives loads, friction and bearing motion from solutions of one model: the exact
+/// coefficient series the products need are computed once, for orders up to
+/// `max_order`.
+pub struct Responder<'a> {
+    model: &'a GearModel,
+    bearings: Option<&'a Bearings>,
+    series: LoadSeries,
+}
+
+impl<'a> Responder<'a> {
+    /// Prepares the exact series of `k_i`, `c_i`, `s_i k_i`, `s_i c_i` (and their
+    /// products with `ε`) for solutions of order up to `max_order`.
+    pub fn new(
+        model: &'a GearModel,
+        bearings: Option<&'a Bearings>,
+        max_order: usize,
+    ) -> Result<Self> {
+        Ok(Responder {
+            model,
+            bearings,
+            series: LoadSeries::new(model, max_order.max(1))?,
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &GearModel {
+        self.model
+    }
+
+    /// The largest solution order whose loads are exact.
+    pub fn max_order(&self) -> usize {
+        self.series.max_order()
+    }
+
+    /// Loads, friction and (with bearings) the one-way bearing motion of an SDOF
+    /// solution. A solution of an order above the prepared `max_order` gets exact
+    /// loads only up to the prepared harmonics (the caller sizes `max_order`).
+    pub fn respond(&self, solution: Solution) -> Response {
+        let loads = self.series.mesh_loads(&solution);
+        let friction = self.series.friction_forces(&solution);
+        let bearings = self.bearings.map(|b| {
+            b.respond(
+                &loads,
+                &friction,
+                core::f64::consts::TAU * solution.fundamental(),
+            )
+        });
+        Response {
+            solution,
+            loads,
+            friction,
+            bearings,
+            model: ModelKind::Sdof,
+        }
+    }
+
+    /// The DTE alone, no derived outputs (what a CSV sweep without bearings prints).
+    pub fn dte_only(solution: Solution) -> Response {
+        Response {
+            solution,
+            loads: Vec::new(),
+            friction: Vec::new(),
+            bearings: None,
+            model: ModelKind::Sdof,
+        }
+    }
+
+    /// A 6DOF response: the loads and friction are the exact products with the
+    /// composite `δ_c`, the bearing motion is the 6DOF model's own.
+    pub fn respond_sixdof(&self, r: SixDofResponse) -> Response {
+        let solution = r.solution();
+        Response {
+            loads: self.series.mesh_loads(&solution),
+            friction: self.series.friction_forces(&solution),
+            solution,
+            bearings: Some(r.motion),
+            model: ModelKind::SixDof,
+        }
+    }
+}

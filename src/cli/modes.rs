@@ -1,0 +1,33 @@
+//! `gearhbm modes CASE`: natural frequencies and critical speeds.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use gearhbm_case::Case;
+
+use super::error::Result;
+use crate::report::modes_json;
+
+/// Arguments of `modes`.
+#[derive(Args, Debug)]
+pub struct ModesArgs {
+    /// Case file (TOML).
+    pub case: PathBuf,
+    /// Mesh orders 1..ORDERS to list critical speeds for (at least 1).
+    #[arg(long, default_value_t = 4)]
+    pub orders: usize,
+    /// Relative half-width of the band around each critical speed, 0 <= margin < 1.
+    #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+    pub margin: f64,
+}
+
+/// Runs `modes`: JSON with frequencies in Hz and speeds in rpm.
+pub fn run(a: &ModesArgs) -> Result<String> {
+    let case = Case::load(&a.case)?;
+    let m = case.modes()?;
+    let cs = case.critical_speeds(a.orders, a.margin)?;
+    Ok(format!(
+        "{}\n",
+        serde_json::to_string_pretty(&modes_json(&m, &cs))?
+    ))
+}

@@ -1,0 +1,115 @@
+//! Where a command's text goes: stdout (returned whole, printed only when the command
+//! succeeded) or `--output FILE` (streamed into a temporary file beside it, renamed when
+//! the command succeeded, removed when it failed). Either way a failed command leaves
+//! nothing behind.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use super::error::{CliError, Result};
+
+/// Text output of one command.
+pub struct TextOut {
+    target: Target,
+}
+
+enum Target {
+    Stdout(String),
+    File {
+        path: PathBuf,
+        tmp: PathBuf,
+        writer: Option<BufWriter<File>>,
+    },
+}
+
+fn write_error(path: &Path, source: std::io::Error) -> CliError {
+    CliError::Write {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+impl TextOut {
+    /// To `output`, or to stdout when `None`.
+    pub fn new(output: Option<&Path>) -> Result<Self> {
+        let target = match output {
+            None => Target::Stdout(String::new()),
+            Some(path) => {
+                let mut name = path.file_name().unwrap_or_default().to_os_string();
+                name.push(format!(".partial-{}", std::process::id()));
+                let tmp = path.with_file_name(name);
+                let f = File::create(&tmp).map_err(|e| write_error(path, e))?;
+                Target::File {
+                    path: path.to_path_buf(),
+                    tmp,
+                    writer: Some(BufWriter::new(f)),
+                }
+            }
+        };
+        Ok(TextOut { target })
+    }
+
+    /// Whether the text goes to stdout (and is held in memory until the end).
+    pub fn is_stdout(&self) -> bool {
+        matches!(self.target, Target::Stdout(_))
+    }
+
+    /// Appends `s`.
+    pub fn push(&mut self, s: &str) -> Result<()> {
+        match &mut self.target {
+            Target::Stdout(buf) => buf.push_str(s),
+            Target::File { path, writer, .. } => {
+                if let Some(w) = writer {
+                    w.write_all(s.as_bytes())
+                        .map_err(|e| write_error(path, e))?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Completes the output: the text for stdout, or an empty string once the file is
+    /// in place.
+    pub fn finish(mut self) -> Result<String> {
+        match &mut self.target {
+            Target::Stdout(buf) => Ok(std::mem::take(buf)),
+            Target::File { path, tmp, writer } => {
+                if let Some(w) = writer.take() {
+                    let f = w
+                        .into_inner()
+                        .map_err(|e| write_error(path, e.into_error()))?;
+                    f.sync_all().map_err(|e| write_error(path, e))?;
+                }
+                std::fs::rename(&*tmp, &*path).map_err(|e| write_error(path, e))?;
+                Ok(String::new())
+            }
+        }
+    }
+}
+
+impl Drop for TextOut {
+    fn drop(&mut self) {
+        if let Target::File { tmp, writer, .. } = &mut self.target {
+            // still open: the command failed before finish(); leave nothing behind
+            if writer.take().is_some() {
+                let _ = std::fs::remove_file(&*tmp);
+            }
+        }
+    }
+}
+
+/// Writes rendered files (figures and their CSVs) after everything was computed.
+pub fn write_files(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    for (p, bytes) in files {
+        std::fs::write(p, bytes).map_err(|e| write_error(p, e))?;
+    }
+    Ok(())
+}
+
+/// `text` to `--output` (then nothing for stdout), or back for stdout.
+pub fn deliver(text: String, output: Option<&Path>) -> Result<String> {
+    let mut o = TextOut::new(output)?;
+    o.push(&text)?;
+    o.finish()
+}

@@ -1,0 +1,227 @@
+//! `gearhbm sweep CASE --from R1 --to R2 --steps K`: DTE (and bearing) mesh harmonics
+//! over a speed range, streamed row by row.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, ValueEnum};
+use gearhbm_case::{Case, Outputs, SweepOptions};
+use gearhbm_core::solution::Solution;
+
+use super::args::{DEFAULT_HARMONICS, RangeArgs, SolverArgs};
+use super::error::{CliError, Result};
+use super::model_arg::ModelArg;
+use super::output::{TextOut, write_files};
+use super::progress::progress;
+use crate::plot::{self, style::Scale};
+use crate::report::{SweepColumns, solve_json};
+
+/// Output format of `sweep`.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum SweepFormat {
+    /// One row per speed (columns in docs/cli.md).
+    #[default]
+    Csv,
+    /// An array of `solve` JSON objects.
+    Json,
+}
+
+/// Arguments of `sweep`.
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Case file (TOML).
+    pub case: PathBuf,
+    #[command(flatten)]
+    pub range: RangeArgs,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: SweepFormat,
+    /// Write to this file instead of stdout (streamed; on an error nothing is left).
+    #[arg(long)]
+    pub output: Option<PathBuf>,
+    /// DTE mesh harmonics per CSV row, H (x_p: 2H, y_p: 3H), whatever the order.
+    #[arg(long, value_name = "H", default_value_t = DEFAULT_HARMONICS)]
+    pub harmonics: usize,
+    /// Draw mesh orders 1-4 against speed to FILE (SVG, or PNG when it ends in .png),
+    /// with the plotted data in FILE's stem .csv; without --output nothing goes to stdout.
+    #[arg(long, value_name = "FILE.svg")]
+    pub plot: Option<PathBuf>,
+    /// Linear amplitude axis of --plot (default: logarithmic).
+    #[arg(long)]
+    pub linear: bool,
+    /// Add the largest Floquet multiplier per speed (time-domain monodromy).
+    #[arg(long)]
+    pub stability: bool,
+    /// Which equations to solve.
+    #[arg(long, value_enum, default_value_t)]
+    pub model: ModelArg,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+}
+
+/// Text held in memory for stdout before refusing a sweep (use `--output` beyond).
+const STDOUT_LIMIT_BYTES: f64 = 2.0e9;
+/// Bytes per CSV cell, generous (shortest round-trip numbers are at most 24 characters).
+const CELL_BYTES: f64 = 24.0;
+
+/// Runs `sweep`.
+pub fn run(a: &SweepArgs) -> Result<String> {
+    let case = Case::load(&a.case)?.with_solver(&a.solver.overrides())?;
+    let speeds = a.range.speeds()?;
+    if a.harmonics == 0 {
+        return Err(CliError::flag("--harmonics", "must be at least 1"));
+    }
+    if a.plot.is_some() && a.model == ModelArg::Sixdof {
+        return Err(CliError::Refused(
+            "--plot draws the SDOF sweep; it is not available with --model 6dof".into(),
+        ));
+    }
+    let plot_csv = plot_csv_path(a.plot.as_deref(), a.output.as_deref())?;
+    let columns = SweepColumns {
+        harmonics: super::args::csv_harmonics(a.harmonics, case.options()),
+        bearings: case.bearings().is_some(),
+        stability: a.stability,
+    };
+    let print = a.plot.is_none() || a.output.is_some();
+    if print && a.output.is_none() {
+        let cells = match a.format {
+            SweepFormat::Csv => columns.header().len() as f64,
+            SweepFormat::Json => 1000.0,
+        };
+        let bytes = speeds.len() as f64 * cells * CELL_BYTES;
+        if bytes > STDOUT_LIMIT_BYTES {
+            return Err(CliError::flag(
+                "--steps",
+                format!(
+                    "{} speeds would hold about {:.1} GB of text in memory before printing; give --output FILE, which streams the rows",
+                    speeds.len(),
+                    bytes / 1e9
+                ),
+            ));
+        }
+    }
+    let options = SweepOptions {
+        stability: a.stability,
+        outputs: if a.format == SweepFormat::Json || columns.bearings {
+            Outputs::All
+        } else {
+            Outputs::Dte
+        },
+        model: a.model.into(),
+    };
+    let mut out = TextOut::new(if print { a.output.as_deref() } else { None })?;
+    let mut first = true;
+    match a.format {
+        SweepFormat::Csv if print => out.push(&csv_line(&columns.header())?)?,
+        SweepFormat::Json if print => out.push("[\n")?,
+        _ => {}
+    }
+    let mut plotted: Vec<Solution> = Vec::new();
+    let pb = progress(speeds.len() as u64, "speeds", a.quiet);
+    pb.set_message("sweep");
+    let model = case.model();
+    case.sweep_each(&speeds, &options, |r| {
+        pb.inc(1);
+        if a.plot.is_some() {
+            let mut s = r.solution.clone();
+            // the plot draws mesh orders 1-4 only
+            let keep = plot::sweep::ORDERS * s.subharmonic.max(1);
+            s.dte = s.dte.truncated(keep.min(s.dte.harmonics()));
+            plotted.push(s);
+        }
+        if !print {
+            return Ok(());
+        }
+        let text = match a.format {
+            SweepFormat::Csv => csv_line(&columns.row(model, &r)).map_err(|e| e.to_string())?,
+            SweepFormat::Json => {
+                let obj = serde_json::to_string_pretty(&solve_json(model, &r))
+                    .map_err(|e| e.to_string())?;
+                let sep = if first { "" } else { ",\n" };
+                first = false;
+                format!("{sep}{obj}")
+            }
+        };
+        out.push(&text).map_err(|e| e.to_string())
+    })?;
+    pb.finish_and_clear();
+    if a.format == SweepFormat::Json && print {
+        out.push("\n]\n")?;
+    }
+    let mut files = Vec::new();
+    if let (Some(p), Some(csv)) = (&a.plot, plot_csv) {
+        files = plot_files(a, &case, &plotted, p, csv)?;
+    }
+    write_files(&files)?;
+    if !print {
+        for (p, _) in &files {
+            eprintln!("wrote {}", p.display());
+        }
+    }
+    out.finish()
+}
+
+/// One CSV record as a line.
+fn csv_line(fields: &[String]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(fields)?;
+    let bytes = w.into_inner().map_err(|e| CliError::Plot(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| CliError::Plot(e.to_string()))
+}
+
+/// The CSV beside `--plot FILE` (refused when it would overwrite the plot or `--output`).
+fn plot_csv_path(plot: Option<&Path>, output: Option<&Path>) -> Result<Option<PathBuf>> {
+    let Some(path) = plot else {
+        return Ok(None);
+    };
+    let csv = path.with_extension("csv");
+    if csv == path || output.is_some_and(|o| o == csv) {
+        return Err(CliError::flag(
+            "--plot",
+            format!(
+                "{}: its data go to {}, which is the plot or --output itself; choose another name",
+                path.display(),
+                csv.display()
+            ),
+        ));
+    }
+    Ok(Some(csv))
+}
+
+/// The figure (SVG, or PNG when FILE ends in `.png`) and its CSV, rendered in memory.
+fn plot_files(
+    a: &SweepArgs,
+    case: &Case,
+    sols: &[Solution],
+    path: &Path,
+    csv: PathBuf,
+) -> Result<Vec<(PathBuf, Vec<u8>)>> {
+    let scale = if a.linear { Scale::Linear } else { Scale::Log };
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .ok_or_else(|| CliError::flag("--plot", format!("{}: not a file name", path.display())))?;
+    let fig = plot::sweep::figure_of(
+        &stem,
+        &plot::case_name(&a.case),
+        &plot::method_label(case.options()),
+        case.model(),
+        case.bearings(),
+        sols,
+        scale,
+    )?;
+    let png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let image = if png {
+        plot::png::render(&fig.svg)?
+    } else {
+        fig.svg.clone().into_bytes()
+    };
+    Ok(vec![
+        (path.to_path_buf(), image),
+        (csv, fig.csv.into_bytes()),
+    ])
+}

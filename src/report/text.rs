@@ -1,0 +1,108 @@
+//! The human-readable output of `solve`.
+
+use std::fmt::Write;
+
+use gearhbm_core::model::GearModel;
+use gearhbm_core::response::{ModelKind, Response};
+
+use super::number::mesh_hz;
+
+/// Harmonics listed by `solve --format text`.
+pub const TEXT_HARMONICS: usize = 12;
+
+/// The summary `solve --format text` prints.
+pub fn solve_text(model: &GearModel, r: &Response) -> String {
+    let s = &r.solution;
+    let g = &model.geometry;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "speed {:.3} rpm, mesh frequency {:.4} Hz, method {}{}, order N = {}{}",
+        s.speed_rpm,
+        mesh_hz(g.input.pinion_teeth, s.speed_rpm),
+        s.method.name(),
+        s.variant
+            .map(|v| format!(" ({})", v.name()))
+            .unwrap_or_default(),
+        s.order,
+        if s.subharmonic > 1 {
+            format!(", subharmonic ν = {}", s.subharmonic)
+        } else {
+            String::new()
+        }
+    );
+    if r.model == ModelKind::SixDof {
+        let _ = writeln!(
+            t,
+            "6DOF model by shooting: DTE is the composite delta_c = delta_t + x_p - x_g; bearings from the 6DOF model"
+        );
+    }
+    if let (Some(e), Some(c)) = (s.error_estimate, s.converged) {
+        let _ = writeln!(
+            t,
+            "automatic order: error estimate {e:.3e} ({})",
+            if c {
+                "converged"
+            } else {
+                "NOT converged at the maximum order"
+            }
+        );
+    }
+    let _ = writeln!(
+        t,
+        "contact ratio {:.6}, pitch point {:.6} base pitches, m_e = {:.6e} kg, F_e = {:.6e} N",
+        g.contact_ratio, g.pitch_point, model.m_e, model.f_e
+    );
+    if let Some(st) = &s.stability {
+        let _ = writeln!(
+            t,
+            "Floquet: max |multiplier| = {:.6e} ({})",
+            st.max_multiplier,
+            if st.stable {
+                "stable"
+            } else {
+                "UNSTABLE: parametric instability, the periodic response is not observed"
+            }
+        );
+    }
+    let _ = writeln!(t, "DTE mean {:.6e} m", s.dte.mean);
+    let _ = writeln!(t, "{:>4} {:>14} {:>10}", "n", "|delta_n| m", "phase rad");
+    let shown = s.dte.harmonics().min(TEXT_HARMONICS);
+    for n in 1..=shown {
+        let _ = writeln!(
+            t,
+            "{:>4} {:>14.6e} {:>10.5}",
+            n,
+            s.dte.amplitude(n),
+            s.dte.phase(n)
+        );
+    }
+    if shown < s.dte.harmonics() {
+        let _ = writeln!(
+            t,
+            "   … harmonics {}..{} omitted (use --format json for all)",
+            shown + 1,
+            s.dte.harmonics()
+        );
+    }
+    for (i, l) in r.loads.iter().enumerate() {
+        let _ = writeln!(
+            t,
+            "pair {i}: mean load {:.6e} N, |N_1| = {:.6e} N, mean friction {:.6e} N",
+            l.mean,
+            l.amplitude(1),
+            r.friction.get(i).map_or(0.0, |f| f.mean)
+        );
+    }
+    if let Some(b) = &r.bearings {
+        let _ = writeln!(
+            t,
+            "bearings: |x_p,1| = {:.6e} m, |y_p,1| = {:.6e} m, |x_g,1| = {:.6e} m, |y_g,1| = {:.6e} m",
+            b.xp.amplitude(1),
+            b.yp.amplitude(1),
+            b.xg.amplitude(1),
+            b.yg.amplitude(1)
+        );
+    }
+    t
+}
