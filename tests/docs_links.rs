@@ -181,7 +181,10 @@ fn is_external(target: &str) -> bool {
         Some(i) => {
             let scheme = &target[..i];
             !scheme.is_empty()
-                && scheme.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+                && scheme
+                    .chars()
+                    .next()
+                    .is_some_and(|c| c.is_ascii_alphabetic())
                 && scheme
                     .chars()
                     .all(|c| c.is_ascii_alphanumeric() || "+-.".contains(c))
@@ -391,8 +394,8 @@ fn every_relative_link_and_section_citation_resolves() {
 /// The code cites docs/model.md by section numbers 1–11; each must be a heading there.
 #[test]
 fn model_page_has_the_numbered_sections_the_code_cites() {
-    let text = fs::read_to_string(root().join("docs").join("model.md"))
-        .expect("docs/model.md exists");
+    let text =
+        fs::read_to_string(root().join("docs").join("model.md")).expect("docs/model.md exists");
     let have = heading_numbers(&text);
     for n in 1..=11 {
         assert!(
@@ -432,7 +435,11 @@ fn scanners_find_links_and_citations() {
         Some(root().join("docs").join("model.md"))
     );
     assert_eq!(link_path(&md, "/README.md"), Some(root().join("README.md")));
-    assert_eq!(broken_links(&md, page).len(), 3, "figures/a.svg, no/such, tau");
+    assert_eq!(
+        broken_links(&md, page).len(),
+        3,
+        "figures/a.svg, no/such, tau"
+    );
 
     let d = "docs/";
     let text = format!(
