@@ -311,9 +311,14 @@ fn broken_links(path: &Path, text: &str) -> Vec<String> {
         .into_iter()
         .filter_map(|(line, target)| {
             let resolved = link_path(path, &target)?;
-            (!resolved.exists()).then(|| {
+            // a link out of the repository does not exist for a user who cloned it,
+            // whatever this machine has beside the checkout
+            let inside = resolved
+                .canonicalize()
+                .is_ok_and(|p| root().canonicalize().is_ok_and(|r| p.starts_with(r)));
+            (!inside).then(|| {
                 format!(
-                    "{}:{line}: link ({target}) points to {}, which does not exist",
+                    "{}:{line}: link ({target}) points to {}, which does not exist in the repository",
                     relative(path),
                     relative(&resolved)
                 )
