@@ -24,7 +24,33 @@ enum Prepared {
     Time,
 }
 
-/// A solver for one gear model and one set of options.
+/// A solver for one gear model and one set of options: [`Solver::new`] prepares what
+/// does not depend on the speed (coefficient series, projection matrices), then
+/// [`Solver::solve`] returns the periodic DTE `δ` (m) at each pinion speed (rpm).
+///
+/// ```
+/// use gearhbm_core::hbm::{Method, SolverOptions, Variant};
+/// use gearhbm_core::solver::Solver;
+/// # use gearhbm_core::{geometry::PairInput, model::{GearInput, GearModel}, stiffness::StiffnessInput};
+/// # let input = GearInput {
+/// #     pair: PairInput { pinion_teeth: 28, gear_teeth: 28, base_radius_pinion: 0.04176934,
+/// #         base_radius_gear: 0.04176934, outside_radius_pinion: 0.047625,
+/// #         outside_radius_gear: 0.047625, center_distance: 0.0889,
+/// #         pressure_angle: 20f64.to_radians() },
+/// #     inertia_pinion: 2.0e-4, inertia_gear: 2.0e-4, torque_pinion: 62.14, torque_gear: None,
+/// #     friction_coefficient: 0.04, damping_ratio: 0.05,
+/// #     stiffness: StiffnessInput::Rectangular { k: 9.0e7 }, static_error: None };
+/// let model = GearModel::new(&input)?;
+/// // the paper's direct method at N = 5, and the shooting reference to compare with
+/// let hbm = Solver::new(&model, SolverOptions::given(Method::Galerkin, 5, Variant::Truncated))?;
+/// let reference = Solver::new(&model, SolverOptions::given(Method::Time, 5, Variant::Exact))?;
+/// for rpm in [1000.0, 3000.0] {
+///     let (a, b) = (hbm.solve(rpm)?.dte, reference.solve(rpm)?.dte);
+///     // a few per cent at the paper's order (docs/model.md, "Accuracy to expect")
+///     assert!((a.amplitude(1) - b.amplitude(1)).abs() < 0.1 * b.amplitude(1));
+/// }
+/// # Ok::<(), gearhbm_core::error::Error>(())
+/// ```
 pub struct Solver<'a> {
     model: &'a GearModel,
     options: SolverOptions,
