@@ -22,11 +22,7 @@ use std::path::{Path, PathBuf};
 
 /// Files exempt from the link check, with the reason. An exemption that is no longer
 /// needed fails the test, so it cannot outlive its reason.
-const LINK_EXEMPT: &[(&str, &str)] = &[(
-    "README.md",
-    "links the specification outside the repository (../shared/spec/MODEL.md) until the \
-     README is rewritten as the entry page (issue 11)",
-)];
+const LINK_EXEMPT: &[(&str, &str)] = &[];
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
