@@ -72,7 +72,7 @@ fn pair_input(
                     return Err(Error::invalid(
                         key,
                         format!(
-                            "is {x} but the [mesh.stiffness] gear geometry gives {want:.9e} (remove it, or make module, teeth, shifts and tip radii agree)"
+                            "is {x:?} but the [mesh.stiffness] gear geometry gives {want:.9e} (remove it, or make module, teeth, shifts and tip radii agree)"
                         ),
                     ));
                 }
@@ -128,13 +128,14 @@ pub(crate) fn build(f: &CaseFile, base: &Path) -> Result<Built, Error> {
         ("pair.mass_pinion", p.mass_pinion),
         ("pair.mass_gear", p.mass_gear),
     ] {
-        if let Some(m) = m
-            && !(m.is_finite() && m > 0.0)
-        {
-            return Err(Error::invalid(
-                key,
-                format!("must be a positive finite number, got {m}"),
-            ));
+        if let Some(m) = m {
+            if !(m.is_finite() && m > 0.0) {
+                return Err(Error::invalid(
+                    key,
+                    format!("must be a positive finite number, got {m:?}"),
+                ));
+            }
+            gearhbm_core::limits::MASS.check(key, m)?;
         }
     }
     let bearings = match &f.bearings {

@@ -7,7 +7,7 @@ use gearhbm_core::bearings::Bearings;
 use gearhbm_core::contact::ContactModel;
 use gearhbm_core::hbm::SolverOptions;
 use gearhbm_core::mesh_stiffness::{MeshStiffness, StaticMesh};
-use gearhbm_core::model::{GearInput, GearModel, check_speed};
+use gearhbm_core::model::{GearInput, GearModel};
 use gearhbm_core::stiffness::StiffnessInput;
 
 use crate::build::build;
@@ -40,12 +40,14 @@ impl Case {
     /// relative to its directory.
     pub fn load(path: impl AsRef<Path>) -> Result<Case> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
+        let bytes = std::fs::read(path).map_err(|source| CaseError::Read {
             path: path.to_path_buf(),
             source,
         })?;
+        let origin = path.display().to_string();
+        let text = crate::text::utf8(&bytes, &origin)?;
         let base = path.parent().unwrap_or(Path::new("."));
-        Self::parse(&text, &path.display().to_string(), base)
+        Self::parse(text, &origin, base)
     }
 
     /// Parses case-file text. `origin` names it in errors (a path, or e.g. `"case"`);
@@ -77,7 +79,7 @@ impl Case {
         let (input, bearings, mesh_geometry) = build(&file, base).map_err(model_err)?;
         let model = GearModel::new(&input).map_err(model_err)?;
         if let Some(s) = file.load.speed_rpm {
-            check_speed("load.speed_rpm", s).map_err(model_err)?;
+            model.check_speed("load.speed_rpm", s).map_err(model_err)?;
         }
         let options = file.solver.options().map_err(model_err)?;
         let contact = match &file.contact {

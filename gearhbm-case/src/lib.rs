@@ -38,6 +38,7 @@ mod run;
 mod solver_section;
 mod stiffness;
 mod tables;
+mod text;
 
 pub use case::Case;
 pub use error::{CaseError, Result};

@@ -3,7 +3,6 @@
 
 use gearhbm_core::error::Error;
 use gearhbm_core::hbm::Order;
-use gearhbm_core::model::check_speed;
 use gearhbm_core::modes::{CriticalSpeed, Modes, critical_speeds, modes};
 use gearhbm_core::response::{ModelKind, Responder, Response};
 use gearhbm_core::solution::Solution;
@@ -69,7 +68,14 @@ impl Case {
                 "no speed given: set [load] speed_rpm in the case file or pass a speed",
             ))
         })?;
-        check_speed("speed_rpm", rpm).map_err(|e| self.model_error(e))?;
+        let key = if given.is_some() {
+            "speed_rpm"
+        } else {
+            "load.speed_rpm"
+        };
+        self.model()
+            .check_speed(key, rpm)
+            .map_err(|e| self.model_error(e))?;
         Ok(rpm)
     }
 
@@ -82,7 +88,10 @@ impl Case {
             .map_err(|source| CaseError::Solve { rpm, source })?;
         let r = Responder::new(self.model(), self.bearings(), sol.order)
             .map_err(|e| self.model_error(e))?;
-        Ok(r.respond(sol))
+        let r = r.respond(sol);
+        r.check_finite()
+            .map_err(|source| CaseError::Solve { rpm, source })?;
+        Ok(r)
     }
 
     /// The 6DOF model's periodic response at `rpm` (shooting; needs `[bearings]`,
@@ -126,7 +135,9 @@ impl Case {
         mut sink: impl FnMut(Response) -> std::result::Result<(), String>,
     ) -> Result<()> {
         for &rpm in speeds {
-            check_speed("speed_rpm", rpm).map_err(|source| CaseError::Solve { rpm, source })?;
+            self.model()
+                .check_speed("speed_rpm", rpm)
+                .map_err(|source| CaseError::Solve { rpm, source })?;
         }
         let bearings = match options.model {
             ModelKind::Sdof => self.bearings(),
@@ -163,6 +174,9 @@ impl Case {
                     (Some(r), Solved::SixDof(x)) => r.respond_sixdof(*x),
                     (None, Solved::SixDof(x)) => Responder::dte_only(x.solution()),
                 };
+                let rpm = r.solution.speed_rpm;
+                r.check_finite()
+                    .map_err(|source| CaseError::Solve { rpm, source })?;
                 sink(r).map_err(CaseError::Sink)?;
             }
         }

@@ -126,7 +126,7 @@ impl SolverSection {
         {
             return Err(Error::invalid(
                 "solver.tolerance",
-                format!("must be a positive finite number, got {t}"),
+                format!("must be a positive finite number, got {t:?}"),
             ));
         }
         let tolerance = self.tolerance.unwrap_or(DEFAULT_TOLERANCE);

@@ -76,6 +76,15 @@ impl Bearings {
         positive("bearings.stiffness_y_gear", self.stiffness_y_gear)?;
         non_negative("bearings.damping_ratio", self.damping_ratio_pinion)?;
         non_negative("bearings.damping_ratio_gear", self.damping_ratio_gear)?;
+        use crate::limits::{BEARING_STIFFNESS, DAMPING_RATIO, MASS};
+        MASS.check("pair.mass_pinion", self.mass_pinion)?;
+        MASS.check("pair.mass_gear", self.mass_gear)?;
+        BEARING_STIFFNESS.check("bearings.stiffness_x", self.stiffness_x_pinion)?;
+        BEARING_STIFFNESS.check("bearings.stiffness_y", self.stiffness_y_pinion)?;
+        BEARING_STIFFNESS.check("bearings.stiffness_x_gear", self.stiffness_x_gear)?;
+        BEARING_STIFFNESS.check("bearings.stiffness_y_gear", self.stiffness_y_gear)?;
+        DAMPING_RATIO.check("bearings.damping_ratio", self.damping_ratio_pinion)?;
+        DAMPING_RATIO.check("bearings.damping_ratio_gear", self.damping_ratio_gear)?;
         Ok(())
     }
 

@@ -27,6 +27,15 @@ pub enum Error {
         /// Estimated reciprocal 1-norm condition number.
         rcond: f64,
     },
+    /// A result is not a finite number although every input was in range: `quantity`
+    /// names what overflowed, `reason` why and what to change.
+    #[error("{quantity} is not finite: {reason}")]
+    Overflow {
+        /// The output quantity (e.g. `dte`, `mesh_load[1]`, `xp`).
+        quantity: String,
+        /// Why, and which input to change.
+        reason: String,
+    },
     /// The time-domain reference failed.
     #[error("time-domain reference: {0}")]
     Time(#[from] crate::time::TimeError),

@@ -70,6 +70,20 @@ impl Geometry {
         if p.gear_teeth == 0 {
             return Err(Error::invalid("pair.gear_teeth", "must be positive"));
         }
+        for (key, z) in [
+            ("pair.pinion_teeth", p.pinion_teeth),
+            ("pair.gear_teeth", p.gear_teeth),
+        ] {
+            if z > crate::limits::TEETH_MAX {
+                return Err(Error::invalid(
+                    key,
+                    format!(
+                        "{z} teeth: the limit is {} (the largest gears have a few hundred)",
+                        crate::limits::TEETH_MAX
+                    ),
+                ));
+            }
+        }
         for (key, v) in [
             ("pair.base_radius_pinion", p.base_radius_pinion),
             ("pair.base_radius_gear", p.base_radius_gear),
@@ -78,6 +92,7 @@ impl Geometry {
             ("pair.center_distance", p.center_distance),
         ] {
             positive(key, v)?;
+            crate::limits::LENGTH.check(key, v)?;
         }
         let alpha = p.pressure_angle;
         if !(alpha.is_finite() && alpha > 0.0 && alpha < core::f64::consts::FRAC_PI_2) {
@@ -230,7 +245,7 @@ pub(crate) fn positive(key: &str, v: f64) -> Result<()> {
     } else {
         Err(Error::invalid(
             key,
-            format!("must be a positive finite number, got {v}"),
+            format!("must be a positive finite number, got {v:?}"),
         ))
     }
 }
@@ -242,7 +257,7 @@ pub(crate) fn non_negative(key: &str, v: f64) -> Result<()> {
     } else {
         Err(Error::invalid(
             key,
-            format!("must be a non-negative finite number, got {v}"),
+            format!("must be a non-negative finite number, got {v:?}"),
         ))
     }
 }

@@ -27,6 +27,8 @@ pub mod geometry;
 #[cfg(feature = "alloc")]
 pub mod hbm;
 #[cfg(feature = "alloc")]
+pub mod limits;
+#[cfg(feature = "alloc")]
 pub mod loads;
 #[cfg(feature = "alloc")]
 pub mod mesh_stiffness;

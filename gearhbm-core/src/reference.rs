@@ -76,7 +76,7 @@ pub fn transient_dte(
     max_periods: usize,
     points: usize,
 ) -> crate::error::Result<(crate::series::Series, usize)> {
-    crate::model::check_speed("speed_rpm", rpm)?;
+    model.check_speed("speed_rpm", rpm)?;
     let sys = SdofSystem::new(model, model.mesh_period_rpm(rpm));
     let opts = crate::time::ShootingOptions {
         harmonics: order,

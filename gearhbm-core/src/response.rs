@@ -5,6 +5,7 @@ use alloc::vec::Vec;
 
 use crate::bearings::{BearingMotion, Bearings};
 use crate::error::Result;
+use crate::solution::check_series;
 use crate::loads::LoadSeries;
 use crate::model::GearModel;
 use crate::series::Series;
@@ -46,6 +47,41 @@ pub struct Response {
     pub bearings: Option<BearingMotion>,
     /// Which equations were solved.
     pub model: ModelKind,
+}
+
+impl Response {
+    /// `Err(Error::Overflow)` naming the first quantity (DTE, a pair's mesh load or
+    /// friction force, a bearing displacement) that is not finite, with the inputs that
+    /// scale it.
+    ///
+    /// [`Error::Overflow`]: crate::error::Error::Overflow
+    pub fn check_finite(&self) -> Result<()> {
+        self.solution.check_finite()?;
+        for (i, s) in self.loads.iter().enumerate() {
+            check_series(
+                &alloc::format!("mesh_load[{i}]"),
+                s,
+                "the dynamic mesh load k_i (δ - ε) + c_i (δ' - ε')/t_c overflowed; it scales with mesh.stiffness and the DTE",
+            )?;
+        }
+        for (i, s) in self.friction.iter().enumerate() {
+            check_series(
+                &alloc::format!("friction_force[{i}]"),
+                s,
+                "the friction force μ s_i N_i overflowed; it scales with mesh.friction_coefficient and the mesh load",
+            )?;
+        }
+        if let Some(b) = &self.bearings {
+            for (name, s) in [("xp", &b.xp), ("yp", &b.yp), ("xg", &b.xg), ("yg", &b.yg)] {
+                check_series(
+                    name,
+                    s,
+                    "the bearing displacement (force / (K_B - m Ω² + i c Ω)) overflowed; check bearings.stiffness_* and pair.mass_*",
+                )?;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Derives loads, friction and bearing motion from solutions of one model: the exact

@@ -26,7 +26,7 @@ use nalgebra::{DMatrix, DVector};
 use crate::bearings::{BearingMotion, Bearings};
 use crate::error::{Error, Result};
 use crate::hbm::Method;
-use crate::model::{GearModel, check_speed};
+use crate::model::GearModel;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
 use crate::time::{
@@ -231,7 +231,7 @@ pub fn solve_sixdof(
     opts: &ShootingOptions,
 ) -> Result<SixDofResponse> {
     use state::*;
-    check_speed("speed_rpm", rpm)?;
+    model.check_speed("speed_rpm", rpm)?;
     if order == 0 {
         return Err(Error::invalid("solver.order", "must be at least 1"));
     }

@@ -3,6 +3,7 @@
 use alloc::vec::Vec;
 use num_complex::Complex64;
 
+use crate::error::{Error, Result};
 use crate::hbm::{Method, Variant};
 use crate::series::Series;
 
@@ -52,5 +53,48 @@ impl Solution {
     /// Fundamental frequency `1/(ν t_c)`, Hz.
     pub fn fundamental(&self) -> f64 {
         1.0 / (self.subharmonic as f64 * self.mesh_period)
+    }
+}
+
+/// `Err(Error::Overflow)` naming `quantity` when a series has a non-finite coefficient.
+pub(crate) fn check_series(quantity: &str, s: &Series, reason: &str) -> Result<()> {
+    let finite = s.mean.is_finite() && s.cos.iter().chain(&s.sin).all(|v| v.is_finite());
+    if finite {
+        Ok(())
+    } else {
+        Err(Error::Overflow {
+            quantity: quantity.into(),
+            reason: reason.into(),
+        })
+    }
+}
+
+impl Solution {
+    /// `Err(Error::Overflow)` when the DTE, the error estimate or the Floquet multipliers
+    /// are not finite. With every input inside the ranges of [`crate::limits`] this
+    /// happens only where a method without a condition check (the fixed formulas) meets
+    /// a (nearly) singular `K_h`.
+    pub fn check_finite(&self) -> Result<()> {
+        check_series(
+            "dte",
+            &self.dte,
+            "the harmonic balance solution overflowed: K_h is singular or nearly so at this speed (an undamped resonance, or friction and stiffness that make K(τ) vanish); method = \"galerkin\" checks the condition number and says so",
+        )?;
+        if self.error_estimate.is_some_and(|e| !e.is_finite()) {
+            return Err(Error::Overflow {
+                quantity: "error_estimate".into(),
+                reason: "the automatic order's estimate overflowed (the DTE of the highest order is zero or not finite); give an explicit order".into(),
+            });
+        }
+        if let Some(st) = &self.stability
+            && (!st.max_multiplier.is_finite()
+                || st.multipliers.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())))
+        {
+            return Err(Error::Overflow {
+                quantity: "max_floquet_multiplier".into(),
+                reason: "the monodromy matrix overflowed over one mesh period (a violently unstable system: friction or stiffness far outside what gear pairs have)".into(),
+            });
+        }
+        Ok(())
     }
 }

@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::hbm::auto::solve_auto;
 use crate::hbm::galerkin::galerkin_operator;
 use crate::hbm::{HarmonicOperator, HarmonicSystem, Method, Order, SolverOptions, Variant};
-use crate::model::{GearModel, check_speed};
+use crate::model::GearModel;
 use crate::reference::SdofSystem;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
@@ -94,7 +94,7 @@ impl<'a> Solver<'a> {
 
     /// The periodic response at pinion speed `rpm`, without the stability check.
     pub fn solve(&self, rpm: f64) -> Result<Solution> {
-        check_speed("speed_rpm", rpm)?;
+        self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         let o = &self.options;
         let variant = match o.method {
@@ -137,6 +137,7 @@ impl<'a> Solver<'a> {
             }
             (_, Order::Auto { .. }) => unreachable!("refused in Solver::new"),
         }
+        sol.check_finite()?;
         Ok(sol)
     }
 
@@ -147,12 +148,13 @@ impl<'a> Solver<'a> {
         if sol.stability.is_none() {
             sol.stability = Some(self.stability(rpm)?);
         }
+        sol.check_finite()?;
         Ok(sol)
     }
 
     /// Floquet multipliers of the SDOF equation at `rpm` (monodromy over one mesh period).
     pub fn stability(&self, rpm: f64) -> Result<Stability> {
-        check_speed("speed_rpm", rpm)?;
+        self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         let sys = SdofSystem::new(self.model, t_c);
         let mut opts = self.shooting.clone();
@@ -201,7 +203,7 @@ impl<'a> Solver<'a> {
     /// `K_h` and its right-hand side at `rpm` (Galerkin: at the order the automatic
     /// choice settles on; fixed: the generated formulas; collocation: Eq. 16a).
     pub fn harmonic_system(&self, rpm: f64) -> Result<HarmonicSystem> {
-        check_speed("speed_rpm", rpm)?;
+        self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         match (&self.prepared, self.options.order) {
             (Prepared::Operator(op), Order::Auto { tolerance, .. }) => {

@@ -58,8 +58,8 @@ pub fn pair_stiffness(g: &Geometry, input: &StiffnessInput) -> Result<Vec<Period
                 .enumerate()
                 .map(|(i, col)| {
                     let key = format!("mesh.stiffness.k{i}");
+                    check_table("mesh.stiffness.tau", tau, &key, col)?;
                     non_negative_values(&key, col)?;
-                    check_table(&key, tau, col, 1.0)?;
                     PeriodicFn::from_table(&key, tau, col).map_err(|e| match e {
                         Error::Invalid { reason, .. } => {
                             Error::invalid("mesh.stiffness.tau", reason)
@@ -70,7 +70,7 @@ pub fn pair_stiffness(g: &Geometry, input: &StiffnessInput) -> Result<Vec<Period
                 .collect::<Result<Vec<_>>>()?
         }
         StiffnessInput::Profile { rho, k } => {
-            check_table("mesh.stiffness.rho", rho, k, f64::INFINITY)?;
+            check_table("mesh.stiffness.rho", rho, "mesh.stiffness.k", k)?;
             non_negative_values("mesh.stiffness.k", k)?;
             let profile = Profile::new(g, rho, k)?;
             (0..pairs)
@@ -79,6 +79,7 @@ pub fn pair_stiffness(g: &Geometry, input: &StiffnessInput) -> Result<Vec<Period
         }
         StiffnessInput::Rectangular { k } => {
             crate::geometry::positive("mesh.stiffness.k", *k)?;
+            crate::limits::STIFFNESS.check("mesh.stiffness.k", *k)?;
             (0..pairs)
                 .map(|i| window(g, i, &[(0.0, *k), (1.0, *k)]))
                 .collect::<Result<Vec<_>>>()?
@@ -113,11 +114,14 @@ fn non_negative_values(key: &str, v: &[f64]) -> Result<()> {
         Some(j) => Err(Error::invalid(
             key,
             format!(
-                "stiffness must be non-negative and finite; entry {j} is {}",
+                "stiffness must be non-negative and finite; entry {j} is {:?}",
                 v[j]
             ),
         )),
-        None => Ok(()),
+        None => match v.iter().position(|x| *x > crate::limits::STIFFNESS.hi) {
+            Some(j) => crate::limits::STIFFNESS.check(&format!("{key}[{j}]"), v[j]),
+            None => Ok(()),
+        },
     }
 }
 

@@ -2,7 +2,7 @@
 //! sweep.
 
 use clap::{Args, ValueEnum};
-use gearhbm_case::{OrderValue, SolverOverrides};
+use gearhbm_case::{Case, OrderValue, SolverOverrides};
 use gearhbm_core::hbm::{Method, Variant};
 
 use super::error::{CliError, Result};
@@ -91,7 +91,53 @@ pub struct SolverArgs {
     pub max_order: Option<i64>,
 }
 
+/// The flag of a `[solver]` key, for messages about a value given on the command line.
+fn solver_flag(key: &str) -> Option<&'static str> {
+    Some(match key {
+        "solver.order" => "--order",
+        "solver.method" => "--method",
+        "solver.coefficients" => "--coefficients",
+        "solver.points" => "--points",
+        "solver.subharmonic" => "--subharmonic",
+        "solver.tolerance" => "--tolerance",
+        "solver.max_order" => "--max-order",
+        _ => return None,
+    })
+}
+
 impl SolverArgs {
+    /// `case` with these overrides; a refused value given as a flag is reported under
+    /// the flag's name (`--order: …`), not only the key it overrides.
+    pub fn apply(&self, case: &Case) -> Result<Case> {
+        let o = self.overrides();
+        case.with_solver(&o).map_err(|e| {
+            let given = |flag: &str| match flag {
+                "--order" => o.order.is_some(),
+                "--method" => o.method.is_some(),
+                "--coefficients" => o.coefficients.is_some(),
+                "--points" => o.points.is_some(),
+                "--subharmonic" => o.subharmonic.is_some(),
+                "--tolerance" => o.tolerance.is_some(),
+                "--max-order" => o.max_order.is_some(),
+                _ => false,
+            };
+            match e.key().and_then(solver_flag) {
+                Some(flag) if given(flag) => {
+                    let key = e.key().unwrap_or_default().to_string();
+                    let reason = match &e {
+                        gearhbm_case::CaseError::Model {
+                            source: gearhbm_core::error::Error::Invalid { reason, .. },
+                            ..
+                        } => reason.clone(),
+                        other => other.to_string(),
+                    };
+                    CliError::flag(flag, format!("{reason} (the flag overrides {key})"))
+                }
+                _ => e.into(),
+            }
+        })
+    }
+
     /// The overrides these flags give.
     pub fn overrides(&self) -> SolverOverrides {
         SolverOverrides {
@@ -121,13 +167,32 @@ pub struct RangeArgs {
     pub steps: usize,
 }
 
+/// Most values of one range: the values are held in memory (8 bytes each) and every one
+/// is a solve of a millisecond or more (docs/cli.md "Limits").
+pub const MAX_STEPS: usize = 10_000_000;
+
 impl RangeArgs {
-    /// The values, after checking each end with `check(flag, value)`.
-    pub fn values(&self, check: impl Fn(&'static str, f64) -> Result<()>) -> Result<Vec<f64>> {
+    /// The values, after checking each end with `check(flag, value)` and the count
+    /// against `max` (`what` names the values in the message).
+    pub fn values(
+        &self,
+        max: usize,
+        what: &str,
+        check: impl Fn(&'static str, f64) -> Result<()>,
+    ) -> Result<Vec<f64>> {
         check("--from", self.from)?;
         check("--to", self.to)?;
         if self.steps == 0 {
             return Err(CliError::flag("--steps", "must be at least 1"));
+        }
+        if self.steps > max {
+            return Err(CliError::flag(
+                "--steps",
+                format!(
+                    "{} {what}: the limit is {max} (docs/cli.md, Limits)",
+                    self.steps
+                ),
+            ));
         }
         if self.steps == 1 && self.from != self.to {
             return Err(CliError::flag(
@@ -140,10 +205,39 @@ impl RangeArgs {
         ))
     }
 
-    /// Speeds in rpm (each end a positive finite speed).
-    pub fn speeds(&self) -> Result<Vec<f64>> {
-        self.values(|flag, v| gearhbm_core::model::check_speed(flag, v).map_err(CliError::from))
+    /// Speeds in rpm, each end a speed the model accepts
+    /// ([`GearModel::check_speed`](gearhbm_core::model::GearModel::check_speed)).
+    pub fn speeds(&self, model: &gearhbm_core::model::GearModel) -> Result<Vec<f64>> {
+        self.values(MAX_STEPS, "speeds", |flag, v| {
+            model.check_speed(flag, v).map_err(CliError::from)
+        })
     }
+}
+
+/// The pinion speed of a one-speed command: `--speed-rpm` (checked under that name),
+/// else `[load] speed_rpm`.
+pub fn speed(case: &Case, given: Option<f64>) -> Result<f64> {
+    if let Some(v) = given {
+        case.model().check_speed("--speed-rpm", v)?;
+    }
+    Ok(case.speed(given)?)
+}
+
+/// Refuses `--harmonics H` outside `1..=MAX_ORDER` (no order has more harmonics).
+pub fn check_harmonics(h: usize) -> Result<()> {
+    if h == 0 {
+        return Err(CliError::flag("--harmonics", "must be at least 1"));
+    }
+    if h > gearhbm_core::limits::MAX_ORDER {
+        return Err(CliError::flag(
+            "--harmonics",
+            format!(
+                "{h} is more than any order has (the limit of N is {})",
+                gearhbm_core::limits::MAX_ORDER
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// `--harmonics H`: DTE harmonics per CSV row.

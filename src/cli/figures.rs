@@ -63,25 +63,31 @@ pub struct FiguresArgs {
     pub solver: SolverArgs,
 }
 
-/// Largest speed count of the figures: their solves are kept for drawing.
-const MAX_STEPS: usize = 100_000;
+/// Largest speed counts of the figures (their solves are kept for drawing): harmonic
+/// balance lines (about a millisecond per speed), time-domain markers (about 5 ms per
+/// speed) and 6DOF markers (about 30 ms per speed and stiffness ratio), each bounded to a
+/// minute or two on the reference machine.
+const MAX_STEPS: [usize; 3] = [100_000, 10_000, 2_000];
 
 /// Computes every figure this build can draw.
 pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
-    for (flag, v) in [
+    for ((flag, v), max) in [
         ("--steps", a.steps),
         ("--time-steps", a.time_steps),
         ("--sixdof-steps", a.sixdof_steps),
-    ] {
-        if !(2..=MAX_STEPS).contains(&v) {
+    ]
+    .into_iter()
+    .zip(MAX_STEPS)
+    {
+        if !(2..=max).contains(&v) {
             return Err(CliError::flag(
                 flag,
-                format!("must be between 2 and {MAX_STEPS}, got {v}"),
+                format!("must be between 2 and {max}, got {v}"),
             ));
         }
     }
     let overrides = a.solver.overrides();
-    let case = Case::load(&a.case)?.with_solver(&overrides)?;
+    let case = a.solver.apply(&Case::load(&a.case)?)?;
     let name = plot::case_name(&a.case);
     let default = *case.options();
     let rpm = case.speed(None)?;

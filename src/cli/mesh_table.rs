@@ -27,9 +27,10 @@ pub fn run(a: &MeshTableArgs) -> Result<String> {
     if !(t.is_finite() && t > 0.0) {
         return Err(CliError::flag(
             "--torque",
-            format!("must be a positive finite pinion torque in N m, got {t}"),
+            format!("must be a positive finite pinion torque in N m, got {t:?}"),
         ));
     }
+    gearhbm_core::limits::TORQUE.check("--torque", t)?;
     let c = at_torque(&case, t)?;
     let Some((_, sm)) = c.mesh_geometry() else {
         return Err(CliError::Refused("no mesh geometry".into()));

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use gearhbm_case::Case;
 
-use super::error::Result;
+use super::error::{CliError, Result};
 use crate::report::modes_json;
 
 /// Arguments of `modes`.
@@ -21,8 +21,20 @@ pub struct ModesArgs {
     pub margin: f64,
 }
 
+/// Most mesh orders `modes` lists.
+pub const MAX_ORDERS: usize = 1000;
+
 /// Runs `modes`: JSON with frequencies in Hz and speeds in rpm.
 pub fn run(a: &ModesArgs) -> Result<String> {
+    if a.orders > MAX_ORDERS {
+        return Err(CliError::flag(
+            "--orders",
+            format!(
+                "{}: the limit is {MAX_ORDERS} (the critical speed of mesh order n is 1/n of the first)",
+                a.orders
+            ),
+        ));
+    }
     let case = Case::load(&a.case)?;
     let m = case.modes()?;
     let cs = case.critical_speeds(a.orders, a.margin)?;

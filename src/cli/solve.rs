@@ -40,8 +40,8 @@ pub struct SolveArgs {
 
 /// Runs `solve`; returns the text for stdout.
 pub fn run(a: &SolveArgs) -> Result<String> {
-    let case = Case::load(&a.case)?.with_solver(&a.solver.overrides())?;
-    let rpm = case.speed(a.speed_rpm)?;
+    let case = a.solver.apply(&Case::load(&a.case)?)?;
+    let rpm = super::args::speed(&case, a.speed_rpm)?;
     let r = match a.model {
         ModelArg::Sdof => case.solve(rpm)?,
         ModelArg::Sixdof => case.solve_sixdof(rpm)?,

@@ -66,12 +66,22 @@ const STDOUT_LIMIT_BYTES: f64 = 2.0e9;
 /// Bytes per CSV cell, generous (shortest round-trip numbers are at most 24 characters).
 const CELL_BYTES: f64 = 24.0;
 
+/// Most speeds of a sweep with `--plot`, whose solutions are kept for the figure.
+pub const MAX_PLOT_STEPS: usize = 100_000;
+
 /// Runs `sweep`.
 pub fn run(a: &SweepArgs) -> Result<String> {
-    let case = Case::load(&a.case)?.with_solver(&a.solver.overrides())?;
-    let speeds = a.range.speeds()?;
-    if a.harmonics == 0 {
-        return Err(CliError::flag("--harmonics", "must be at least 1"));
+    let case = a.solver.apply(&Case::load(&a.case)?)?;
+    let speeds = a.range.speeds(case.model())?;
+    super::args::check_harmonics(a.harmonics)?;
+    if a.plot.is_some() && speeds.len() > MAX_PLOT_STEPS {
+        return Err(CliError::flag(
+            "--steps",
+            format!(
+                "{} speeds with --plot: the figure keeps every speed's solution in memory and has no more pixels than that; the limit is {MAX_PLOT_STEPS}",
+                speeds.len()
+            ),
+        ));
     }
     if a.plot.is_some() && a.model == ModelArg::Sixdof {
         return Err(CliError::Refused(

@@ -58,7 +58,7 @@ fn check_torque(flag: &'static str, t: f64) -> Result<()> {
     } else {
         Err(CliError::flag(
             flag,
-            format!("must be a positive finite pinion torque in N m, got {t}"),
+            format!("must be a positive finite pinion torque in N m, got {t:?}"),
         ))
     }
 }
@@ -144,14 +144,20 @@ pub fn ratio_curves(label: &str, rows: &[TorqueRow]) -> Result<crate::plot::fig1
     })
 }
 
+/// Most torques of `torque-sweep`: each recomputes the stiffness from the gear geometry
+/// (tens of milliseconds) and its row is kept until the CSV is written.
+pub const MAX_TORQUES: usize = 100_000;
+
 /// Runs `torque-sweep`.
 pub fn run(a: &TorqueSweepArgs) -> Result<String> {
-    let case = Case::load(&a.case)?.with_solver(&a.solver.overrides())?;
-    if a.harmonics == 0 {
-        return Err(CliError::flag("--harmonics", "must be at least 1"));
-    }
-    let torques = a.range.values(check_torque)?;
-    let rpm = case.speed(a.speed_rpm)?;
+    let case = a.solver.apply(&Case::load(&a.case)?)?;
+    super::args::check_harmonics(a.harmonics)?;
+    let torques = a.range.values(MAX_TORQUES, "torques", |flag, t| {
+        check_torque(flag, t)?;
+        gearhbm_core::limits::TORQUE.check(flag, t)?;
+        Ok(())
+    })?;
+    let rpm = super::args::speed(&case, a.speed_rpm)?;
     // refuse a case without geometry (or a bad solver section) before any work
     at_torque(&case, torques[0])?.solver()?;
     let rows = torque_rows(&case, &torques, rpm)?;

@@ -98,6 +98,33 @@ impl SolverOptions {
         if self.subharmonic == 0 {
             return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
         }
+        if self.subharmonic > crate::limits::MAX_SUBHARMONIC {
+            return Err(Error::invalid(
+                "solver.subharmonic",
+                format!(
+                    "ν = {} is above the limit {} (gear pairs show subharmonic responses of order 2 or 3)",
+                    self.subharmonic,
+                    crate::limits::MAX_SUBHARMONIC
+                ),
+            ));
+        }
+        if self.points > crate::limits::MAX_POINTS {
+            return Err(Error::invalid(
+                "solver.points",
+                format!(
+                    "M = {} collocation points: the limit is {} (the default 8 (2N+1) at the largest order is {})",
+                    self.points,
+                    crate::limits::MAX_POINTS,
+                    8 * (2 * crate::limits::MAX_ORDER + 1)
+                ),
+            ));
+        }
+        match self.order {
+            Order::Given(n) => crate::limits::check_order("solver.order", n)?,
+            Order::Auto { max_order, .. } => {
+                crate::limits::check_order("solver.max_order", max_order)?
+            }
+        }
         match self.order {
             Order::Given(0) => {
                 return Err(Error::invalid(

@@ -137,6 +137,15 @@ impl GeometryInput {
         positive(&key("dedendum_coefficient"), self.dedendum)?;
         positive(&key("face_width"), self.face_width)?;
         positive(&key("youngs_modulus"), self.youngs_modulus)?;
+        crate::limits::LENGTH.check(&key("module"), self.module)?;
+        crate::limits::LENGTH.check(&key("face_width"), self.face_width)?;
+        crate::limits::Range {
+            lo: 1e6,
+            hi: 1e13,
+            unit: "Pa",
+            why: "gear materials range from elastomers (about 1e7 Pa) over plastics (1e9 Pa) and steel (2.1e11 Pa) to diamond (1.2e12 Pa)",
+        }
+        .check(&key("youngs_modulus"), self.youngs_modulus)?;
         let nu = self.poisson_ratio;
         if !(nu.is_finite() && (0.0..0.5).contains(&nu)) {
             return Err(Error::invalid(
@@ -150,6 +159,7 @@ impl GeometryInput {
                 format!("needs at least 16 intervals, got {}", self.nodes),
             ));
         }
+        crate::limits::check_nodes(&key("nodes"), self.nodes)?;
         for (name, b) in [("pinion", &self.pinion), ("gear", &self.gear)] {
             if !(b.shift.is_finite() && b.shift.abs() < 2.0) {
                 return Err(Error::invalid(

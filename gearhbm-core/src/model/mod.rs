@@ -6,6 +6,7 @@ use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
 use crate::geometry::{Geometry, PairInput, non_negative, positive};
+use crate::limits;
 use crate::periodic::PeriodicFn;
 use crate::stiffness::{StiffnessInput, pair_stiffness};
 
@@ -80,6 +81,8 @@ impl GearModel {
         let g = Geometry::new(&input.pair)?;
         positive("pair.inertia_pinion", input.inertia_pinion)?;
         positive("pair.inertia_gear", input.inertia_gear)?;
+        limits::INERTIA.check("pair.inertia_pinion", input.inertia_pinion)?;
+        limits::INERTIA.check("pair.inertia_gear", input.inertia_gear)?;
         if input.torque_pinion < 0.0 {
             return Err(Error::invalid(
                 "load.torque_pinion",
@@ -87,6 +90,7 @@ impl GearModel {
             ));
         }
         positive("load.torque_pinion", input.torque_pinion)?;
+        limits::TORQUE.check("load.torque_pinion", input.torque_pinion)?;
         let tg = match input.torque_gear {
             Some(t) => {
                 if t < 0.0 {
@@ -96,12 +100,15 @@ impl GearModel {
                     ));
                 }
                 positive("load.torque_gear", t)?;
+                limits::TORQUE.check("load.torque_gear", t)?;
                 t
             }
             None => g.ratio * input.torque_pinion,
         };
         non_negative("mesh.friction_coefficient", input.friction_coefficient)?;
         non_negative("mesh.damping_ratio", input.damping_ratio)?;
+        limits::FRICTION.check("mesh.friction_coefficient", input.friction_coefficient)?;
+        limits::DAMPING_RATIO.check("mesh.damping_ratio", input.damping_ratio)?;
 
         let (jp, jg) = (input.inertia_pinion, input.inertia_gear);
         let (rbp, rbg) = (input.pair.base_radius_pinion, input.pair.base_radius_gear);
@@ -135,7 +142,7 @@ impl GearModel {
         }
         let static_error = match &input.static_error {
             None => None,
-            Some((tau, e)) => Some(static_error(tau, e)?),
+            Some((tau, e)) => Some(static_error(tau, e, g.base_pitch)?),
         };
         Ok(GearModel {
             input: input.clone(),
@@ -162,6 +169,43 @@ impl GearModel {
     /// Mesh period `t_c` in s at pinion speed `rpm`.
     pub fn mesh_period_rpm(&self, rpm: f64) -> f64 {
         self.geometry.mesh_period(rpm_to_rad(rpm))
+    }
+
+    /// Checks a pinion speed `rpm` for this pair: positive and finite, a pitch-line
+    /// velocity `Ω r_bp / cos α_wt` of at most
+    /// [`MAX_PITCH_LINE_VELOCITY`](limits::MAX_PITCH_LINE_VELOCITY), and a mesh frequency
+    /// of at least [`MIN_MESH_TO_NATURAL`](limits::MIN_MESH_TO_NATURAL) times the natural
+    /// frequency `sqrt(k_m/m_e)/2π`. `key` names the speed (a case key or a flag).
+    pub fn check_speed(&self, key: &str, rpm: f64) -> Result<()> {
+        check_speed(key, rpm)?;
+        let g = &self.geometry;
+        let pitch_radius = g.input.base_radius_pinion / libm::cos(g.input.pressure_angle);
+        let per_rpm = rpm_to_rad(1.0) * pitch_radius;
+        let max_rpm = limits::MAX_PITCH_LINE_VELOCITY / per_rpm;
+        if rpm > max_rpm {
+            return Err(Error::invalid(
+                key,
+                format!(
+                    "{rpm:?} rpm gives a pitch-line velocity of {:.3e} m/s; above {} m/s the rim of a steel gear bursts (hoop stress ρv² = 7.8 GPa), turbo gears run below 200 m/s: the largest speed for this pair is {max_rpm:.6e} rpm",
+                    rpm * per_rpm,
+                    limits::MAX_PITCH_LINE_VELOCITY
+                ),
+            ));
+        }
+        let f_n = libm::sqrt(self.mean_mesh_stiffness() / self.m_e) / core::f64::consts::TAU;
+        let mesh_per_rpm = f64::from(g.input.pinion_teeth) / 60.0;
+        let min_rpm = limits::MIN_MESH_TO_NATURAL * f_n / mesh_per_rpm;
+        if rpm < min_rpm {
+            return Err(Error::invalid(
+                key,
+                format!(
+                    "{rpm:?} rpm gives a mesh frequency of {:.3e} Hz, below {:e} of the natural frequency {f_n:.4e} Hz: the response is quasi-static (the loaded static transmission error), and resolving it would take more than 10^4 harmonics; the smallest speed for this case is {min_rpm:.6e} rpm",
+                    rpm * mesh_per_rpm,
+                    limits::MIN_MESH_TO_NATURAL
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// Mean mesh stiffness `k_m = mean(Σ k_i)`, N/m.
@@ -194,9 +238,20 @@ fn sliding_sign(g: &Geometry, i: usize) -> PeriodicFn {
 }
 
 /// `ε(τ)` from a continuous periodic table and its derivative.
-fn static_error(tau: &[f64], e: &[f64]) -> Result<(PeriodicFn, PeriodicFn)> {
+fn static_error(tau: &[f64], e: &[f64], base_pitch: f64) -> Result<(PeriodicFn, PeriodicFn)> {
     let key = "mesh.static_error";
-    crate::periodic::check_table(key, tau, e, 1.0)?;
+    crate::periodic::check_table(&format!("{key}.tau"), tau, &format!("{key}.e"), e)?;
+    let limit = crate::limits::STATIC_ERROR_PER_PITCH * base_pitch;
+    if let Some(j) = e.iter().position(|v| v.abs() > limit) {
+        return Err(Error::invalid(
+            format!("{key}.e"),
+            format!(
+                "entry {j} is {:?} m, more than {} of the base pitch ({limit:.3e} m): a static transmission error is of the order of micrometres (a profile error of a tenth of a pitch is no longer a gear tooth)",
+                e[j],
+                crate::limits::STATIC_ERROR_PER_PITCH
+            ),
+        ));
+    }
     if let Some(w) = tau.windows(2).find(|w| w[0] == w[1]) {
         return Err(Error::invalid(
             format!("{key}.tau"),

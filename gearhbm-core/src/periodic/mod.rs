@@ -171,7 +171,7 @@ impl PeriodicFn {
     /// last node it runs linearly to `v_0` at `τ = 1`. A `τ` given twice is a jump (value
     /// before, value after); three times is refused. `key` names the input in errors.
     pub fn from_table(key: &str, tau: &[f64], v: &[f64]) -> Result<Self> {
-        check_table(key, tau, v, 1.0)?;
+        check_table(key, tau, key, v)?;
         if tau[0] != 0.0 {
             return Err(Error::invalid(
                 key,
@@ -484,32 +484,41 @@ pub fn merge_knots(a: &[f64], b: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Validates a node table: equal lengths, at least one node, finite values, abscissae
-/// non-decreasing, none repeated three times, and the abscissae within `[0, upper]`.
-pub fn check_table(key: &str, x: &[f64], v: &[f64], _upper: f64) -> Result<()> {
+/// Validates a node table `(x_j, v_j)`: at least one node and at most
+/// [`crate::limits::MAX_TABLE_NODES`], equal lengths, finite values, abscissae
+/// non-decreasing, none repeated three times. Errors about the abscissae name `x_key`,
+/// errors about the values `v_key`, each with the entry's index.
+pub fn check_table(x_key: &str, x: &[f64], v_key: &str, v: &[f64]) -> Result<()> {
     if x.is_empty() {
-        return Err(Error::invalid(key, "the table is empty"));
+        return Err(Error::invalid(x_key, "the table is empty"));
     }
+    crate::limits::check_nodes(x_key, x.len())?;
     if x.len() != v.len() {
         return Err(Error::invalid(
-            key,
+            v_key,
             alloc::format!(
-                "the abscissae and values differ in length ({} vs {})",
-                x.len(),
-                v.len()
+                "has {} values but {x_key} has {}: give one value per node",
+                v.len(),
+                x.len()
             ),
         ));
     }
-    if let Some(bad) = x.iter().chain(v).find(|t| !t.is_finite()) {
+    if let Some(j) = x.iter().position(|t| !t.is_finite()) {
         return Err(Error::invalid(
-            key,
-            alloc::format!("non-finite entry {bad}"),
+            x_key,
+            alloc::format!("entry {j} is {:?}: every node must be a finite number", x[j]),
+        ));
+    }
+    if let Some(j) = v.iter().position(|t| !t.is_finite()) {
+        return Err(Error::invalid(
+            v_key,
+            alloc::format!("entry {j} is {:?}: every value must be a finite number", v[j]),
         ));
     }
     for (j, w) in x.windows(2).enumerate() {
         if w[1] < w[0] {
             return Err(Error::invalid(
-                key,
+                x_key,
                 alloc::format!(
                     "abscissae must be non-decreasing: entry {} ({}) is below entry {} ({})",
                     j + 1,
@@ -523,7 +532,7 @@ pub fn check_table(key: &str, x: &[f64], v: &[f64], _upper: f64) -> Result<()> {
     for (j, w) in x.windows(3).enumerate() {
         if w[0] == w[1] && w[1] == w[2] {
             return Err(Error::invalid(
-                key,
+                x_key,
                 alloc::format!(
                     "the abscissa {} is given three times (entries {}..{}); twice marks a jump, three times is not allowed",
                     w[0],
