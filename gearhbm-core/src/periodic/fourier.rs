@@ -52,44 +52,310 @@ pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Com
     }
 }
 
-/// Adds `∫_seg v(τ) e^{−iω_n τ} dτ` for `n = 0..=h` to `acc[n]`, for segment
-/// `[start, start + len)`.
-pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, acc: &mut [Complex64]) {
+/// `∫₀¹ f(τ) e^{−iω_n τ} dτ`, `ω_n = 2πn`, for `n = 0..=h`, of the piecewise function
+/// with `knots` and `segs`, in time `O((segments + knots) · h)` with a small constant.
+///
+/// Polynomial parts (MODEL.md section 4): for `n ≥ 1`, integrating by parts on every
+/// segment and collecting the end terms at each knot gives the exact sum over knots
+/// `Σ_j e^{−iω τ_j} Σ_k [f^{(k)}]_j / (iω)^{k+1}`, where `[f^{(k)}]_j` is the jump of the
+/// `k`-th derivative at `τ_j` (right limit minus left, periodically). It costs one complex
+/// exponential recurrence and a Horner sum per knot and harmonic, against the per-segment
+/// moment recurrences of [`monomial_moments`]. A segment whose derivatives are steep
+/// compared with the function (a near-jump over a tiny interval) would make the jump sum
+/// cancel catastrophically: such segments are left out of it and integrated on their own
+/// with [`monomial_moments`] (exact and stable for any `ωh`). The mean is integrated in
+/// closed form. Square-root terms are integrated per segment ([`accumulate_root`]).
+pub(crate) fn transform(knots: &[f64], segs: &[Segment], h: usize) -> Vec<Complex64> {
+    let mut acc = alloc::vec![Complex64::new(0.0, 0.0); h + 1];
+    let lens: Vec<f64> = knots.windows(2).map(|w| w[1] - w[0]).collect();
+    // sup |p| bound of every polynomial part, and the largest: the scale of `f`
+    let sup: Vec<f64> = segs
+        .iter()
+        .zip(&lens)
+        .map(|(s, &l)| bound(&s.poly, l, 0))
+        .collect();
+    let scale = sup.iter().copied().fold(0.0, f64::max);
+    let steep: Vec<bool> = segs
+        .iter()
+        .zip(&lens)
+        .map(|(s, &l)| is_steep(&s.poly, l, scale))
+        .collect();
     let mut moments = Vec::new();
-    let deg = seg.poly.len().saturating_sub(1);
-    if !seg.poly.is_empty() {
-        for (n, a) in acc.iter_mut().enumerate() {
-            let w = core::f64::consts::TAU * n as f64;
-            monomial_moments(w, len, deg, &mut moments);
-            let mut s = Complex64::new(0.0, 0.0);
-            for (c, m) in seg.poly.iter().zip(&moments) {
-                s += m * *c;
+    for (j, s) in segs.iter().enumerate() {
+        if steep[j] {
+            accumulate_poly(&s.poly, knots[j], lens[j], &mut acc, &mut moments);
+        } else {
+            // closed-form mean
+            let mut hk = lens[j];
+            for (k, c) in s.poly.iter().enumerate() {
+                acc[0] += c * hk / (k + 1) as f64;
+                hk *= lens[j];
             }
-            *a += s * Complex64::from_polar(1.0, -w * start);
         }
     }
-    for root in &seg.roots {
-        accumulate_root(root, start, len, acc);
+    jumps(knots, segs, &lens, &steep, &mut acc);
+    let mut rules = Rules::default();
+    for (j, s) in segs.iter().enumerate() {
+        for root in &s.roots {
+            accumulate_root(root, knots[j], lens[j], &mut acc, &mut rules);
+        }
     }
+    acc
+}
+
+/// Above this ratio of `max_k sup|p^{(k)}|/(2π)^k` to the function's scale a segment is
+/// integrated on its own: the jump sum would lose `log10(ratio)` digits to cancellation.
+const STEEP: f64 = 1e3;
+
+/// `Σ_{m ≥ k} |a_m| m!/(m−k)! len^{m−k}`: a bound of `|p^{(k)}|` on `[0, len]`.
+fn bound(p: &[f64], len: f64, k: usize) -> f64 {
+    let mut s = 0.0;
+    for (m, a) in p.iter().enumerate().skip(k) {
+        let mut f = 1.0;
+        for i in (m - k + 1)..=m {
+            f *= i as f64;
+        }
+        s += a.abs() * f * libm::pow(len, (m - k) as f64);
+    }
+    s
+}
+
+fn is_steep(p: &[f64], len: f64, scale: f64) -> bool {
+    let mut w = 1.0;
+    (1..p.len()).any(|k| {
+        w *= core::f64::consts::TAU;
+        bound(p, len, k) / w > STEEP * scale
+    })
+}
+
+/// `p^{(k)}(x)` for `k = 0..=deg`, into `out`.
+fn derivatives(p: &[f64], x: f64, out: &mut [f64]) {
+    for (k, o) in out.iter_mut().enumerate() {
+        let mut v = 0.0;
+        for m in (k..p.len()).rev() {
+            let mut f = 1.0;
+            for i in (m - k + 1)..=m {
+                f *= i as f64;
+            }
+            v = v * x + p[m] * f;
+        }
+        *o = v;
+    }
+}
+
+/// Harmonics between re-synchronisations of the exponential recurrence with an exactly
+/// reduced phase (keeps the recurrence's round-off below `64 ε`).
+const RESYNC: usize = 64;
+
+/// The knot sum of [`transform`] for `n ≥ 1` (steep segments count as zero).
+fn jumps(knots: &[f64], segs: &[Segment], lens: &[f64], steep: &[bool], acc: &mut [Complex64]) {
+    let h = acc.len().saturating_sub(1);
+    let m = segs.len();
+    if h == 0 || m == 0 {
+        return;
+    }
+    let deg = segs
+        .iter()
+        .map(|s| s.poly.len())
+        .max()
+        .unwrap_or(0)
+        .saturating_sub(1);
+    let inv_w: Vec<f64> = (0..=h)
+        .map(|n| {
+            if n == 0 {
+                0.0
+            } else {
+                1.0 / (core::f64::consts::TAU * n as f64)
+            }
+        })
+        .collect();
+    let mut right = alloc::vec![0.0; deg + 1];
+    let mut left = alloc::vec![0.0; deg + 1];
+    let mut jump = alloc::vec![0.0; deg + 1];
+    let empty: &[f64] = &[];
+    let poly = |j: usize| if steep[j] { empty } else { &segs[j].poly[..] };
+    for j in 0..m {
+        let prev = if j == 0 { m - 1 } else { j - 1 };
+        derivatives(poly(j), 0.0, &mut right);
+        derivatives(poly(prev), lens[prev], &mut left);
+        let mut any = false;
+        for k in 0..=deg {
+            jump[k] = right[k] - left[k];
+            any |= jump[k] != 0.0;
+        }
+        if !any {
+            continue;
+        }
+        let tau = knots[j];
+        let step = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
+        let mut e = step;
+        for n in 1..=h {
+            if n % RESYNC == 0 {
+                let phase = libm::fmod(tau * n as f64, 1.0);
+                e = Complex64::from_polar(1.0, -core::f64::consts::TAU * phase);
+            }
+            // Σ_k J_k z^{k+1}, z = 1/(iω) = −i/ω, by Horner
+            let w = inv_w[n];
+            let (mut re, mut im) = (jump[deg], 0.0);
+            for k in (0..deg).rev() {
+                // (re + i im)(−i w) = im w − i re w
+                let (r, i) = (im * w, -re * w);
+                re = r + jump[k];
+                im = i;
+            }
+            let t = Complex64::new(im * w, -re * w);
+            acc[n] += t * e;
+            e *= step;
+        }
+    }
+}
+
+/// Adds `∫_seg p(τ − start) e^{−iω_n τ} dτ` for `n = 0..=h` to `acc[n]`, segment
+/// `[start, start + len)`, by the moments of [`monomial_moments`].
+fn accumulate_poly(
+    p: &[f64],
+    start: f64,
+    len: f64,
+    acc: &mut [Complex64],
+    moments: &mut Vec<Complex64>,
+) {
+    if p.is_empty() {
+        return;
+    }
+    let deg = p.len() - 1;
+    for (n, a) in acc.iter_mut().enumerate() {
+        let w = core::f64::consts::TAU * n as f64;
+        monomial_moments(w, len, deg, moments);
+        let mut s = Complex64::new(0.0, 0.0);
+        for (c, m) in p.iter().zip(moments.iter()) {
+            s += m * *c;
+        }
+        *a += s * Complex64::from_polar(1.0, -w * start);
+    }
+}
+
+/// Adds `∫_seg v(τ) e^{−iω_n τ} dτ` for `n = 0..=h` to `acc[n]`, for segment
+/// `[start, start + len)`, segment by segment (the reference the tests compare
+/// [`transform`] with).
+#[cfg(test)]
+pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, acc: &mut [Complex64]) {
+    let mut moments = Vec::new();
+    accumulate_poly(&seg.poly, start, len, acc, &mut moments);
+    let mut rules = Rules::default();
+    for root in &seg.roots {
+        accumulate_root(root, start, len, acc, &mut rules);
+    }
+}
+
+/// Most points of the direct Gauss–Legendre rule on a short square-root segment.
+const DIRECT_MAX_POINTS: usize = 16;
+/// Target relative error of one segment's quadrature.
+const DIRECT_TOLERANCE: f64 = 1e-17;
+
+/// Gauss–Legendre rules on `[0, 1]` by point count, computed once per transform.
+#[derive(Default)]
+struct Rules {
+    rules: Vec<Option<(Vec<f64>, Vec<f64>)>>,
+}
+
+impl Rules {
+    fn get(&mut self, p: usize) -> &(Vec<f64>, Vec<f64>) {
+        if self.rules.len() <= p {
+            self.rules.resize(p + 1, None);
+        }
+        self.rules[p].get_or_insert_with(|| gauss_legendre(p))
+    }
+}
+
+/// Points of a direct Gauss–Legendre rule in `x` that integrate `q(x) sqrt(l0 + l1 x)
+/// e^{−iωx}` on `[0, len]` to [`DIRECT_TOLERANCE`] for every `ω ≤ wmax`, or `None` when
+/// more than [`DIRECT_MAX_POINTS`] would be needed (a radicand vanishing near the segment,
+/// or many oscillations on it). Standard bounds of the `P`-point rule: for a function
+/// analytic inside the Bernstein ellipse `ρ` (the radicand's zero at distance `d` beyond
+/// an end gives `ρ = t + sqrt(t² − 1)`, `t = 1 + 2d/len`) the error decays as `ρ^{−2P}`;
+/// for `e^{−iωx}` it is at most `(ω len)^{2P} (P!)⁴ / ((2P+1) ((2P)!)³)` relative to
+/// `len`. The polynomial `q` (degree ≤ 2) costs one more point.
+fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64) -> Option<usize> {
+    let [l0, l1] = lin;
+    let end = l0 + l1 * len;
+    if !(l0 > 0.0 && end > 0.0) {
+        return None;
+    }
+    let zero = -l0 / l1; // outside [0, len] since both ends are positive
+    let d = if zero < 0.0 { -zero } else { zero - len };
+    let t = 1.0 + 2.0 * d / len;
+    let rho = t + libm::sqrt(t * t - 1.0);
+    let ln_tol = libm::log(DIRECT_TOLERANCE);
+    let phase = wmax * len;
+    let mut lgp = 0.0; // ln P!
+    let mut lg2p = 0.0; // ln (2P)!
+    for p in 1..=DIRECT_MAX_POINTS {
+        lgp += libm::log(p as f64);
+        lg2p += libm::log((2 * p - 1) as f64) + libm::log((2 * p) as f64);
+        if p < 2 + deg_q {
+            continue;
+        }
+        let sqrt_ok = -2.0 * p as f64 * libm::log(rho) <= ln_tol;
+        let osc = if phase > 0.0 {
+            2.0 * p as f64 * libm::log(phase) + 4.0 * lgp
+                - libm::log((2 * p + 1) as f64)
+                - 3.0 * lg2p
+        } else {
+            f64::NEG_INFINITY
+        };
+        if sqrt_ok && osc <= ln_tol {
+            return Some(p);
+        }
+    }
+    None
 }
 
 /// Quadrature for `q(x) sqrt(l0 + l1 x)` on `[0, len)`.
 ///
-/// With `l1 ≠ 0` the substitution `u = sqrt(l0 + l1 x)` makes the integrand
+/// A short segment whose radicand stays away from zero (every segment of a finely
+/// sampled table) takes a direct Gauss–Legendre rule of [`direct_points`] points. Others
+/// take the substitution `u = sqrt(l0 + l1 x)`, which makes the integrand
 /// `q(x(u)) u · (2u/l1) e^{−iω x(u)}` smooth even where the radicand vanishes at an end
 /// (a stiffness falling linearly to zero), where plain quadrature in `x` would converge
-/// only algebraically.
-fn accumulate_root(root: &super::RootTerm, start: f64, len: f64, acc: &mut [Complex64]) {
+/// only algebraically, on panels of bounded phase.
+fn accumulate_root(
+    root: &super::RootTerm,
+    start: f64,
+    len: f64,
+    acc: &mut [Complex64],
+    rules: &mut Rules,
+) {
     let [l0, l1] = root.lin;
     let hmax = acc.len().saturating_sub(1) as f64;
     let wmax = core::f64::consts::TAU * hmax.max(1.0);
     if l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs() {
         let c = libm::sqrt(l0.max(0.0));
-        let seg = Segment {
-            poly: super::poly::scale(&root.poly, c),
-            roots: Vec::new(),
-        };
-        accumulate(&seg, start, len, acc);
+        let mut moments = Vec::new();
+        accumulate_poly(
+            &super::poly::scale(&root.poly, c),
+            start,
+            len,
+            acc,
+            &mut moments,
+        );
+        return;
+    }
+    let add = |acc: &mut [Complex64], weight: f64, tau: f64| {
+        let step = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
+        let mut z = Complex64::new(weight, 0.0);
+        for a in acc.iter_mut() {
+            *a += z;
+            z *= step;
+        }
+    };
+    let deg_q = root.poly.len().saturating_sub(1);
+    if let Some(p) = direct_points(root.lin, deg_q, len, wmax) {
+        let (gx, gw) = rules.get(p);
+        for (x01, w01) in gx.iter().zip(gw) {
+            let x = len * x01;
+            let v = super::poly::eval(&root.poly, x) * libm::sqrt(l0 + l1 * x);
+            add(acc, w01 * len * v, start + x);
+        }
         return;
     }
     let ua = libm::sqrt(l0.max(0.0));
@@ -98,21 +364,15 @@ fn accumulate_root(root: &super::RootTerm, start: f64, len: f64, acc: &mut [Comp
     let dxdu_max = 2.0 * ua.max(ub) / l1.abs();
     let span = (ub - ua).abs();
     let panels = (libm::ceil(wmax * dxdu_max * span / PANEL_PHASE) as usize).max(2);
-    let (gx, gw) = gauss_legendre(PANEL_POINTS);
+    let (gx, gw) = rules.get(PANEL_POINTS);
     let du = (ub - ua) / panels as f64;
     for p in 0..panels {
         let u0 = ua + du * p as f64;
-        for (x01, w01) in gx.iter().zip(&gw) {
+        for (x01, w01) in gx.iter().zip(gw) {
             let u = u0 + du * x01;
             let x = (u * u - l0) / l1;
             let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
-            let tau = start + x;
-            let step = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
-            let mut z = Complex64::new(weight, 0.0);
-            for a in acc.iter_mut() {
-                *a += z;
-                z *= step;
-            }
+            add(acc, weight, start + x);
         }
     }
 }
@@ -120,6 +380,61 @@ fn accumulate_root(root: &super::RootTerm, start: f64, len: f64, acc: &mut [Comp
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`transform`] against the segment-by-segment moments and quadrature it replaces,
+    /// on functions with jumps, kinks, products, square roots (one vanishing at an end),
+    /// a near-jump over 1e-10 and a finely sampled table.
+    #[test]
+    fn knot_sum_matches_segment_integrals() {
+        use crate::periodic::PeriodicFn;
+        let coarse = PeriodicFn::from_table(
+            "k",
+            &[0.0, 0.3, 0.3, 0.5, 0.7, 0.7],
+            &[1.5, 4.0, 8.0, 9.5, 9.5, 2.0],
+        )
+        .unwrap();
+        let near_jump =
+            PeriodicFn::from_table("k", &[0.0, 0.4, 0.4 + 1e-10, 0.9], &[1.0, 1.0, 5.0, 5.0])
+                .unwrap();
+        let n = 1000;
+        let tau: Vec<f64> = (0..n).map(|j| j as f64 / n as f64).collect();
+        let v: Vec<f64> = tau
+            .iter()
+            .map(|t| 2.0 + libm::sin(6.283 * t) + 0.01 * libm::sin(300.0 * t))
+            .collect();
+        let fine = PeriodicFn::from_table("k", &tau, &v).unwrap();
+        let ramp = PeriodicFn::from_table("k", &[0.0, 0.6, 0.6], &[0.0, 3.0, 0.0]).unwrap();
+        let saw = PeriodicFn::sawtooth();
+        let fns = [
+            coarse.clone(),
+            near_jump,
+            fine.clone(),
+            coarse.mul(&saw).unwrap().mul(&saw).unwrap(),
+            coarse.sqrt_scaled(0.7).unwrap(),
+            fine.sqrt_scaled(1.3).unwrap().mul(&saw).unwrap(),
+            ramp.sqrt_scaled(1.0).unwrap(),
+            fine.sqrt_scaled(1.0).unwrap().mul(&fine.sqrt_scaled(1.0).unwrap()).unwrap(),
+        ];
+        for (i, f) in fns.iter().enumerate() {
+            for h in [0, 1, 7, 120] {
+                let fast = transform(f.knots(), f.segments(), h);
+                let mut slow = alloc::vec![Complex64::new(0.0, 0.0); h + 1];
+                for (j, s) in f.segments().iter().enumerate() {
+                    let k = f.knots();
+                    accumulate(s, k[j], k[j + 1] - k[j], &mut slow);
+                }
+                let scale = slow.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                for (n, (a, b)) in fast.iter().zip(&slow).enumerate() {
+                    // both are exact up to round-off; 1e-12 of the largest coefficient
+                    // leaves room for the sums over 1000 segments
+                    assert!(
+                        (a - b).norm() <= 1e-12 * scale,
+                        "function {i}, h = {h}, n = {n}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn moments_agree_across_the_switch() {

@@ -11,7 +11,6 @@ pub(crate) mod poly;
 
 use alloc::string::ToString;
 use alloc::vec::Vec;
-use num_complex::Complex64;
 
 use crate::error::{Error, Result};
 use crate::series::Series;
@@ -261,14 +260,24 @@ impl PeriodicFn {
         0.5 * (self.eval(tau) + self.eval_left(tau))
     }
 
-    /// The same function on a finer set of knots (the union with `extra`).
+    /// The same function on a finer set of knots (the union with `extra`, sorted), in
+    /// one pass over both lists.
     pub fn refined(&self, extra: &[f64]) -> Self {
         let knots = merge_knots(&self.knots, extra);
         let mut segs = Vec::with_capacity(knots.len() - 1);
+        let mut j = 0;
+        let last = self.segs.len() - 1;
         for w in knots.windows(2) {
             let mid = 0.5 * (w[0] + w[1]);
-            let j = self.locate(mid);
-            segs.push(self.segs[j].shifted(w[0] - self.knots[j]));
+            // the segment containing `mid` (the midpoints increase, so j only moves on)
+            while j < last && self.knots[j + 1] <= mid {
+                j += 1;
+            }
+            segs.push(if w[0] == self.knots[j] {
+                self.segs[j].clone()
+            } else {
+                self.segs[j].shifted(w[0] - self.knots[j])
+            });
         }
         PeriodicFn { knots, segs }
     }
@@ -402,17 +411,8 @@ impl PeriodicFn {
     /// on polynomial pieces, Gauss–Legendre quadrature (after `u = sqrt(l)`) on
     /// square-root pieces.
     pub fn fourier(&self, h: usize) -> Series {
-        let mut acc = alloc::vec![Complex64::new(0.0, 0.0); h + 1];
-        for (j, s) in self.segs.iter().enumerate() {
-            fourier::accumulate(
-                s,
-                self.knots[j],
-                self.knots[j + 1] - self.knots[j],
-                &mut acc,
-            );
-        }
         // ∫ v e^{-iωτ} = (A_n − iB_n)/2 for n ≥ 1, = A_0 for n = 0: exactly x_n.
-        Series::from_complex(&acc)
+        Series::from_complex(&fourier::transform(&self.knots, &self.segs, h))
     }
 
     /// Whether a square-root term of the piece covering `(t0, t1)` has a radicand that
@@ -453,33 +453,41 @@ pub fn wrap(tau: f64) -> f64 {
 }
 
 /// Union of two sorted knot lists in `[0, 1]`, merging knots closer than
-/// [`KNOT_TOLERANCE`].
+/// [`KNOT_TOLERANCE`], in one pass (linear time). Values outside `[0, 1]` are dropped;
+/// `0` and `1` are always knots.
 pub fn merge_knots(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut all: Vec<f64> = a
-        .iter()
-        .chain(b)
-        .copied()
-        .filter(|t| (0.0..=1.0).contains(t))
-        .collect();
-    all.push(0.0);
-    all.push(1.0);
-    all.sort_by(f64::total_cmp);
-    let mut out: Vec<f64> = Vec::with_capacity(all.len());
-    for t in all {
-        match out.last() {
-            Some(l) if t - l <= KNOT_TOLERANCE => {
-                // keep the exact endpoints 0 and 1
-                if t == 1.0
-                    && let Some(l) = out.last_mut()
-                {
-                    *l = 1.0;
+    let inside = |t: &&f64| (0.0..=1.0).contains(*t);
+    let mut xs = a.iter().filter(inside).peekable();
+    let mut ys = b.iter().filter(inside).peekable();
+    let mut out: Vec<f64> = Vec::with_capacity(a.len() + b.len() + 2);
+    out.push(0.0);
+    let push = |t: f64, out: &mut Vec<f64>| match out.last() {
+        Some(l) if t - l <= KNOT_TOLERANCE => {}
+        _ => out.push(t),
+    };
+    loop {
+        let next = match (xs.peek(), ys.peek()) {
+            (Some(x), Some(y)) => {
+                if x <= y {
+                    xs.next()
+                } else {
+                    ys.next()
                 }
             }
-            _ => out.push(t),
+            (Some(_), None) => xs.next(),
+            (None, Some(_)) => ys.next(),
+            (None, None) => break,
+        };
+        if let Some(&t) = next {
+            push(t, &mut out);
         }
     }
-    if out.len() < 2 {
-        return alloc::vec![0.0, 1.0];
+    // keep the exact endpoint 1 (replacing a knot within the tolerance below it)
+    let n = out.len();
+    if n > 1 && 1.0 - out[n - 1] <= KNOT_TOLERANCE {
+        out[n - 1] = 1.0;
+    } else {
+        out.push(1.0);
     }
     out
 }
