@@ -56,7 +56,8 @@ fn input(nodes: usize) -> GearInput {
     let e = tau
         .iter()
         .map(|t| {
-            1e-6 * (std::f64::consts::TAU * t).sin() + 1e-8 * (std::f64::consts::TAU * 40.0 * t).sin()
+            1e-6 * (std::f64::consts::TAU * t).sin()
+                + 1e-8 * (std::f64::consts::TAU * 40.0 * t).sin()
         })
         .collect();
     GearInput {

@@ -37,13 +37,16 @@ fn exercise(text: &str, base: &Path) {
     };
     let rpm = case.speed_rpm().unwrap_or(1000.0);
     if let Ok(r) = case.solve(rpm) {
-        r.check_finite().expect("Case::solve returned a non-finite response");
+        r.check_finite()
+            .expect("Case::solve returned a non-finite response");
         assert!(r.solution.dte.amplitude(1).is_finite());
     }
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("properties").join(name);
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("properties")
+        .join(name);
     std::fs::create_dir_all(&d).unwrap();
     d
 }

@@ -12,7 +12,10 @@ use gearhbm_core::solver::Solver;
 const BASE: &str = include_str!("../../examples/cases/nasa-like.toml");
 
 fn edit(from: &str, to: &str) -> String {
-    assert!(BASE.contains(from), "test bug: {from:?} not in the base case");
+    assert!(
+        BASE.contains(from),
+        "test bug: {from:?} not in the base case"
+    );
     BASE.replacen(from, to, 1)
 }
 
@@ -45,7 +48,11 @@ fn panic_class_huge_order_is_refused_before_allocating() {
         max_order: Some(i64::MAX),
         ..Default::default()
     };
-    refused(base().with_solver(&o), "solver.max_order", "the limit is N = 2000");
+    refused(
+        base().with_solver(&o),
+        "solver.max_order",
+        "the limit is N = 2000",
+    );
     // the library entry point itself, without the case layer
     let opts = SolverOptions {
         order: Order::Given(usize::MAX),
@@ -65,7 +72,10 @@ fn oom_class_estimate_and_limit_in_the_message() {
     };
     let e = base().with_solver(&o).expect_err("accepted").to_string();
     // 2N+1 = 2e9+1 rows: the estimate in GB and the limit
-    assert!(e.contains("2000000001 × 2000000001") && e.contains("GB"), "{e}");
+    assert!(
+        e.contains("2000000001 × 2000000001") && e.contains("GB"),
+        "{e}"
+    );
 }
 
 // --- unbounded: N = 5000 ran ~12 min; 10^4-node tables ran past 20 s ---------------------
@@ -101,7 +111,12 @@ fn unbounded_class_large_table_solves() {
     let n = 10_000;
     let tau: Vec<String> = (0..n).map(|j| format!("{}", j as f64 / n as f64)).collect();
     let e: Vec<String> = (0..n)
-        .map(|j| format!("{:e}", 1e-6 * (std::f64::consts::TAU * j as f64 / n as f64).sin()))
+        .map(|j| {
+            format!(
+                "{:e}",
+                1e-6 * (std::f64::consts::TAU * j as f64 / n as f64).sin()
+            )
+        })
         .collect();
     let text = edit(
         "[bearings]",
@@ -133,7 +148,10 @@ fn nan_class_extreme_magnitudes_are_refused_by_range() {
     );
     // a friction coefficient above 1
     refused(
-        parse(&edit("friction_coefficient = 0.04", "friction_coefficient = 1.5")),
+        parse(&edit(
+            "friction_coefficient = 0.04",
+            "friction_coefficient = 1.5",
+        )),
         "mesh.friction_coefficient",
         "outside the accepted range",
     );
@@ -178,16 +196,15 @@ fn nan_class_ratio_of_zero_amplitudes_is_absent() {
     for v in b.yp_over_xp(8, 1).into_iter().flatten() {
         assert!(v.is_finite());
     }
-    assert!(b.yp_over_xp(8, 1)[0].is_none(), "ϑ-harmonic 1 of x_p is zero");
+    assert!(
+        b.yp_over_xp(8, 1)[0].is_none(),
+        "ϑ-harmonic 1 of x_p is zero"
+    );
 }
 
 #[test]
 fn overflow_is_reported_with_the_quantity() {
-    let mut s = base()
-        .solver()
-        .unwrap()
-        .solve(2000.0)
-        .expect("solve");
+    let mut s = base().solver().unwrap().solve(2000.0).expect("solve");
     s.dte.cos[0] = f64::NAN;
     match s.check_finite() {
         Err(Error::Overflow { quantity, .. }) => assert_eq!(quantity, "dte"),

@@ -44,7 +44,10 @@ const SOLVE_BYTES_AT_1000: f64 = 1.0e8;
 /// `(2N+1)²` matrices dominate memory, their LU the time.
 pub fn order_cost(n: usize) -> (f64, f64) {
     let r = n as f64 / 1000.0;
-    (SOLVE_BYTES_AT_1000 * r * r, SOLVE_SECONDS_AT_1000 * r * r * r)
+    (
+        SOLVE_BYTES_AT_1000 * r * r,
+        SOLVE_SECONDS_AT_1000 * r * r * r,
+    )
 }
 
 /// `1.2 GB`, `350 MB`, `12 kB`.

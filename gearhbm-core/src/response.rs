@@ -5,12 +5,12 @@ use alloc::vec::Vec;
 
 use crate::bearings::{BearingMotion, Bearings};
 use crate::error::Result;
-use crate::solution::check_series;
 use crate::loads::LoadSeries;
 use crate::model::GearModel;
 use crate::series::Series;
 use crate::sixdof::SixDofResponse;
 use crate::solution::Solution;
+use crate::solution::check_series;
 
 /// Which equations produced a [`Response`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -88,7 +88,10 @@ impl Solution {
         }
         if let Some(st) = &self.stability
             && (!st.max_multiplier.is_finite()
-                || st.multipliers.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())))
+                || st
+                    .multipliers
+                    .iter()
+                    .any(|z| !(z.re.is_finite() && z.im.is_finite())))
         {
             return Err(Error::Overflow {
                 quantity: "max_floquet_multiplier".into(),

@@ -189,7 +189,7 @@ impl RangeArgs {
             return Err(CliError::flag(
                 "--steps",
                 format!(
-                    "{} {what}: the limit is {max} (docs/cli.md, Limits)",
+                    "{} {what}: the limit is {max} (docs/case-file.md, Limits and ranges)",
                     self.steps
                 ),
             ));

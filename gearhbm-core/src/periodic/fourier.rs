@@ -413,7 +413,10 @@ mod tests {
             coarse.sqrt_scaled(0.7).unwrap(),
             fine.sqrt_scaled(1.3).unwrap().mul(&saw).unwrap(),
             ramp.sqrt_scaled(1.0).unwrap(),
-            fine.sqrt_scaled(1.0).unwrap().mul(&fine.sqrt_scaled(1.0).unwrap()).unwrap(),
+            fine.sqrt_scaled(1.0)
+                .unwrap()
+                .mul(&fine.sqrt_scaled(1.0).unwrap())
+                .unwrap(),
         ];
         for (i, f) in fns.iter().enumerate() {
             for h in [0, 1, 7, 120] {

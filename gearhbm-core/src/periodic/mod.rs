@@ -514,13 +514,19 @@ pub fn check_table(x_key: &str, x: &[f64], v_key: &str, v: &[f64]) -> Result<()>
     if let Some(j) = x.iter().position(|t| !t.is_finite()) {
         return Err(Error::invalid(
             x_key,
-            alloc::format!("entry {j} is {:?}: every node must be a finite number", x[j]),
+            alloc::format!(
+                "entry {j} is {:?}: every node must be a finite number",
+                x[j]
+            ),
         ));
     }
     if let Some(j) = v.iter().position(|t| !t.is_finite()) {
         return Err(Error::invalid(
             v_key,
-            alloc::format!("entry {j} is {:?}: every value must be a finite number", v[j]),
+            alloc::format!(
+                "entry {j} is {:?}: every value must be a finite number",
+                v[j]
+            ),
         ));
     }
     for (j, w) in x.windows(2).enumerate() {
