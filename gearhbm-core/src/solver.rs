@@ -1,6 +1,7 @@
 //! One entry point for every method: prepare once per case, solve per speed.
 
 use alloc::format;
+use alloc::string::String;
 use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
@@ -159,7 +160,7 @@ impl<'a> Solver<'a> {
         let sys = SdofSystem::new(self.model, t_c);
         let mut opts = self.shooting.clone();
         opts.harmonics = 0;
-        let mono = monodromy(&sys, &opts)?;
+        let mono = monodromy(&sys, &opts).map_err(|e| self.named_time_error(e.into()))?;
         let f = crate::time::Floquet::of(&mono.phi)?;
         Ok(Stability {
             max_multiplier: f.max_modulus,
@@ -219,6 +220,32 @@ impl<'a> Solver<'a> {
         }
     }
 
+    /// A step count the time-domain machinery refuses, blamed on what causes it: the
+    /// coefficient tables' nodes (every segment takes at least two steps) or the speed.
+    fn named_time_error(&self, e: Error) -> Error {
+        let Error::Time(crate::time::TimeError::TooManySteps { needed, max }) = e else {
+            return e;
+        };
+        let knots = self.model.knots().len();
+        let (key, cause) = if 2 * knots > max / 2 {
+            (
+                "mesh.stiffness",
+                format!("the coefficient tables have {knots} nodes in a mesh cycle; resample them"),
+            )
+        } else {
+            (
+                "speed_rpm",
+                String::from("the speed is low against the natural frequency; raise it or use method = \"galerkin\""),
+            )
+        };
+        Error::invalid(
+            key,
+            format!(
+                "the time-domain reference (also the Floquet stability check) would need {needed} steps per mesh period, more than its limit {max}: {cause}"
+            ),
+        )
+    }
+
     fn fixed(
         &self,
         inputs: &crate::fixed::GearInputs,
@@ -234,7 +261,8 @@ impl<'a> Solver<'a> {
         let sys = SdofSystem::new(self.model, t_c);
         let mut opts = self.shooting.clone();
         opts.harmonics = n / nu;
-        let sol = periodic_steady_state(&sys, &opts, &[Output::State(0)])?;
+        let sol = periodic_steady_state(&sys, &opts, &[Output::State(0)])
+            .map_err(|e| self.named_time_error(e.into()))?;
         let h = &sol.harmonics[0];
         let mut dte = Series::zeros(n);
         dte.mean = h.mean();

@@ -98,7 +98,9 @@ pub fn run(a: &SweepArgs) -> Result<String> {
     if print && a.output.is_none() {
         let cells = match a.format {
             SweepFormat::Csv => columns.header().len() as f64,
-            SweepFormat::Json => 1000.0,
+            // every solve object: the DTE, per pair loads (2N) and friction (3N), the
+            // bearings (2N, 3N, 2N, 3N), each with cos, sin, amplitude, phase
+            SweepFormat::Json => 100.0 + 64.0 * largest_order(case.options()) as f64,
         };
         let bytes = speeds.len() as f64 * cells * CELL_BYTES;
         if bytes > STDOUT_LIMIT_BYTES {
@@ -171,6 +173,14 @@ pub fn run(a: &SweepArgs) -> Result<String> {
         }
     }
     out.finish()
+}
+
+/// The largest order a solve of these options returns.
+fn largest_order(o: &gearhbm_core::hbm::SolverOptions) -> usize {
+    match o.order {
+        gearhbm_core::hbm::Order::Given(n) => n,
+        gearhbm_core::hbm::Order::Auto { max_order, .. } => max_order,
+    }
 }
 
 /// One CSV record as a line.
