@@ -174,7 +174,7 @@ fn jumps(knots: &[f64], segs: &[Segment], lens: &[f64], steep: &[bool], acc: &mu
     let mut jump = alloc::vec![0.0; deg + 1];
     let empty: &[f64] = &[];
     let poly = |j: usize| if steep[j] { empty } else { &segs[j].poly[..] };
-    for j in 0..m {
+    for (j, &tau) in knots.iter().enumerate().take(m) {
         let prev = if j == 0 { m - 1 } else { j - 1 };
         derivatives(poly(j), 0.0, &mut right);
         derivatives(poly(prev), lens[prev], &mut left);
@@ -186,7 +186,6 @@ fn jumps(knots: &[f64], segs: &[Segment], lens: &[f64], steep: &[bool], acc: &mu
         if !any {
             continue;
         }
-        let tau = knots[j];
         let step = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
         let mut e = step;
         for n in 1..=h {
@@ -400,7 +399,7 @@ mod tests {
         let tau: Vec<f64> = (0..n).map(|j| j as f64 / n as f64).collect();
         let v: Vec<f64> = tau
             .iter()
-            .map(|t| 2.0 + libm::sin(6.283 * t) + 0.01 * libm::sin(300.0 * t))
+            .map(|t| 2.0 + libm::sin(core::f64::consts::TAU * t) + 0.01 * libm::sin(300.0 * t))
             .collect();
         let fine = PeriodicFn::from_table("k", &tau, &v).unwrap();
         let ramp = PeriodicFn::from_table("k", &[0.0, 0.6, 0.6], &[0.0, 3.0, 0.0]).unwrap();
