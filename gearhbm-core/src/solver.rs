@@ -235,7 +235,9 @@ impl<'a> Solver<'a> {
         } else {
             (
                 "speed_rpm",
-                String::from("the speed is low against the natural frequency; raise it or use method = \"galerkin\""),
+                String::from(
+                    "the speed is low against the natural frequency; raise it or use method = \"galerkin\"",
+                ),
             )
         };
         Error::invalid(
