@@ -71,6 +71,8 @@ pub(crate) fn read_csv(
         .collect();
     let mut data = vec![Vec::new(); header.len()];
     for (line, rec) in rdr.records().enumerate() {
+        // refuse an oversized file while reading it, not after holding all of it
+        gearhbm_core::limits::check_nodes(key, line + 1)?;
         let rec = rec.map_err(|e| Error::invalid(key, format!("{}: {e}", path.display())))?;
         for (j, field) in rec.iter().enumerate() {
             let v: f64 = field.parse().map_err(|_| {
