@@ -76,4 +76,33 @@ pub enum TimeError {
     /// The eigenvalue iteration for the Floquet multipliers did not converge.
     #[error("the eigenvalues of the monodromy matrix (Floquet multipliers) did not converge")]
     Eigenvalues,
+    /// A switched system changed mode more often within one integration step than
+    /// allowed (chattering on a switching surface, or a sliding motion along it, which
+    /// the event-driven integrator does not model).
+    #[error(
+        "more than {max} switching events within one step at tau = {tau} (chattering on the switching surface)"
+    )]
+    TooManyEvents {
+        /// Time of the last event.
+        tau: f64,
+        /// The limit.
+        max: usize,
+    },
+    /// A trajectory reached a switching surface with zero normal velocity, where the
+    /// saltation matrix is not defined.
+    #[error("the trajectory touches the switching surface tangentially at tau = {tau}")]
+    Tangency {
+        /// Time of the event.
+        tau: f64,
+    },
+    /// Newton on the periodic orbit of a switched system did not converge.
+    #[error(
+        "Newton on the periodic orbit did not converge in {iterations} iterations (relative residual {residual:.3e})"
+    )]
+    NoConvergence {
+        /// Iterations done.
+        iterations: usize,
+        /// Last `‖x(ν) − x(0)‖∞ / ‖x(0)‖∞`.
+        residual: f64,
+    },
 }

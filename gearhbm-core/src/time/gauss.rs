@@ -85,6 +85,39 @@ impl GaussLegendre {
     pub fn a_row(&self, j: usize) -> &[f64] {
         &self.a[j * self.s..(j + 1) * self.s]
     }
+
+    /// The Lagrange basis polynomials of the nodes at `θ`: `out[l] = ℓ_l(θ)` (length s).
+    /// The collocation polynomial of a step has derivative `Σ_l K_l ℓ_l(θ)` (per unit step).
+    pub fn lagrange(&self, theta: f64, out: &mut [f64]) {
+        let c = &self.c;
+        for (l, o) in out.iter_mut().enumerate().take(self.s) {
+            let mut v = 1.0;
+            for k in 0..self.s {
+                if k != l {
+                    v *= (theta - c[k]) / (c[l] - c[k]);
+                }
+            }
+            *o = v;
+        }
+    }
+
+    /// Dense-output weights at `θ ∈ [0, 1]`: `out[l] = ∫₀^θ ℓ_l(t) dt` (length s), so that
+    /// the collocation polynomial of a step from `y_0` is `u(θ) = y_0 + h Σ_l out[l] K_l`
+    /// (`out[l] = a_jl` at `θ = c_j`, `= b_l` at `θ = 1`). Exact: an s-point Gauss rule on
+    /// `[0, θ]` integrates the degree-(s−1) `ℓ_l` exactly.
+    pub fn dense_weights(&self, theta: f64, out: &mut [f64]) {
+        let s = self.s;
+        for o in out.iter_mut().take(s) {
+            *o = 0.0;
+        }
+        let mut basis = [0.0; MAX_STAGES];
+        for m in 0..s {
+            self.lagrange(theta * self.c[m], &mut basis[..s]);
+            for l in 0..s {
+                out[l] += theta * self.b[m] * basis[l];
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -110,6 +143,34 @@ mod tests {
                     let exact = libm::pow(gl.nodes()[j], k as f64) / k as f64;
                     assert!((q - exact).abs() < 1e-14, "C({k}) s={s} j={j}");
                 }
+            }
+        }
+    }
+
+    /// The dense weights reproduce the tableau at the nodes and the weights at θ = 1, and
+    /// integrate `t^{k−1}` exactly to `θ^k/k` (round-off of O(1) sums: 1e-14).
+    #[test]
+    fn dense_weights_are_the_tableau_at_the_nodes() {
+        for s in [1, 3, 8] {
+            let gl = GaussLegendre::new(s).unwrap();
+            let mut w = vec![0.0; s];
+            for j in 0..s {
+                gl.dense_weights(gl.nodes()[j], &mut w);
+                for l in 0..s {
+                    assert!((w[l] - gl.a(j, l)).abs() < 1e-14);
+                }
+            }
+            gl.dense_weights(1.0, &mut w);
+            for l in 0..s {
+                assert!((w[l] - gl.weights()[l]).abs() < 1e-14);
+            }
+            let theta = 0.37;
+            gl.dense_weights(theta, &mut w);
+            for k in 1..=s {
+                let q: f64 = (0..s)
+                    .map(|l| w[l] * libm::pow(gl.nodes()[l], (k - 1) as f64))
+                    .sum();
+                assert!((q - libm::pow(theta, k as f64) / k as f64).abs() < 1e-14);
             }
         }
     }

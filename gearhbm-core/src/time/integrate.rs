@@ -137,6 +137,27 @@ impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
         }
     }
 
+    /// The scaled stage derivatives `K̃_j = K̃x_j x_0 + K̃f_j` of the last solved step for
+    /// the start state `x0`: `out[j·n + p]` (length s·n). With them the collocation
+    /// polynomial is `u(θ) = x_0 + Σ_j K̃_j L_j(θ)`, `L_j` the dense weights of
+    /// [`GaussLegendre::dense_weights`], and the stage states are `θ = c_j`.
+    pub(crate) fn stage_increments(&self, x0: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        let m = self.s * n;
+        for r in 0..m {
+            let mut acc = self.k[n * m + r];
+            for q in 0..n {
+                acc += self.k[q * m + r] * x0[q];
+            }
+            out[r] = acc;
+        }
+    }
+
+    /// The Gauss–Legendre method of the stepper.
+    pub(crate) fn method(&self) -> &GaussLegendre {
+        &self.gl
+    }
+
     /// For the output `v = wᵀx`, the stage values as affine functions of `x_0`:
     /// `v(X_j) = Σ_q out[j(n+1) + q] x_0q + out[j(n+1) + n]`.
     pub(crate) fn stage_output(&mut self, wt: &[f64], out: &mut [f64]) {

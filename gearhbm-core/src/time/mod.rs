@@ -23,6 +23,7 @@ mod integrate;
 mod lu;
 mod options;
 mod shooting;
+pub mod switched;
 mod system;
 mod transient;
 
