@@ -23,6 +23,8 @@
 //! with [`ContactDamping::Contact`] and `w ≡ 1` with [`ContactDamping::Always`]. Where
 //! `d > 0` over the whole period this is the linear equation of docs/model.md §3.
 
+pub mod shooting;
+
 use alloc::format;
 
 use crate::error::{Error, Result};

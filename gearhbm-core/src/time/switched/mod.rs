@@ -38,6 +38,7 @@ mod orbit;
 pub(crate) use engine::Engine;
 pub use events::saltation;
 pub use flow::{Extremum, SwitchedFlow, SwitchingEvent, switched_flow};
+pub(crate) use orbit::orbit_with;
 pub use orbit::{OrbitOptions, SwitchedOrbit, switched_periodic_orbit};
 
 use super::PeriodicLinearSystem;
