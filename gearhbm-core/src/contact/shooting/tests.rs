@@ -360,6 +360,9 @@ fn explore_attractors() {
                     .find(|&p| (hist[n - 1][0] - hist[n - 1 - p][0]).abs() < 1e-9 * 1e-5 * 1e3)
                     .unwrap_or(0);
                 let amp = hist[n - 16..].iter().map(|h| h[0]).fold(f64::MIN, f64::max);
+                if per == 2 && rpm == 17000.0 {
+                    println!("  period 2 from ({i}, {j})");
+                }
                 if !found.iter().any(|f| f.0 == per && (f.1 - amp).abs() < 1e-8) {
                     found.push((per, amp, x[0]));
                 }
