@@ -43,11 +43,16 @@ pub(crate) struct Stepper<'a, S: ?Sized> {
 
 impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
     pub(crate) fn new(sys: &'a S, stages: usize) -> Result<Self, TimeError> {
-        let gl = GaussLegendre::new(stages)?;
+        Ok(Self::with_method(sys, GaussLegendre::new(stages)?))
+    }
+
+    /// A stepper with a method already built (several systems share one tableau).
+    pub(crate) fn with_method(sys: &'a S, gl: GaussLegendre) -> Self {
+        let stages = gl.stages();
         let n = sys.dim();
         let s = stages;
         let m = s * n;
-        Ok(Stepper {
+        Stepper {
             sys,
             gl,
             n,
@@ -60,7 +65,7 @@ impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
             taus: vec![0.0; s],
             ds: vec![0.0; s],
             scratch: vec![0.0; s * (n + 1)],
-        })
+        }
     }
 
     pub(crate) fn stages(&self) -> usize {

@@ -7,7 +7,7 @@ use super::super::gauss::MAX_STAGES;
 use super::super::grid::{self, Grid, Step};
 use super::super::integrate::{Stepper, apply};
 use super::super::shooting::Harmonics;
-use super::super::{PeriodicLinearSystem, ShootingOptions, TimeError};
+use super::super::{GaussLegendre, PeriodicLinearSystem, ShootingOptions, TimeError};
 use super::events::{Exit, StepPoly, first_exit, poly_min, poly_root, saltation};
 use super::flow::{Extremum, SwitchedFlow, SwitchingEvent};
 use super::{SwitchedSystem, mode_at};
@@ -141,14 +141,13 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
             }
         }
         let grid = grid::build(&Envelope { sys }, opts, &[])?;
-        let mut steppers = Vec::with_capacity(thr.len() + 1);
-        for j in 0..=thr.len() {
-            steppers.push(Stepper::new(sys.mode(j), opts.stages)?);
-        }
+        let gl = GaussLegendre::new(opts.stages)?;
+        let steppers: Vec<_> = (0..=thr.len())
+            .map(|j| Stepper::with_method(sys.mode(j), gl.clone()))
+            .collect();
         let s = opts.stages;
         let m = (2 * s).max(4);
         let theta: Vec<f64> = (0..=m).map(|i| i as f64 / m as f64).collect();
-        let gl = steppers[0].method().clone();
         let mut dense = vec![0.0; (m + 1) * s];
         let mut lag = vec![0.0; (m + 1) * s];
         for (i, &t) in theta.iter().enumerate() {

@@ -118,9 +118,14 @@ pub(crate) fn first_exit(
     slope: &dyn Fn(f64) -> f64,
 ) -> Option<Exit> {
     let outside = |x: f64| x > hi || x <= lo;
+    let gap = |x: f64| (x - lo).min(hi - x);
     for i in 1..v.len() {
         let (a, b) = (theta[i - 1], theta[i]);
-        if dv[i - 1] * dv[i] < 0.0 {
+        // Between two samples a polynomial whose slope changes sign moves beyond the
+        // nearer end by at most about (b − a) max|dv|/2 (exactly that for a parabola);
+        // twice that is far from every threshold, so the extremum need not be located.
+        let reach = 2.0 * (b - a) * dv[i - 1].abs().max(dv[i].abs());
+        if dv[i - 1] * dv[i] < 0.0 && gap(v[i - 1]).min(gap(v[i])) <= reach {
             let e = slope_root(slope, a, b, dv[i - 1]);
             let ve = value(e);
             if outside(ve) {
