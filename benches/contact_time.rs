@@ -176,36 +176,17 @@ fn calibrate(model: &GearModel, probes: &[ContactOrbit]) -> Vec<Setting> {
     out
 }
 
-/// Every stable period-1 orbit at `rpm` on the branch: Newton from each point next to a
-/// crossing of `rpm`.
-fn stable_orbits_at(r: &BacklashReference<'_>, b: &ShootingBranch, rpm: f64) -> Vec<ContactOrbit> {
-    let mut out: Vec<ContactOrbit> = Vec::new();
-    for w in b.points.windows(2) {
-        let (p, q) = (&w[0].orbit, &w[1].orbit);
-        if (p.speed_rpm - rpm) * (q.speed_rpm - rpm) > 0.0 {
-            continue;
-        }
-        let Ok(o) = r.orbit(rpm, &OrbitGuess::State(p.x0), 1) else {
-            continue;
-        };
-        let new = out
-            .iter()
-            .all(|x| (x.dte.amplitude(1) - o.dte.amplitude(1)).abs() > 1e-9 * o.dte.amplitude(1));
-        if o.stability.stable && new {
-            out.push(o);
-        }
-    }
-    out
-}
-
 /// The reference of the scipy peer: `{"speeds": [{"speed_rpm", "orbits": [{"dte_mean",
 /// "cos": [A_1..A_4], "sin": [B_1..B_4], "separated_fraction", "max_multiplier"}]}]}`.
 fn write_peer_reference(r: &BacklashReference<'_>, b: &ShootingBranch) {
     let speeds: Vec<serde_json::Value> = (0..=14)
         .map(|k| {
             let rpm = FROM + 500.0 * k as f64;
-            let orbits: Vec<serde_json::Value> = stable_orbits_at(r, b, rpm)
+            let orbits: Vec<serde_json::Value> = b
+                .orbits_at(r, rpm)
+                .expect("orbits")
                 .iter()
+                .filter(|o| o.stability.stable)
                 .map(|o| {
                     serde_json::json!({
                         "dte_mean": o.dte.mean,

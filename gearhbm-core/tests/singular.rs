@@ -1,7 +1,8 @@
 //! A singular `K_h` is an error that says so, never NaN output.
 
+mod common;
+
 use gearhbm_core::error::Error;
-use gearhbm_core::geometry::PairInput;
 use gearhbm_core::hbm::{Method, Order, SolverOptions, Variant};
 use gearhbm_core::model::{GearInput, GearModel};
 use gearhbm_core::solver::Solver;
@@ -14,16 +15,7 @@ use gearhbm_core::stiffness::StiffnessInput;
 fn undamped_resonance_is_refused() {
     let k = 1.0e8;
     let input = GearInput {
-        pair: PairInput {
-            pinion_teeth: 28,
-            gear_teeth: 28,
-            base_radius_pinion: 0.04176934,
-            base_radius_gear: 0.04176934,
-            outside_radius_pinion: 0.047625,
-            outside_radius_gear: 0.047625,
-            center_distance: 0.0889,
-            pressure_angle: 20f64.to_radians(),
-        },
+        pair: common::nasa_pair(),
         inertia_pinion: 2.0e-4,
         inertia_gear: 2.0e-4,
         torque_pinion: 62.14,

@@ -46,6 +46,19 @@ impl Harmonics {
     pub fn complex(&self, n: usize) -> Complex<f64> {
         Complex::new(self.a[n], -self.b[n])
     }
+
+    /// From the integrals `c_n = ∫ v e^{−2πinτ} dτ` over the period, `n = 0..=H`:
+    /// `A_0 = Re c_0`, `A_n = 2 Re c_n`, `B_n = −2 Im c_n`.
+    pub(crate) fn from_fourier(c: &[Complex<f64>]) -> Self {
+        let mut a = Vec::with_capacity(c.len());
+        let mut b = Vec::with_capacity(c.len());
+        for (n, z) in c.iter().enumerate() {
+            let f = if n == 0 { 1.0 } else { 2.0 };
+            a.push(f * z.re);
+            b.push(if n == 0 { 0.0 } else { -2.0 * z.im });
+        }
+        Harmonics { a, b }
+    }
 }
 
 /// The one-period affine map of the ODE: `x(1) = Φ x(0) + ψ`.
@@ -101,7 +114,7 @@ struct StepCache {
     quad: Vec<(f64, Complex<f64>)>,
 }
 
-fn check_x0(n: usize, x0: &DVector<f64>) -> Result<(), TimeError> {
+pub(crate) fn check_x0(n: usize, x0: &[f64]) -> Result<(), TimeError> {
     if x0.len() != n {
         return Err(TimeError::Dimension {
             what: "initial state x0",
@@ -279,18 +292,7 @@ pub fn periodic_steady_state<S: PeriodicLinearSystem + ?Sized>(
         apply(&m[..n * n], &m[n * n..], &mut x, &mut tmp);
     }
     let harmonics = (0..nout)
-        .map(|o| {
-            let a = &acc[o * (h + 1)..(o + 1) * (h + 1)];
-            let mut ha = Vec::with_capacity(h + 1);
-            let mut hb = Vec::with_capacity(h + 1);
-            ha.push(a[0].re);
-            hb.push(0.0);
-            for z in &a[1..] {
-                ha.push(2.0 * z.re);
-                hb.push(-2.0 * z.im);
-            }
-            Harmonics { a: ha, b: hb }
-        })
+        .map(|o| Harmonics::from_fourier(&acc[o * (h + 1)..(o + 1) * (h + 1)]))
         .collect();
     let norm = x0
         .iter()
@@ -342,7 +344,7 @@ pub fn sample<S: PeriodicLinearSystem + ?Sized>(
 ) -> Result<Vec<DVector<f64>>, TimeError> {
     let n = sys.dim();
     let grid = grid::build(sys, opts, &[])?;
-    check_x0(n, x0)?;
+    check_x0(n, x0.as_slice())?;
     for &t in taus {
         if !(t.is_finite() && (0.0..=1.0).contains(&t)) {
             return Err(TimeError::SampleTime { tau: t });

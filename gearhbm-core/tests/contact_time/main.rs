@@ -4,7 +4,11 @@
 //! and its period doublings against the linear model's Floquet boundary. Release only:
 //! each transient integrates hundreds of mesh periods.
 
+#[path = "../common/mod.rs"]
+mod common;
 mod dopri;
+
+use common::nasa_input;
 
 use gearhbm_core::contact::shooting::{
     BacklashReference, ContactOrbit, OrbitGuess, ShootingBranch, ShootingContinuationOptions,
@@ -12,42 +16,13 @@ use gearhbm_core::contact::shooting::{
 };
 use gearhbm_core::contact::{Backlash, ContactDamping};
 use gearhbm_core::continuation::StopReason;
-use gearhbm_core::geometry::PairInput;
 use gearhbm_core::model::{GearInput, GearModel};
 use gearhbm_core::reference::SdofSystem;
-use gearhbm_core::stiffness::StiffnessInput;
 use gearhbm_core::time::switched::OrbitOptions;
 use gearhbm_core::time::{ShootingOptions, monodromy};
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 use std::f64::consts::TAU;
-
-/// examples/cases/nasa-like.toml.
-fn nasa_input() -> GearInput {
-    GearInput {
-        pair: PairInput {
-            pinion_teeth: 28,
-            gear_teeth: 28,
-            base_radius_pinion: 0.04176934,
-            base_radius_gear: 0.04176934,
-            outside_radius_pinion: 0.047625,
-            outside_radius_gear: 0.047625,
-            center_distance: 0.0889,
-            pressure_angle: 20f64.to_radians(),
-        },
-        inertia_pinion: 2.0e-4,
-        inertia_gear: 2.0e-4,
-        torque_pinion: 62.14,
-        torque_gear: None,
-        friction_coefficient: 0.04,
-        damping_ratio: 0.05,
-        stiffness: StiffnessInput::Profile {
-            rho: vec![0.0, 0.1, 0.3, 0.64, 1.0, 1.34, 1.54, 1.64],
-            k: vec![1.5e7, 4.0e7, 8.0e7, 9.5e7, 9.5e7, 8.0e7, 4.0e7, 1.5e7],
-        },
-        static_error: None,
-    }
-}
 
 /// The case of my own: a tenth of the torque (mean deflection 1.2 µm) and 2 µm of
 /// backlash, so the resonant orbits strike the back flank.
@@ -216,25 +191,6 @@ fn nasa_branch(r: &BacklashReference<'_>) -> ShootingBranch {
     .unwrap()
 }
 
-/// Every periodic orbit of period 1 at `rpm` on a continued branch: Newton from each
-/// branch point next to a crossing of `rpm`.
-fn orbits_at(r: &BacklashReference<'_>, branch: &ShootingBranch, rpm: f64) -> Vec<ContactOrbit> {
-    let mut out: Vec<ContactOrbit> = Vec::new();
-    for w in branch.points.windows(2) {
-        let (a, b) = (&w[0].orbit, &w[1].orbit);
-        if (a.speed_rpm - rpm) * (b.speed_rpm - rpm) <= 0.0 {
-            let o = r.orbit(rpm, &OrbitGuess::State(a.x0), 1).unwrap();
-            if !out
-                .iter()
-                .any(|p| scaled_distance(p.x0, o.x0, scales(r.model())) < 1e-8)
-            {
-                out.push(o);
-            }
-        }
-    }
-    out
-}
-
 /// Runs `settle` from each initial state and matches every attractor to one of `orbits`;
 /// returns which orbits were reached.
 fn check_attractors(
@@ -296,6 +252,49 @@ fn check_attractors(
     reached
 }
 
+/// At `rpm`: every period-1 orbit on `branch` (and the one Newton reaches from the
+/// linear solution), `expect` of them stable; the transients from the linear solution's
+/// state and from `starts` each settle on one of them, and every stable one is reached.
+fn check_speed(
+    r: &BacklashReference<'_>,
+    branch: &ShootingBranch,
+    rpm: f64,
+    expect: usize,
+    starts: &[[f64; 2]],
+) -> Vec<ContactOrbit> {
+    let s = scales(r.model());
+    let mut orbits = branch.orbits_at(r, rpm).unwrap();
+    let lin = r.orbit(rpm, &OrbitGuess::Linear, 1).unwrap();
+    if !orbits
+        .iter()
+        .any(|o| scaled_distance(o.x0, lin.x0, s) < 1e-8)
+    {
+        orbits.push(lin);
+    }
+    let stable = orbits.iter().filter(|o| o.stability.stable).count();
+    assert_eq!(stable, expect, "{rpm}: stable orbits");
+    let mut all = vec![r.linear_state(rpm).unwrap()];
+    all.extend_from_slice(starts);
+    let reached = check_attractors(r, rpm, &orbits, &all);
+    for (o, hit) in orbits.iter().zip(&reached) {
+        assert_eq!(
+            o.stability.stable, *hit,
+            "{rpm}: every stable orbit is reached"
+        );
+    }
+    orbits
+}
+
+/// Speeds of the special points of one kind.
+fn speeds_of(branch: &ShootingBranch, kind: SpecialPointKind) -> Vec<f64> {
+    branch
+        .special
+        .iter()
+        .filter(|p| p.kind == kind)
+        .map(|p| p.speed_rpm)
+        .collect()
+}
+
 #[test]
 #[cfg_attr(
     debug_assertions,
@@ -309,30 +308,8 @@ fn transients_settle_on_the_shooting_orbits() {
     let s = scales(&model);
     let big = |x: f64, v: f64| [x * s[0], v * s[1]];
     for (rpm, expect) in [(8000.0, 1), (11000.0, 2), (13000.0, 2), (15500.0, 1)] {
-        let mut orbits = orbits_at(&r, &branch, rpm);
-        let lin = r.orbit(rpm, &OrbitGuess::Linear, 1).unwrap();
-        if !orbits
-            .iter()
-            .any(|o| scaled_distance(o.x0, lin.x0, s) < 1e-8)
-        {
-            orbits.push(lin);
-        }
-        let stable = orbits.iter().filter(|o| o.stability.stable).count();
-        assert_eq!(stable, expect, "{rpm}: stable orbits");
-        let starts = [
-            r.linear_state(rpm).unwrap(),
-            [0.0, 0.0],
-            big(4.0, 3.0),
-            big(-6.0, 0.0),
-            big(1.0, -4.0),
-        ];
-        let reached = check_attractors(&r, rpm, &orbits, &starts);
-        for (o, hit) in orbits.iter().zip(&reached) {
-            assert_eq!(
-                o.stability.stable, *hit,
-                "{rpm}: every stable orbit is reached"
-            );
-        }
+        let starts = [[0.0, 0.0], big(4.0, 3.0), big(-6.0, 0.0), big(1.0, -4.0)];
+        check_speed(&r, &branch, rpm, expect, &starts);
     }
 }
 
@@ -382,18 +359,8 @@ fn period_two_orbits_coexist_above_the_fold() {
             &mut |_| true,
         )
         .unwrap();
-    let folds: Vec<f64> = branch
-        .special
-        .iter()
-        .filter(|p| p.kind == SpecialPointKind::Fold)
-        .map(|p| p.speed_rpm)
-        .collect();
-    let ends: Vec<f64> = branch
-        .special
-        .iter()
-        .filter(|p| p.kind == SpecialPointKind::BranchPoint)
-        .map(|p| p.speed_rpm)
-        .collect();
+    let folds = speeds_of(&branch, SpecialPointKind::Fold);
+    let ends = speeds_of(&branch, SpecialPointKind::BranchPoint);
     println!(
         "period-2 branch: {} points, folds {folds:?}, branch point {ends:?}",
         branch.points.len()
@@ -591,46 +558,22 @@ fn low_torque_double_sided_impacts() {
             &mut |_| true,
         )
         .unwrap();
-    let folds: Vec<f64> = branch
-        .special
-        .iter()
-        .filter(|p| p.kind == SpecialPointKind::Fold)
-        .map(|p| p.speed_rpm)
-        .collect();
+    let folds = speeds_of(&branch, SpecialPointKind::Fold);
     println!(
         "low torque: {} points, folds {folds:?}",
         branch.points.len()
     );
     assert!(folds.len() >= 2);
     let s = scales(&model);
+    let starts = [[0.0, 0.0], [4.0 * s[0], 3.0 * s[1]], [-3.0 * s[0], 0.0]];
     for (rpm, expect) in [(10000.0, 1), (12500.0, 2), (15000.0, 1)] {
-        let mut orbits = orbits_at(&r, &branch, rpm);
-        let lin = r.orbit(rpm, &OrbitGuess::Linear, 1).unwrap();
-        if !orbits
-            .iter()
-            .any(|o| scaled_distance(o.x0, lin.x0, s) < 1e-8)
-        {
-            orbits.push(lin);
-        }
-        let stable: Vec<&ContactOrbit> = orbits.iter().filter(|o| o.stability.stable).collect();
-        assert_eq!(stable.len(), expect, "{rpm}");
+        let orbits = check_speed(&r, &branch, rpm, expect, &starts);
         if rpm == 12500.0 {
             assert!(
-                stable.iter().any(|o| o.back_fraction > 0.1),
+                orbits
+                    .iter()
+                    .any(|o| o.stability.stable && o.back_fraction > 0.1),
                 "double-sided impacts"
-            );
-        }
-        let starts = [
-            r.linear_state(rpm).unwrap(),
-            [0.0, 0.0],
-            [4.0 * s[0], 3.0 * s[1]],
-            [-3.0 * s[0], 0.0],
-        ];
-        let reached = check_attractors(&r, rpm, &orbits, &starts);
-        for (o, hit) in orbits.iter().zip(&reached) {
-            assert_eq!(
-                o.stability.stable, *hit,
-                "{rpm}: every stable orbit is reached"
             );
         }
     }

@@ -124,6 +124,31 @@ pub struct ShootingBranch {
     pub stop: StopReason,
 }
 
+impl ShootingBranch {
+    /// Every periodic orbit of the branch at `rpm`: Newton at `rpm` from the state of
+    /// each branch point that, with the next one, brackets `rpm`; duplicates (states
+    /// within 1e-9 relative) dropped. Stable and unstable, in branch order: in the
+    /// hysteresis range of a resonance, the coexisting orbits.
+    pub fn orbits_at(&self, r: &BacklashReference<'_>, rpm: f64) -> Result<Vec<ContactOrbit>> {
+        let mut out: Vec<ContactOrbit> = Vec::new();
+        for w in self.points.windows(2) {
+            let (a, b) = (&w[0].orbit, &w[1].orbit);
+            if (a.speed_rpm - rpm) * (b.speed_rpm - rpm) > 0.0 {
+                continue;
+            }
+            let o = r.orbit(rpm, &OrbitGuess::State(a.x0), a.subharmonic)?;
+            let scale = o.x0[0].abs().max(o.x0[1].abs());
+            let new = out
+                .iter()
+                .all(|p| (p.x0[0] - o.x0[0]).abs().max((p.x0[1] - o.x0[1]).abs()) > 1e-9 * scale);
+            if new {
+                out.push(o);
+            }
+        }
+        Ok(out)
+    }
+}
+
 /// `R(u, λ)` of the module documentation.
 #[derive(Clone)]
 struct ShootingProblem<'a, 'm> {
@@ -366,41 +391,25 @@ fn locate_doubling(
     a: (f64, &DVector<f64>, f64),
     b: (f64, &DVector<f64>, f64),
 ) -> Option<ContactOrbit> {
-    let (la, ua, ga0) = a;
-    let (lb, ub, gb0) = b;
-    let (mut s, mut t) = (0.0, 1.0);
-    let (mut gs, mut gt) = (ga0, gb0);
-    let mut side = 0i8;
-    let mut best: Option<ContactOrbit> = None;
-    for _ in 0..PD_ITERATIONS {
-        let mut c = (gs * t - gt * s) / (gs - gt);
-        if !(c > s && c < t) {
-            c = 0.5 * (s + t);
-        }
-        let lambda = la + c * (lb - la);
-        let guess = ua + (ub - ua) * c;
-        let (u, it) = correct_fixed(problem, &guess, lambda, arc).ok()?;
-        let orbit = problem.orbit(&u, lambda, it).ok()?;
-        let g = pd_indicator(&orbit);
-        best = Some(orbit);
-        if g == 0.0 || (t - s) * (lb - la).abs() <= 1e-12 * la.abs() {
-            break;
-        }
-        if g * gt > 0.0 {
-            t = c;
-            gt = g;
-            if side == -1 {
-                gs *= 0.5;
-            }
-            side = -1;
-        } else {
-            s = c;
-            gs = g;
-            if side == 1 {
-                gt *= 0.5;
-            }
-            side = 1;
-        }
-    }
-    best
+    let (la, ua, ga) = a;
+    let (lb, ub, gb) = b;
+    let mut last: Option<ContactOrbit> = None;
+    // in the chord fraction c ∈ [0, 1]; stop at 1e-12 relative in speed
+    let tol = 1e-12 * la.abs() / (lb - la).abs().max(f64::MIN_POSITIVE);
+    crate::bracket::illinois(
+        |c| {
+            let lambda = la + c * (lb - la);
+            let guess = ua + (ub - ua) * c;
+            let (u, it) = correct_fixed(problem, &guess, lambda, arc).ok()?;
+            let orbit = problem.orbit(&u, lambda, it).ok()?;
+            let g = pd_indicator(&orbit);
+            last = Some(orbit);
+            Some(g)
+        },
+        (0.0, ga),
+        (1.0, gb),
+        tol,
+        PD_ITERATIONS,
+    )?;
+    last
 }

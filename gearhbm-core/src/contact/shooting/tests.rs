@@ -4,31 +4,14 @@
 use super::*;
 use crate::contact::{Backlash, ContactDamping, ContactState};
 use crate::model::GearInput;
+use crate::model::tests::nasa_input;
 use crate::reference::SdofSystem;
-use crate::stiffness::StiffnessInput;
 use crate::time::switched::Engine;
 use crate::time::{Output, sample};
 use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::DMatrix;
 use std::println;
-
-pub(crate) fn nasa_input() -> GearInput {
-    GearInput {
-        pair: crate::geometry::tests::nasa(),
-        inertia_pinion: 2.0e-4,
-        inertia_gear: 2.0e-4,
-        torque_pinion: 62.14,
-        torque_gear: None,
-        friction_coefficient: 0.04,
-        damping_ratio: 0.05,
-        stiffness: StiffnessInput::Profile {
-            rho: vec![0.0, 0.1, 0.3, 0.64, 1.0, 1.34, 1.54, 1.64],
-            k: vec![1.5e7, 4.0e7, 8.0e7, 9.5e7, 9.5e7, 8.0e7, 4.0e7, 1.5e7],
-        },
-        static_error: None,
-    }
-}
 
 fn law(b: f64, damping: ContactDamping) -> Backlash {
     Backlash::new(b, damping).unwrap()
@@ -250,7 +233,10 @@ fn monodromy_with_saltation_matches_finite_differences() {
                 (ContactState::Drive, ContactState::Separated)
                     | (ContactState::Separated, ContactState::Back)
             );
-            assert!((up && sw.rate > 0.0) || (down && sw.rate < 0.0), "{name}: {sw:?}");
+            assert!(
+                (up && sw.rate > 0.0) || (down && sw.rate < 0.0),
+                "{name}: {sw:?}"
+            );
         }
     }
 }

@@ -6,7 +6,7 @@ use super::super::floquet::spectral_radius;
 use super::super::gauss::MAX_STAGES;
 use super::super::grid::{self, Grid, Step};
 use super::super::integrate::{Stepper, apply};
-use super::super::shooting::Harmonics;
+use super::super::shooting::{Harmonics, check_x0};
 use super::super::{GaussLegendre, PeriodicLinearSystem, ShootingOptions, TimeError};
 use super::events::{Exit, StepPoly, first_exit, poly_min, poly_root, saltation};
 use super::flow::{Extremum, SwitchedFlow, SwitchingEvent};
@@ -382,16 +382,7 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
         harmonics: usize,
     ) -> Result<SwitchedFlow, TimeError> {
         let n = self.n;
-        if x0.len() != n {
-            return Err(TimeError::Dimension {
-                what: "initial state x0",
-                expected: n,
-                got: x0.len(),
-            });
-        }
-        if x0.iter().any(|v| !v.is_finite()) {
-            return Err(TimeError::NonFinite { tau: 0.0 });
-        }
+        check_x0(n, x0)?;
         if periods == 0 {
             return Err(TimeError::InvalidOption {
                 name: "periods",
@@ -475,16 +466,9 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
         let min_switching = self.refine_min(acc.min.take())?;
         let harmonics = (0..outputs.len())
             .map(|o| {
-                let c = &acc.fourier[o * (harmonics + 1)..(o + 1) * (harmonics + 1)];
-                let mut a = Vec::with_capacity(c.len());
-                let mut b = Vec::with_capacity(c.len());
-                a.push(c[0].re);
-                b.push(0.0);
-                for z in &c[1..] {
-                    a.push(2.0 * z.re);
-                    b.push(-2.0 * z.im);
-                }
-                Harmonics { a, b }
+                Harmonics::from_fourier(
+                    &acc.fourier[o * (harmonics + 1)..(o + 1) * (harmonics + 1)],
+                )
             })
             .collect();
         Ok(SwitchedFlow {

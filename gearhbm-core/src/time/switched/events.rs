@@ -170,53 +170,22 @@ pub(crate) fn slope_root(slope: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64, s_a
     0.5 * (a + b)
 }
 
-/// Root of `value(θ) − level` on `[a, b]` by the Illinois variant of regula falsi, to
-/// the resolution of f64 (`a` when the bracket holds no sign change, which happens only
-/// for a tangential touch at `a`).
+/// Root of `value(θ) − level` on `[a, b]` by [`crate::bracket::illinois`], to the
+/// resolution of f64 (`a` when the bracket holds no sign change, which happens only for a
+/// tangential touch at `a`).
 pub(crate) fn poly_root(value: &dyn Fn(f64) -> f64, a: f64, b: f64, level: f64) -> f64 {
-    let (mut s, mut t) = (a, b);
-    let mut fs = value(s) - level;
-    let mut ft = value(t) - level;
-    if fs == 0.0 {
-        return s;
-    }
-    if ft == 0.0 {
-        return t;
-    }
-    if fs * ft > 0.0 {
+    let (fa, fb) = (value(a) - level, value(b) - level);
+    if fa * fb > 0.0 {
         return a;
     }
-    let mut side = 0i8;
-    let mut c = 0.5 * (s + t);
-    for _ in 0..200 {
-        c = (fs * t - ft * s) / (fs - ft);
-        if !(c > s.min(t) && c < s.max(t)) {
-            c = 0.5 * (s + t);
-        }
-        let fc = value(c) - level;
-        if fc == 0.0 {
-            return c;
-        }
-        if fc * ft > 0.0 {
-            t = c;
-            ft = fc;
-            if side == -1 {
-                fs *= 0.5;
-            }
-            side = -1;
-        } else {
-            s = c;
-            fs = fc;
-            if side == 1 {
-                ft *= 0.5;
-            }
-            side = 1;
-        }
-        if (t - s).abs() <= 4.0 * f64::EPSILON {
-            break;
-        }
-    }
-    c
+    crate::bracket::illinois(
+        |t| Some(value(t) - level),
+        (a, fa),
+        (b, fb),
+        4.0 * f64::EPSILON,
+        200,
+    )
+    .unwrap_or(a)
 }
 
 /// The minimiser of `value` on `[a, b]`: an end where the slope points outward, else the
