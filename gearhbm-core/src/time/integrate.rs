@@ -204,3 +204,17 @@ pub(crate) fn apply(smat: &[f64], g: &[f64], x: &mut [f64], tmp: &mut [f64]) {
     }
     x.copy_from_slice(tmp);
 }
+
+/// `m ← a m` for row-major `n×n` matrices (`tmp` has length n²).
+pub(crate) fn mat_mul_left(a: &[f64], m: &mut [f64], tmp: &mut [f64], n: usize) {
+    for p in 0..n {
+        for q in 0..n {
+            let mut acc = 0.0;
+            for r in 0..n {
+                acc += a[p * n + r] * m[r * n + q];
+            }
+            tmp[p * n + q] = acc;
+        }
+    }
+    m.copy_from_slice(tmp);
+}

@@ -3,7 +3,7 @@
 
 use super::floquet::Floquet;
 use super::grid::{self, Grid, Step};
-use super::integrate::{Stepper, apply};
+use super::integrate::{Stepper, apply, mat_mul_left};
 use super::{Output, PeriodicLinearSystem, ShootingOptions, TimeError};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -158,16 +158,7 @@ fn first_pass<S: PeriodicLinearSystem + ?Sized>(
         st.solve(step)?;
         st.propagator(&mut smat, &mut g);
         // Φ ← S Φ, ψ ← S ψ + g.
-        for p in 0..n {
-            for q in 0..n {
-                let mut acc = 0.0;
-                for r in 0..n {
-                    acc += smat[p * n + r] * phi[r * n + q];
-                }
-                tmp[p * n + q] = acc;
-            }
-        }
-        phi.copy_from_slice(&tmp);
+        mat_mul_left(&smat, &mut phi, &mut tmp, n);
         apply(&smat, &g, &mut psi, &mut tmpv);
         if let (Some(c), Some(ws)) = (cache.as_mut(), weights) {
             c.maps.extend_from_slice(&smat);

@@ -5,7 +5,7 @@
 use super::super::floquet::spectral_radius;
 use super::super::gauss::MAX_STAGES;
 use super::super::grid::{self, Grid, Step};
-use super::super::integrate::{Stepper, apply};
+use super::super::integrate::{Stepper, apply, mat_mul_left};
 use super::super::shooting::{Harmonics, check_x0};
 use super::super::{GaussLegendre, PeriodicLinearSystem, ShootingOptions, TimeError};
 use super::events::{Exit, StepPoly, first_exit, poly_min, poly_root, saltation};
@@ -548,18 +548,4 @@ fn identity(n: usize) -> Vec<f64> {
         m[p * n + p] = 1.0;
     }
     m
-}
-
-/// `m ← a m` for row-major `n×n` matrices.
-fn mat_mul_left(a: &[f64], m: &mut [f64], tmp: &mut [f64], n: usize) {
-    for p in 0..n {
-        for q in 0..n {
-            let mut acc = 0.0;
-            for r in 0..n {
-                acc += a[p * n + r] * m[r * n + q];
-            }
-            tmp[p * n + q] = acc;
-        }
-    }
-    m.copy_from_slice(tmp);
 }
