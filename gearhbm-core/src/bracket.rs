@@ -74,9 +74,6 @@ mod tests {
         // superlinear: far fewer than the ~50 of bisection
         assert!(calls < 20, "{calls}");
         assert_eq!(illinois(|_| None, (0.0, -1.0), (1.0, 1.0), 1e-12, 10), None);
-        assert_eq!(
-            illinois(Some, (0.0, 0.0), (1.0, 1.0), 1e-12, 10),
-            Some(0.0)
-        );
+        assert_eq!(illinois(Some, (0.0, 0.0), (1.0, 1.0), 1e-12, 10), Some(0.0));
     }
 }

@@ -15,6 +15,7 @@ extern crate alloc;
 
 #[cfg(feature = "alloc")]
 pub mod bearings;
+#[cfg(feature = "alloc")]
 mod bracket;
 #[cfg(feature = "alloc")]
 pub mod contact;
