@@ -56,7 +56,11 @@ extern crate alloc;
 #[cfg(feature = "alloc")]
 pub mod bearings;
 #[cfg(feature = "alloc")]
+mod bracket;
+#[cfg(feature = "alloc")]
 pub mod contact;
+#[cfg(feature = "alloc")]
+pub mod continuation;
 #[cfg(feature = "alloc")]
 pub mod error;
 pub mod fixed;
