@@ -27,6 +27,16 @@ pub enum Error {
         /// Estimated reciprocal 1-norm condition number.
         rcond: f64,
     },
+    /// An iterative solver (Newton on a nonlinear harmonic balance residual, a
+    /// continuation corrector) did not converge; `what` names the solver, `reason` says
+    /// how far it got.
+    #[error("{what} did not converge: {reason}")]
+    Convergence {
+        /// Which solver.
+        what: String,
+        /// What happened (iterations, last residual or step).
+        reason: String,
+    },
     /// The time-domain reference failed.
     #[error("time-domain reference: {0}")]
     Time(#[from] crate::time::TimeError),
@@ -40,6 +50,14 @@ impl Error {
     pub fn invalid(key: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::Invalid {
             key: key.into(),
+            reason: reason.into(),
+        }
+    }
+
+    /// An [`Error::Convergence`] of solver `what`.
+    pub fn convergence(what: impl Into<String>, reason: impl Into<String>) -> Self {
+        Error::Convergence {
+            what: what.into(),
             reason: reason.into(),
         }
     }

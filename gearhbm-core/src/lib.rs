@@ -18,6 +18,8 @@ pub mod bearings;
 #[cfg(feature = "alloc")]
 pub mod contact;
 #[cfg(feature = "alloc")]
+pub mod continuation;
+#[cfg(feature = "alloc")]
 pub mod error;
 pub mod fixed;
 #[cfg(feature = "alloc")]
