@@ -23,6 +23,13 @@
 //! with [`ContactDamping::Contact`] and `w ≡ 1` with [`ContactDamping::Always`]. Where
 //! `d > 0` over the whole period this is the linear equation of docs/model.md §3.
 
+pub mod correction;
+pub mod deflection;
+pub mod harmonic_balance;
+pub mod summary;
+
+pub use summary::{ContactSummary, Impact};
+
 use alloc::format;
 
 use crate::error::{Error, Result};
@@ -146,7 +153,10 @@ impl Backlash {
 }
 
 #[cfg(test)]
-mod tests {
+mod tests;
+
+#[cfg(test)]
+mod law_tests {
     use super::*;
 
     #[test]

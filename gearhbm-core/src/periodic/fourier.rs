@@ -52,14 +52,15 @@ pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Com
     }
 }
 
-/// Adds `∫_seg v(τ) e^{−iω_n τ} dτ` for `n = 0..=h` to `acc[n]`, for segment
-/// `[start, start + len)`.
-pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, acc: &mut [Complex64]) {
+/// Adds `∫_seg v(τ) e^{−iω_n τ} dτ`, `ω_n = n ω_1`, for `n = 0..=h` to `acc[n]`, for
+/// segment `[start, start + len)` (`ω_1 = 2π` for the mesh harmonics; `2π/ν` for the
+/// harmonics of a period of `ν` mesh cycles).
+pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, omega1: f64, acc: &mut [Complex64]) {
     let mut moments = Vec::new();
     let deg = seg.poly.len().saturating_sub(1);
     if !seg.poly.is_empty() {
         for (n, a) in acc.iter_mut().enumerate() {
-            let w = core::f64::consts::TAU * n as f64;
+            let w = omega1 * n as f64;
             monomial_moments(w, len, deg, &mut moments);
             let mut s = Complex64::new(0.0, 0.0);
             for (c, m) in seg.poly.iter().zip(&moments) {
@@ -69,7 +70,7 @@ pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, acc: &mut [Complex
         }
     }
     for root in &seg.roots {
-        accumulate_root(root, start, len, acc);
+        accumulate_root(root, start, len, omega1, acc);
     }
 }
 
@@ -79,17 +80,23 @@ pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, acc: &mut [Complex
 /// `q(x(u)) u · (2u/l1) e^{−iω x(u)}` smooth even where the radicand vanishes at an end
 /// (a stiffness falling linearly to zero), where plain quadrature in `x` would converge
 /// only algebraically.
-fn accumulate_root(root: &super::RootTerm, start: f64, len: f64, acc: &mut [Complex64]) {
+fn accumulate_root(
+    root: &super::RootTerm,
+    start: f64,
+    len: f64,
+    omega1: f64,
+    acc: &mut [Complex64],
+) {
     let [l0, l1] = root.lin;
     let hmax = acc.len().saturating_sub(1) as f64;
-    let wmax = core::f64::consts::TAU * hmax.max(1.0);
+    let wmax = omega1 * hmax.max(1.0);
     if l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs() {
         let c = libm::sqrt(l0.max(0.0));
         let seg = Segment {
             poly: super::poly::scale(&root.poly, c),
             roots: Vec::new(),
         };
-        accumulate(&seg, start, len, acc);
+        accumulate(&seg, start, len, omega1, acc);
         return;
     }
     let ua = libm::sqrt(l0.max(0.0));
@@ -107,7 +114,7 @@ fn accumulate_root(root: &super::RootTerm, start: f64, len: f64, acc: &mut [Comp
             let x = (u * u - l0) / l1;
             let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
             let tau = start + x;
-            let step = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
+            let step = Complex64::from_polar(1.0, -omega1 * tau);
             let mut z = Complex64::new(weight, 0.0);
             for a in acc.iter_mut() {
                 *a += z;

@@ -8,6 +8,7 @@
 
 mod fourier;
 pub(crate) mod poly;
+mod restricted;
 
 use alloc::string::ToString;
 use alloc::vec::Vec;
@@ -408,6 +409,7 @@ impl PeriodicFn {
                 s,
                 self.knots[j],
                 self.knots[j + 1] - self.knots[j],
+                core::f64::consts::TAU,
                 &mut acc,
             );
         }

@@ -1,0 +1,353 @@
+//! The mesh deflection `d(s) = δ(s) − ε(ν s mod 1)` of a periodic solution over its period
+//! (`s ∈ [0, 1)` spans `ν` mesh cycles; docs/model.md §11), its switching instants (the
+//! roots of `d = 0` and `d = −b_l`), the contact state in between and its minimum.
+//!
+//! `δ` is a truncated Fourier series in `s` and `ε` piecewise linear, so `d` is smooth
+//! between the nodes of `ε`. Roots and extrema are bracketed on a grid that contains those
+//! nodes and resolves the highest harmonic 8 times per period (fine enough that a pair
+//! of roots between two grid points would also need an extremum of `d′` there: each
+//! grid interval is checked for an interior extremum of `d` by the sign of `d′` at its
+//! ends), then refined by the Illinois method to round-off.
+
+use alloc::vec::Vec;
+
+use super::ContactState;
+use crate::periodic::PeriodicFn;
+use crate::series::Series;
+
+/// Grid points per period of the highest harmonic.
+const POINTS_PER_WAVE: usize = 8;
+/// Fewest grid points per period.
+const MIN_POINTS: usize = 64;
+/// Illinois iterations (each at least halves the bracket every second step).
+const ROOT_ITERATIONS: usize = 100;
+
+/// One stretch of constant contact state, `[start, end)` in `s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactInterval {
+    /// Start in `s` (periods of `ν` mesh cycles).
+    pub start: f64,
+    /// End in `s`.
+    pub end: f64,
+    /// The state inside.
+    pub state: ContactState,
+}
+
+/// The mesh deflection of one periodic solution.
+#[derive(Clone, Debug)]
+pub struct Deflection<'a> {
+    dte: &'a Series,
+    nu: usize,
+    eps: Option<&'a (PeriodicFn, PeriodicFn)>,
+    /// Nodes of `ε` in `s`, sorted, in `[0, 1)`.
+    eps_knots: Vec<f64>,
+}
+
+impl<'a> Deflection<'a> {
+    /// `d = δ − ε` for `δ` (harmonics of the period `ν t_c`) and the static error
+    /// `(ε(τ), dε/dτ)` of [`crate::model::GearModel::static_error`].
+    pub fn new(dte: &'a Series, nu: usize, eps: Option<&'a (PeriodicFn, PeriodicFn)>) -> Self {
+        let nu = nu.max(1);
+        let mut eps_knots = Vec::new();
+        if let Some((e, _)) = eps {
+            for r in 0..nu {
+                for &k in e.knots() {
+                    if k < 1.0 {
+                        eps_knots.push((r as f64 + k) / nu as f64);
+                    }
+                }
+            }
+            eps_knots.sort_by(f64::total_cmp);
+            eps_knots.dedup();
+        }
+        Deflection {
+            dte,
+            nu,
+            eps,
+            eps_knots,
+        }
+    }
+
+    /// `ε` at `s` (right limit at a node).
+    fn eps_at(&self, s: f64) -> f64 {
+        self.eps.map_or(0.0, |(e, _)| e.eval(self.nu as f64 * s))
+    }
+
+    /// `dε/ds` on the smooth piece that contains `(s, s + 0)`; `mid` is any point of that
+    /// piece (the slope is constant between nodes).
+    fn eps_slope(&self, mid: f64) -> f64 {
+        self.eps.map_or(0.0, |(_, de)| {
+            de.eval(self.nu as f64 * mid) * self.nu as f64
+        })
+    }
+
+    /// `(δ(s), dδ/ds)` by the angle-addition recurrence (one `sin`/`cos` pair per call).
+    pub fn dte_and_slope(&self, s: f64) -> (f64, f64) {
+        let x = core::f64::consts::TAU * s;
+        let (s1, c1) = (libm::sin(x), libm::cos(x));
+        let (mut sn, mut cn) = (0.0, 1.0);
+        let mut v = self.dte.mean;
+        let mut dv = 0.0;
+        for n in 0..self.dte.harmonics() {
+            let (s2, c2) = (sn * c1 + cn * s1, cn * c1 - sn * s1);
+            sn = s2;
+            cn = c2;
+            let (a, b) = (self.dte.cos[n], self.dte.sin[n]);
+            let w = core::f64::consts::TAU * (n + 1) as f64;
+            v += a * cn + b * sn;
+            dv += w * (b * cn - a * sn);
+        }
+        (v, dv)
+    }
+
+    /// `d(s)`.
+    pub fn eval(&self, s: f64) -> f64 {
+        self.dte_and_slope(s).0 - self.eps_at(s)
+    }
+
+    /// `dd/ds` at `s`, on the piece of `ε` that contains `mid`.
+    fn slope(&self, s: f64, mid: f64) -> f64 {
+        self.dte_and_slope(s).1 - self.eps_slope(mid)
+    }
+
+    /// The grid: uniform points plus the nodes of `ε`, sorted, from 0 to 1 inclusive.
+    fn grid(&self) -> Vec<f64> {
+        let m = (POINTS_PER_WAVE * self.dte.harmonics()).max(MIN_POINTS);
+        let mut g: Vec<f64> = (0..=m).map(|j| j as f64 / m as f64).collect();
+        g.extend_from_slice(&self.eps_knots);
+        g.sort_by(f64::total_cmp);
+        g.dedup_by(|a, b| (*a - *b).abs() <= 1e-14);
+        g
+    }
+
+    /// Every grid interval `[a, b]` with `d` at both ends and `d′` just inside both ends,
+    /// and, where `d′` changes sign inside, the interior extremum `(s, d(s))`.
+    fn scan(&self) -> Vec<Scan> {
+        let g = self.grid();
+        let mut out = Vec::with_capacity(g.len());
+        let mut prev = self.eval(g[0]);
+        for w in g.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let mid = 0.5 * (a + b);
+            let (da, db) = (prev, self.eval(b));
+            let (sa, sb) = (self.slope(a, mid), self.slope(b, mid));
+            let extremum = if (sa < 0.0 && sb > 0.0) || (sa > 0.0 && sb < 0.0) {
+                let e = illinois(|s| self.slope(s, mid), a, sa, b, sb);
+                Some((e, self.eval(e)))
+            } else {
+                None
+            };
+            out.push(Scan {
+                a,
+                b,
+                da,
+                db,
+                extremum,
+            });
+            prev = db;
+        }
+        out
+    }
+
+    /// `min_s d(s)` and where it is: over the grid and every interior extremum.
+    pub fn minimum(&self) -> (f64, f64) {
+        let mut best = (0.0, f64::INFINITY);
+        for sc in self.scan() {
+            for (s, v) in [(sc.a, sc.da), (sc.b, sc.db)]
+                .into_iter()
+                .chain(sc.extremum)
+            {
+                if v < best.1 {
+                    best = (s, v);
+                }
+            }
+        }
+        best
+    }
+
+    /// The roots of `d(s) = level` in `[0, 1)`, sorted.
+    fn roots(&self, scans: &[Scan], level: f64) -> Vec<f64> {
+        let mut r = Vec::new();
+        for sc in scans {
+            let mut pieces = [(sc.a, sc.da, sc.b, sc.db), (0.0, 0.0, 0.0, 0.0)];
+            let mut count = 1;
+            if let Some((e, de)) = sc.extremum {
+                pieces[0] = (sc.a, sc.da, e, de);
+                pieces[1] = (e, de, sc.b, sc.db);
+                count = 2;
+            }
+            for &(a, fa, b, fb) in &pieces[..count] {
+                let (ga, gb) = (fa - level, fb - level);
+                if ga == 0.0 {
+                    r.push(a);
+                } else if ga * gb < 0.0 {
+                    r.push(illinois(|s| self.eval(s) - level, a, ga, b, gb));
+                }
+            }
+        }
+        r.retain(|s| *s < 1.0);
+        r.sort_by(f64::total_cmp);
+        r.dedup_by(|a, b| (*a - *b).abs() <= 1e-15);
+        r
+    }
+
+    /// The contact states over the period for backlash `b_l` (`∞`: no back flank), as
+    /// consecutive intervals covering `[0, 1)`; neighbours have different states except
+    /// possibly the first and the last (the period wraps).
+    pub fn intervals(&self, backlash: f64) -> Vec<ContactInterval> {
+        let scans = self.scan();
+        let mut cuts = self.roots(&scans, 0.0);
+        if backlash.is_finite() {
+            cuts.extend(self.roots(&scans, -backlash));
+            cuts.sort_by(f64::total_cmp);
+        }
+        cuts.insert(0, 0.0);
+        cuts.push(1.0);
+        let law = super::Backlash {
+            backlash,
+            damping: super::ContactDamping::Contact,
+        };
+        let mut out: Vec<ContactInterval> = Vec::with_capacity(cuts.len());
+        for w in cuts.windows(2) {
+            if w[1] <= w[0] {
+                continue;
+            }
+            let state = law.state(self.eval(0.5 * (w[0] + w[1])));
+            match out.last_mut() {
+                Some(last) if last.state == state => last.end = w[1],
+                _ => out.push(ContactInterval {
+                    start: w[0],
+                    end: w[1],
+                    state,
+                }),
+            }
+        }
+        out
+    }
+}
+
+struct Scan {
+    a: f64,
+    b: f64,
+    da: f64,
+    db: f64,
+    extremum: Option<(f64, f64)>,
+}
+
+/// The root of `f` in `[a, b]` with `f(a) = fa`, `f(b) = fb` of opposite signs, by the
+/// Illinois variant of regula falsi, to a bracket of a few ulps.
+pub(crate) fn illinois(
+    f: impl Fn(f64) -> f64,
+    mut a: f64,
+    mut fa: f64,
+    mut b: f64,
+    mut fb: f64,
+) -> f64 {
+    let mut side = 0i8;
+    for _ in 0..ROOT_ITERATIONS {
+        let mut c = b - fb * (b - a) / (fb - fa);
+        if !(c > a && c < b) {
+            c = 0.5 * (a + b);
+        }
+        let fc = f(c);
+        if fc == 0.0 || (b - a) <= 4.0 * f64::EPSILON * b.abs().max(1e-300) {
+            return c;
+        }
+        if (fc > 0.0) == (fa > 0.0) {
+            a = c;
+            fa = fc;
+            if side == -1 {
+                fb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = c;
+            fb = fc;
+            if side == 1 {
+                fa *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    0.5 * (a + b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `d = m + A cos 2πs`: roots and minimum in closed form.
+    #[test]
+    fn cosine_roots_states_and_minimum() {
+        let mut dte = Series::zeros(3);
+        dte.mean = 0.3;
+        dte.cos[0] = 1.0;
+        let d = Deflection::new(&dte, 1, None);
+        let (s, m) = d.minimum();
+        assert!((m + 0.7).abs() < 1e-15 && (s - 0.5).abs() < 1e-8, "{s} {m}");
+        let x = libm::acos(-0.3) / core::f64::consts::TAU;
+        let iv = d.intervals(f64::INFINITY);
+        assert_eq!(iv.len(), 3);
+        assert_eq!(iv[1].state, ContactState::Separated);
+        assert!((iv[1].start - x).abs() < 1e-14 && (iv[1].end - (1.0 - x)).abs() < 1e-14);
+        // back flank below −0.5: cos 2πs = −0.8
+        let y = libm::acos(-0.8) / core::f64::consts::TAU;
+        let iv = d.intervals(0.5);
+        let states: Vec<_> = iv.iter().map(|i| i.state).collect();
+        use ContactState::*;
+        assert_eq!(states, [Drive, Separated, Back, Separated, Drive]);
+        assert!((iv[2].start - y).abs() < 1e-13 && (iv[2].end - (1.0 - y)).abs() < 1e-13);
+    }
+
+    /// A grazing minimum between grid points is found (two roots 1e-4 apart).
+    #[test]
+    fn narrow_dip_between_grid_points() {
+        // d = 1 − cos(2π·8(s − s0)) shifted so its minimum −1e-8 sits off the grid
+        let n = 8;
+        let mut dte = Series::zeros(n);
+        let s0 = 0.3217;
+        let w = core::f64::consts::TAU * n as f64;
+        dte.mean = 1.0 - 1e-8;
+        dte.cos[n - 1] = -libm::cos(w * s0);
+        dte.sin[n - 1] = -libm::sin(w * s0);
+        let d = Deflection::new(&dte, 1, None);
+        let (s, m) = d.minimum();
+        assert!((m + 1e-8).abs() < 1e-15, "{m}");
+        let period = 1.0 / n as f64;
+        let k = libm::round((s - s0) / period);
+        assert!((s - s0 - k * period).abs() < 1e-7);
+        let iv = d.intervals(f64::INFINITY);
+        // eight dips, each separated
+        assert_eq!(
+            iv.iter()
+                .filter(|i| i.state == ContactState::Separated)
+                .count(),
+            8
+        );
+    }
+
+    /// With a static error, `d = δ − ε` and its minimum may sit at a node of `ε`.
+    #[test]
+    fn static_error_node_minimum() {
+        let e = PeriodicFn::from_table("e", &[0.0, 0.37], &[0.0, 2.0]).unwrap();
+        let eps = (e.clone(), e.derivative().unwrap());
+        let dte = Series::constant(1.5, 4);
+        let d = Deflection::new(&dte, 2, Some(&eps));
+        // ε peaks at τ = 0.37, i.e. s = 0.185 and 0.685 for ν = 2
+        let (s, m) = d.minimum();
+        assert!((m + 0.5).abs() < 1e-14, "{m}");
+        assert!(
+            (s - 0.185).abs() < 1e-14 || (s - 0.685).abs() < 1e-14,
+            "{s}"
+        );
+        let iv = d.intervals(f64::INFINITY);
+        let sep: f64 = iv
+            .iter()
+            .filter(|i| i.state == ContactState::Separated)
+            .map(|i| i.end - i.start)
+            .sum();
+        // ε ≥ 1.5 on τ ∈ [0.2775, 0.49625] (rise 2/0.37, fall 2/0.63): fraction 0.21875
+        let exact = (0.37 - 1.5 / 2.0 * 0.37) + (0.63 * (1.0 - 1.5 / 2.0));
+        assert!((sep - exact).abs() < 1e-13, "{sep} vs {exact}");
+    }
+}

@@ -1,0 +1,109 @@
+//! Contact metrics of any periodic solution (docs/model.md §11): the smallest mesh
+//! deflection, the shares of the period on the drive flank, separated and on the back
+//! flank, and the impact class.
+
+use alloc::format;
+
+use super::deflection::Deflection;
+use super::{ContactModel, ContactState};
+use crate::error::{Error, Result};
+use crate::model::GearModel;
+use crate::series::Series;
+
+/// Which flanks a periodic solution strikes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Impact {
+    /// Always on the drive flank (`d > 0` throughout).
+    None,
+    /// The teeth separate but never reach the back flank.
+    SingleSided,
+    /// The teeth separate and strike the back flank.
+    DoubleSided,
+}
+
+impl Impact {
+    /// The output spelling: `none`, `single-sided`, `double-sided`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Impact::None => "none",
+            Impact::SingleSided => "single-sided",
+            Impact::DoubleSided => "double-sided",
+        }
+    }
+}
+
+/// Contact metrics of one periodic solution (the JSON `contact` object).
+///
+/// For the linear model the states are those of its `d(τ)` against the drive flank alone
+/// (`b_l = ∞`): `separated_fraction` is then the share of the period over which the
+/// linear model has the teeth pulling on each other, and `contact_loss` says that the
+/// linear answer does not hold. For the backlash model they are the states the solution
+/// actually goes through.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactSummary {
+    /// The contact law the solution was computed with.
+    pub model: ContactModel,
+    /// `min_τ d(τ)`, `d = δ − ε`, m (exact to the round-off of the root finding).
+    pub min_deflection: f64,
+    /// `min_deflection < 0`: the teeth separate somewhere in the period (for the linear
+    /// model: the linear solution is not valid at this speed).
+    pub contact_loss: bool,
+    /// Share of the period with `d > 0`.
+    pub drive_fraction: f64,
+    /// Share with `−b_l < d ≤ 0`.
+    pub separated_fraction: f64,
+    /// Share with `d ≤ −b_l`.
+    pub back_fraction: f64,
+    /// `none`, `single-sided` or `double-sided`.
+    pub impact: Impact,
+}
+
+impl ContactSummary {
+    /// The metrics of the solution `dte` (harmonics of the period `ν t_c`, `ν =
+    /// subharmonic`) of `model` under the contact law `contact`. Refuses a series with
+    /// non-finite coefficients.
+    pub fn of(
+        model: &GearModel,
+        contact: &ContactModel,
+        dte: &Series,
+        subharmonic: usize,
+    ) -> Result<Self> {
+        if !dte.to_vec().iter().all(|v| v.is_finite()) {
+            return Err(Error::invalid(
+                "dte",
+                format!("the series has non-finite coefficients (mean {})", dte.mean),
+            ));
+        }
+        let d = Deflection::new(dte, subharmonic, model.static_error.as_ref());
+        let backlash = match contact {
+            ContactModel::Linear => f64::INFINITY,
+            ContactModel::Backlash(b) => b.backlash,
+        };
+        let (_, min_deflection) = d.minimum();
+        let (mut drive, mut sep, mut back) = (0.0, 0.0, 0.0);
+        for iv in d.intervals(backlash) {
+            let len = iv.end - iv.start;
+            match iv.state {
+                ContactState::Drive => drive += len,
+                ContactState::Separated => sep += len,
+                ContactState::Back => back += len,
+            }
+        }
+        let impact = if back > 0.0 || min_deflection <= -backlash {
+            Impact::DoubleSided
+        } else if min_deflection <= 0.0 {
+            Impact::SingleSided
+        } else {
+            Impact::None
+        };
+        Ok(ContactSummary {
+            model: *contact,
+            min_deflection,
+            contact_loss: min_deflection < 0.0,
+            drive_fraction: drive,
+            separated_fraction: sep,
+            back_fraction: back,
+            impact,
+        })
+    }
+}
