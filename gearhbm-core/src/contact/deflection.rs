@@ -21,6 +21,8 @@ const POINTS_PER_WAVE: usize = 8;
 const MIN_POINTS: usize = 64;
 /// Illinois iterations (each at least halves the bracket every second step).
 const ROOT_ITERATIONS: usize = 100;
+/// Bracket width (in periods) at which a root counts as found: a few ulps of `s ≈ 1`.
+const ROOT_BRACKET: f64 = 1e-15;
 
 /// One stretch of constant contact state, `[start, end)` in `s`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,46 +122,63 @@ impl<'a> Deflection<'a> {
         g
     }
 
-    /// Every grid interval `[a, b]` with `d` at both ends and `d′` just inside both ends,
-    /// and, where `d′` changes sign inside, the interior extremum `(s, d(s))`.
+    /// Every grid interval with `d` at both ends and `d′` just inside both ends.
     fn scan(&self) -> Vec<Scan> {
         let g = self.grid();
-        let mut out = Vec::with_capacity(g.len());
-        let mut prev = self.eval(g[0]);
-        for w in g.windows(2) {
-            let (a, b) = (w[0], w[1]);
-            let mid = 0.5 * (a + b);
-            let (da, db) = (prev, self.eval(b));
-            let (sa, sb) = (self.slope(a, mid), self.slope(b, mid));
-            let extremum = if (sa < 0.0 && sb > 0.0) || (sa > 0.0 && sb < 0.0) {
-                let e = illinois(|s| self.slope(s, mid), a, sa, b, sb);
-                Some((e, self.eval(e)))
-            } else {
-                None
-            };
-            out.push(Scan {
-                a,
-                b,
-                da,
-                db,
-                extremum,
-            });
-            prev = db;
-        }
-        out
+        let pts: Vec<(f64, f64, f64)> = g
+            .iter()
+            .map(|&s| {
+                let (v, dv) = self.dte_and_slope(s);
+                (s, v - self.eps_at(s), dv)
+            })
+            .collect();
+        pts.windows(2)
+            .map(|w| {
+                let ((a, da, va), (b, db, vb)) = (w[0], w[1]);
+                let e = self.eps_slope(0.5 * (a + b));
+                Scan {
+                    a,
+                    b,
+                    da,
+                    db,
+                    sa: va - e,
+                    sb: vb - e,
+                }
+            })
+            .collect()
     }
 
-    /// `min_s d(s)` and where it is: over the grid and every interior extremum.
+    /// The interior extremum of a grid interval where `d′` changes sign.
+    fn extremum(&self, sc: &Scan) -> Option<(f64, f64)> {
+        if (sc.sa < 0.0 && sc.sb > 0.0) || (sc.sa > 0.0 && sc.sb < 0.0) {
+            let mid = 0.5 * (sc.a + sc.b);
+            let e = illinois(|s| self.slope(s, mid), sc.a, sc.sa, sc.b, sc.sb);
+            Some((e, self.eval(e)))
+        } else {
+            None
+        }
+    }
+
+    /// `min_s d(s)` and where it is: over the grid and the interior minima of the grid
+    /// intervals that could go below the smallest grid value.
     pub fn minimum(&self) -> (f64, f64) {
+        let scans = self.scan();
         let mut best = (0.0, f64::INFINITY);
-        for sc in self.scan() {
-            for (s, v) in [(sc.a, sc.da), (sc.b, sc.db)]
-                .into_iter()
-                .chain(sc.extremum)
-            {
+        for sc in &scans {
+            for (s, v) in [(sc.a, sc.da), (sc.b, sc.db)] {
                 if v < best.1 {
                     best = (s, v);
                 }
+            }
+        }
+        for sc in &scans {
+            if sc.sa < 0.0
+                && sc.sb > 0.0
+                && sc.da.min(sc.db) - sc.dip() < best.1
+                && let Some((s, v)) = self.extremum(sc)
+                && v < best.1
+            {
+                best = (s, v);
             }
         }
         best
@@ -169,19 +188,25 @@ impl<'a> Deflection<'a> {
     fn roots(&self, scans: &[Scan], level: f64) -> Vec<f64> {
         let mut r = Vec::new();
         for sc in scans {
-            let mut pieces = [(sc.a, sc.da, sc.b, sc.db), (0.0, 0.0, 0.0, 0.0)];
-            let mut count = 1;
-            if let Some((e, de)) = sc.extremum {
-                pieces[0] = (sc.a, sc.da, e, de);
-                pieces[1] = (e, de, sc.b, sc.db);
-                count = 2;
-            }
+            let (ga, gb) = (sc.da - level, sc.db - level);
+            // a pair of roots hidden between same-sign ends needs an interior extremum
+            // that reaches the level: refine it only where the ends are within the
+            // largest possible excursion of the level
+            let hidden = ga * gb > 0.0
+                && ga.abs().min(gb.abs()) < sc.dip()
+                && ((ga > 0.0 && sc.sa < 0.0 && sc.sb > 0.0)
+                    || (ga < 0.0 && sc.sa > 0.0 && sc.sb < 0.0));
+            let ext = if hidden { self.extremum(sc) } else { None };
+            let pieces = match ext {
+                Some((e, de)) => [(sc.a, ga, e, de - level), (e, de - level, sc.b, gb)],
+                None => [(sc.a, ga, sc.b, gb), (0.0, 0.0, 0.0, 0.0)],
+            };
+            let count = if ext.is_some() { 2 } else { 1 };
             for &(a, fa, b, fb) in &pieces[..count] {
-                let (ga, gb) = (fa - level, fb - level);
-                if ga == 0.0 {
+                if fa == 0.0 {
                     r.push(a);
-                } else if ga * gb < 0.0 {
-                    r.push(illinois(|s| self.eval(s) - level, a, ga, b, gb));
+                } else if fa * fb < 0.0 {
+                    r.push(illinois(|s| self.eval(s) - level, a, fa, b, fb));
                 }
             }
         }
@@ -226,12 +251,22 @@ impl<'a> Deflection<'a> {
     }
 }
 
+/// One grid interval: ends, `d` at the ends, `d′` just inside the ends.
 struct Scan {
     a: f64,
     b: f64,
     da: f64,
     db: f64,
-    extremum: Option<(f64, f64)>,
+    sa: f64,
+    sb: f64,
+}
+
+impl Scan {
+    /// Twice the largest excursion of `d` beyond its end values inside the interval when
+    /// `|d′|` varies monotonically between the ends: `2 (b − a) max(|d′_a|, |d′_b|)`.
+    fn dip(&self) -> f64 {
+        2.0 * (self.b - self.a) * self.sa.abs().max(self.sb.abs())
+    }
 }
 
 /// The root of `f` in `[a, b]` with `f(a) = fa`, `f(b) = fb` of opposite signs, by the
@@ -250,7 +285,7 @@ pub(crate) fn illinois(
             c = 0.5 * (a + b);
         }
         let fc = f(c);
-        if fc == 0.0 || (b - a) <= 4.0 * f64::EPSILON * b.abs().max(1e-300) {
+        if fc == 0.0 || (b - a) <= ROOT_BRACKET {
             return c;
         }
         if (fc > 0.0) == (fa > 0.0) {

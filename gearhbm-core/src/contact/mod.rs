@@ -23,9 +23,11 @@
 //! with [`ContactDamping::Contact`] and `w ≡ 1` with [`ContactDamping::Always`]. Where
 //! `d > 0` over the whole period this is the linear equation of docs/model.md §3.
 
+pub mod branch;
 pub mod correction;
 pub mod deflection;
 pub mod harmonic_balance;
+pub mod stability;
 pub mod summary;
 
 pub use summary::{ContactSummary, Impact};

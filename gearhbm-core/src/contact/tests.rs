@@ -127,3 +127,212 @@ fn no_separation_is_the_linear_solution() {
     let _ = DVector::<f64>::zeros(1);
     let _ = ForceHarmonics::Exact;
 }
+
+#[test]
+#[ignore]
+fn timing() {
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    for force in [
+        ForceHarmonics::Exact,
+        ForceHarmonics::Aft { oversampling: 4 },
+    ] {
+        for n in [8usize, 16, 32, 64] {
+            let mut hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
+            hbm.force = force;
+            let t_c = m.mesh_period_rpm(15500.0);
+            let s = hbm.solve(n, t_c).unwrap();
+            let t0 = std::time::Instant::now();
+            let reps = 200;
+            for _ in 0..reps {
+                std::hint::black_box(hbm.linearize(n, t_c, &s.delta).unwrap());
+            }
+            let dt = t0.elapsed().as_secs_f64() / reps as f64;
+            let t0 = std::time::Instant::now();
+            for _ in 0..reps {
+                std::hint::black_box(hbm.correction(n, &s.delta));
+            }
+            let dc = t0.elapsed().as_secs_f64() / reps as f64;
+            let dte = super::harmonic_balance::to_series(&s.delta);
+            let t0 = std::time::Instant::now();
+            for _ in 0..reps {
+                let d = super::deflection::Deflection::new(&dte, 1, None);
+                std::hint::black_box(d.intervals(1e-4));
+            }
+            let di = t0.elapsed().as_secs_f64() / reps as f64;
+            println!(
+                "{force:?} N={n}: linearize {:.1} us, correction {:.1} us, intervals {:.1} us, newton its {}",
+                dt * 1e6,
+                dc * 1e6,
+                di * 1e6,
+                s.iterations
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn timing_parts() {
+    let m = nasa();
+    let n = 8;
+    let iv = [(0.2, 0.55)];
+    let t0 = std::time::Instant::now();
+    for _ in 0..200 {
+        std::hint::black_box(m.k_total.fourier_restricted(1, &iv, 2 * n));
+    }
+    println!(
+        "K restricted {:.1} us",
+        t0.elapsed().as_secs_f64() / 200.0 * 1e6
+    );
+    let t0 = std::time::Instant::now();
+    for _ in 0..200 {
+        std::hint::black_box(m.c_total.fourier_restricted(1, &iv, 2 * n));
+    }
+    println!(
+        "C restricted {:.1} us",
+        t0.elapsed().as_secs_f64() / 200.0 * 1e6
+    );
+    println!(
+        "K segs {} C segs {} roots per C seg {:?}",
+        m.k_total.segments().len(),
+        m.c_total.segments().len(),
+        m.c_total
+            .segments()
+            .iter()
+            .map(|s| s.roots.len())
+            .collect::<Vec<_>>()
+    );
+}
+
+#[test]
+#[ignore]
+fn gl_phase() {
+    let (x, w) = crate::quadrature::gauss_legendre(16);
+    for th in [4.0f64, 6.0, 8.0, 10.0, 12.0, 14.0] {
+        let mut q = num_complex::Complex64::new(0.0, 0.0);
+        for (a, b) in x.iter().zip(&w) {
+            q += num_complex::Complex64::from_polar(*b, -th * a);
+        }
+        let ex = (num_complex::Complex64::new(1.0, 0.0)
+            - num_complex::Complex64::from_polar(1.0, -th))
+            / num_complex::Complex64::new(0.0, th);
+        println!("{th} {:e}", (q - ex).norm());
+    }
+    println!("{:?}", x);
+    println!("{:?}", w);
+}
+
+#[test]
+#[ignore]
+fn perf_correction() {
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let n = 16;
+    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
+    let t_c = m.mesh_period_rpm(15500.0);
+    let s = hbm.solve(n, t_c).unwrap();
+    let t0 = std::time::Instant::now();
+    for _ in 0..5000 {
+        std::hint::black_box(hbm.correction(n, &s.delta));
+    }
+    println!(
+        "correction {:.1} us",
+        t0.elapsed().as_secs_f64() / 5000.0 * 1e6
+    );
+    let c = hbm.correction(n, &s.delta);
+    println!("{:?}", c.jumps);
+}
+
+#[test]
+#[ignore]
+fn perf_parts2() {
+    let m = nasa();
+    let iv = [(0.5158383990912361, 0.8678586980618255)];
+    let reps = 5000;
+    for h in [16usize, 32, 64] {
+        let t0 = std::time::Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(m.k_total.fourier_restricted(1, &iv, h));
+        }
+        let a = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
+        let t0 = std::time::Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(m.c_total.fourier_restricted(1, &iv, h));
+        }
+        let b = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
+        println!("h={h}: K {a:.1} us, C {b:.1} us");
+    }
+    println!("K knots {:?}", m.k_total.knots());
+    for s in m.c_total.segments() {
+        println!("{:?}", s);
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_branch() {
+    use super::branch::*;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let n: usize = std::env::var("N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(16);
+    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
+    let mut oracle = OrbitStability::new(&hbm);
+    let opts = SpeedBranchOptions {
+        order: n,
+        ..Default::default()
+    };
+    let t0 = std::time::Instant::now();
+    let b = continue_speed(
+        &hbm,
+        12000.0,
+        19000.0,
+        &opts,
+        Some(&mut oracle),
+        &mut |_| true,
+    )
+    .unwrap();
+    let dt = t0.elapsed().as_secs_f64();
+    let t0 = std::time::Instant::now();
+    let b2 = continue_speed(&hbm, 12000.0, 19000.0, &opts, None, &mut |_| true).unwrap();
+    let dt2 = t0.elapsed().as_secs_f64();
+    println!(
+        "points {} ({}) time {dt:.3} s, without stability {dt2:.3} s, stop {:?}",
+        b.points.len(),
+        b2.points.len(),
+        b.stop
+    );
+    for (i, p) in b.points.iter().enumerate() {
+        if i % 5 == 0
+            || p.fold
+            || b.period_doublings
+                .iter()
+                .any(|d| d.after_point == i || d.after_point + 1 == i)
+        {
+            let st = p
+                .stability
+                .as_ref()
+                .map(|s| (s.max_multiplier, s.stable, s.multipliers.clone()));
+            println!(
+                "{i} {:.2} |d1|={:.4e} mean={:.4e} min={:.4e} sep={:.3} back={:.3} fold={} st={:?}",
+                p.speed_rpm,
+                p.dte.amplitude(1),
+                p.dte.mean,
+                p.contact.min_deflection,
+                p.contact.separated_fraction,
+                p.contact.back_fraction,
+                p.fold,
+                st
+            );
+        }
+    }
+    for f in b.folds() {
+        println!("fold at {:.3} rpm", b.points[f].speed_rpm);
+    }
+    for d in &b.period_doublings {
+        println!("PD at {:.3} rpm after {}", d.speed_rpm, d.after_point);
+    }
+}

@@ -5,14 +5,52 @@ use alloc::vec::Vec;
 use num_complex::Complex64;
 
 use super::Segment;
-use crate::quadrature::gauss_legendre;
 
 /// Phase change `ω Δx` allowed in one quadrature panel. A 16-point Gauss–Legendre rule
-/// integrates `e^{-iωx}` over a panel with `|ωΔx| ≤ 4` to about 1e-20 relative, far
-/// below round-off.
-const PANEL_PHASE: f64 = 4.0;
-/// Points of the Gauss–Legendre rule used per panel.
-const PANEL_POINTS: usize = 16;
+/// integrates `e^{-iωx}` over a panel with `|ωΔx| ≤ 8` to round-off (measured: 9e-17
+/// relative at 8, 3e-16 at 14), so 8 keeps a margin for the smooth amplitude factors.
+const PANEL_PHASE: f64 = 8.0;
+/// Nodes of the 16-point Gauss–Legendre rule on `[0, 1]`, as
+/// [`crate::quadrature::gauss_legendre`]`(16)` computes them (a test checks they agree);
+/// kept as constants because the rule is needed for every panel of every restricted
+/// Fourier integral of the contact correction.
+const GL16_X: [f64; 16] = [
+    0.005299532504175031,
+    0.0277124884633837,
+    0.06718439880608412,
+    0.1222977958224985,
+    0.19106187779867811,
+    0.2709916111713863,
+    0.35919822461037054,
+    0.4524937450811813,
+    0.5475062549188188,
+    0.6408017753896295,
+    0.7290083888286136,
+    0.8089381222013219,
+    0.8777022041775016,
+    0.9328156011939159,
+    0.9722875115366163,
+    0.994700467495825,
+];
+/// Weights of the same rule.
+const GL16_W: [f64; 16] = [
+    0.013576229705877029,
+    0.031126761969323888,
+    0.04757925584124645,
+    0.06231448562776697,
+    0.07479799440828841,
+    0.08457825969750128,
+    0.0913017075224618,
+    0.09472530522753424,
+    0.09472530522753424,
+    0.0913017075224618,
+    0.08457825969750128,
+    0.07479799440828841,
+    0.06231448562776697,
+    0.04757925584124645,
+    0.031126761969323888,
+    0.013576229705877029,
+];
 
 /// `∫₀ʰ x^k e^{−iωx} dx` for `k = 0..=deg`.
 ///
@@ -24,15 +62,17 @@ pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Com
     out.clear();
     let wh = omega * h;
     if wh.abs() < 2.0 {
+        let mut hk1 = 1.0;
         for k in 0..=deg {
+            hk1 *= h;
             // Σ_m (−iω)^m h^{m+k+1} / (m! (m+k+1))
-            let mut term = Complex64::new(libm::pow(h, (k + 1) as f64), 0.0); // (−iωh)^m/m! · h^{k+1}
+            let mut term = Complex64::new(hk1, 0.0); // (−iωh)^m/m! · h^{k+1}
             let mut sum = term / (k as f64 + 1.0);
             for m in 1..60 {
                 term *= Complex64::new(0.0, -wh) / m as f64;
                 let add = term / (m + k + 1) as f64;
                 sum += add;
-                if add.norm() <= 1e-18 * sum.norm() {
+                if add.norm_sqr() <= 1e-36 * sum.norm_sqr() {
                     break;
                 }
             }
@@ -57,13 +97,20 @@ pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Com
 /// harmonics of a period of `ν` mesh cycles).
 pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, omega1: f64, acc: &mut [Complex64]) {
     let mut moments = Vec::new();
-    let deg = seg.poly.len().saturating_sub(1);
-    if !seg.poly.is_empty() {
+    // trailing zero coefficients (products of pieces keep them) cost moments for nothing
+    let used = seg
+        .poly
+        .iter()
+        .rposition(|c| *c != 0.0)
+        .map_or(0, |i| i + 1);
+    let poly = &seg.poly[..used];
+    let deg = used.saturating_sub(1);
+    if !poly.is_empty() {
         for (n, a) in acc.iter_mut().enumerate() {
             let w = omega1 * n as f64;
             monomial_moments(w, len, deg, &mut moments);
             let mut s = Complex64::new(0.0, 0.0);
-            for (c, m) in seg.poly.iter().zip(&moments) {
+            for (c, m) in poly.iter().zip(&moments) {
                 s += m * *c;
             }
             *a += s * Complex64::from_polar(1.0, -w * start);
@@ -105,11 +152,10 @@ fn accumulate_root(
     let dxdu_max = 2.0 * ua.max(ub) / l1.abs();
     let span = (ub - ua).abs();
     let panels = (libm::ceil(wmax * dxdu_max * span / PANEL_PHASE) as usize).max(2);
-    let (gx, gw) = gauss_legendre(PANEL_POINTS);
     let du = (ub - ua) / panels as f64;
     for p in 0..panels {
         let u0 = ua + du * p as f64;
-        for (x01, w01) in gx.iter().zip(&gw) {
+        for (x01, w01) in GL16_X.iter().zip(&GL16_W) {
             let u = u0 + du * x01;
             let x = (u * u - l0) / l1;
             let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
@@ -127,6 +173,14 @@ fn accumulate_root(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gauss_legendre_constants() {
+        let (x, w) = crate::quadrature::gauss_legendre(16);
+        for j in 0..16 {
+            assert!((x[j] - GL16_X[j]).abs() <= 1e-16 && (w[j] - GL16_W[j]).abs() <= 1e-16);
+        }
+    }
 
     #[test]
     fn moments_agree_across_the_switch() {

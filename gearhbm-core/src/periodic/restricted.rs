@@ -25,7 +25,7 @@ impl PeriodicFn {
         let mut part = alloc::vec![Complex64::new(0.0, 0.0); acc.len()];
         for &(a, b) in intervals {
             let (ta, tb) = (a.max(0.0) * nu as f64, b.min(1.0) * nu as f64);
-            if !(tb > ta) {
+            if tb <= ta || tb.is_nan() || ta.is_nan() {
                 continue;
             }
             let first = libm::floor(ta) as usize;

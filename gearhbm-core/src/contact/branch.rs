@@ -1,0 +1,384 @@
+//! Continuation of the nonlinear harmonic balance in speed (docs/model.md §11): from the
+//! solution at one speed, through the folds of the resonance, to another speed; every
+//! point with its Floquet stability, folds and period doubling reported.
+//!
+//! The unknowns are `u = Δ/δ_s` and `λ = f/f_1` (`f = 1/t_c` the mesh frequency, `f_1`
+//! its value at the start, `δ_s` the larger of `|A_0|` and `|δ_1|` there), so that both
+//! are of order one in the arclength metric of [`crate::continuation`].
+
+use alloc::vec::Vec;
+use nalgebra::DVector;
+
+use super::harmonic_balance::{BacklashHbm, to_series};
+use super::stability::{VariationalCoefficients, orbit_shooting_options, orbit_stability};
+use super::{ContactModel, ContactSummary};
+use crate::continuation::{
+    Branch, BranchPoint, ContinuationOptions, ContinuationProblem, Linearization, StopReason,
+    continue_branch,
+};
+use crate::error::{Error, Result};
+use crate::model::check_speed;
+use crate::series::Series;
+use crate::solution::Stability;
+use crate::time::ShootingOptions;
+
+/// Maps a periodic solution to its Floquet stability: `(δ, ν, pinion rpm) → Stability`.
+/// [`OrbitStability`] is the harmonic balance one; a shooting-based monodromy (with
+/// saltation matrices) plugs in the same way.
+pub trait StabilityOracle {
+    /// The stability of the orbit `dte` (harmonics of the period `ν t_c`) at `rpm`.
+    fn stability(&mut self, dte: &Series, nu: usize, rpm: f64) -> Result<Stability>;
+}
+
+impl<F: FnMut(&Series, usize, f64) -> Result<Stability>> StabilityOracle for F {
+    fn stability(&mut self, dte: &Series, nu: usize, rpm: f64) -> Result<Stability> {
+        self(dte, nu, rpm)
+    }
+}
+
+/// Stability from the variational equation along the harmonic balance orbit
+/// ([`orbit_stability`]).
+pub struct OrbitStability<'h, 'a> {
+    hbm: &'h BacklashHbm<'a>,
+    coef: VariationalCoefficients,
+    /// Integrator settings of the pieces.
+    pub shooting: ShootingOptions,
+}
+
+impl<'h, 'a> OrbitStability<'h, 'a> {
+    /// For the model and contact law of `hbm`.
+    pub fn new(hbm: &'h BacklashHbm<'a>) -> Self {
+        OrbitStability {
+            hbm,
+            coef: VariationalCoefficients::new(hbm.model(), hbm.law()),
+            shooting: orbit_shooting_options(),
+        }
+    }
+}
+
+impl StabilityOracle for OrbitStability<'_, '_> {
+    fn stability(&mut self, dte: &Series, nu: usize, rpm: f64) -> Result<Stability> {
+        let m = self.hbm.model();
+        orbit_stability(
+            m,
+            self.hbm.law(),
+            &self.coef,
+            dte,
+            nu,
+            m.mesh_period_rpm(rpm),
+            &self.shooting,
+        )
+    }
+}
+
+/// The harmonic balance residual at order `n` in the scaled unknowns of the module
+/// documentation, as a [`ContinuationProblem`] (also usable for a single corrected solve).
+pub struct SpeedProblem<'h, 'a> {
+    hbm: &'h BacklashHbm<'a>,
+    order: usize,
+    /// `δ_s`, m.
+    pub delta_scale: f64,
+    /// `f_1`, Hz.
+    pub frequency_scale: f64,
+    /// The pinion speed at `λ = 1`, rpm (`t_c ∝ 1/rpm`, so `λ = rpm/rpm_1`).
+    rpm_scale: f64,
+    force_scale: f64,
+}
+
+impl<'h, 'a> SpeedProblem<'h, 'a> {
+    /// At order `n` with deflection scale `δ_s` (m) and `λ = 1` at pinion speed `rpm_1`.
+    pub fn new(hbm: &'h BacklashHbm<'a>, order: usize, delta_scale: f64, rpm_1: f64) -> Self {
+        SpeedProblem {
+            hbm,
+            order,
+            delta_scale,
+            frequency_scale: 1.0 / hbm.model().mesh_period_rpm(rpm_1),
+            rpm_scale: rpm_1,
+            force_scale: hbm.model().f_e,
+        }
+    }
+
+    /// Pinion speed (rpm) of `λ`.
+    pub fn rpm(&self, lambda: f64) -> f64 {
+        lambda * self.rpm_scale
+    }
+
+    /// `λ` of a pinion speed.
+    pub fn lambda(&self, rpm: f64) -> f64 {
+        rpm / self.rpm_scale
+    }
+}
+
+impl ContinuationProblem for SpeedProblem<'_, '_> {
+    fn dim(&self) -> usize {
+        2 * self.order + 1
+    }
+
+    fn residual(&mut self, u: &DVector<f64>, lambda: f64) -> Result<DVector<f64>> {
+        Ok(self.linearize(u, lambda)?.residual)
+    }
+
+    fn linearize(&mut self, u: &DVector<f64>, lambda: f64) -> Result<Linearization> {
+        if !(lambda.is_finite() && lambda > 0.0) {
+            return Err(Error::invalid(
+                "speed_rpm",
+                "the continuation reached a non-positive speed",
+            ));
+        }
+        let t_c = 1.0 / (lambda * self.frequency_scale);
+        let delta = u * self.delta_scale;
+        let lin = self.hbm.linearize(self.order, t_c, &delta)?;
+        let fs = 1.0 / self.force_scale;
+        Ok(Linearization {
+            residual: lin.residual * fs,
+            du: lin.jacobian * (self.delta_scale * fs),
+            dlambda: lin.d_frequency * (self.frequency_scale * fs),
+        })
+    }
+}
+
+/// One point of a speed branch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedPoint {
+    /// Pinion speed, rpm.
+    pub speed_rpm: f64,
+    /// Mesh period `t_c`, s.
+    pub mesh_period: f64,
+    /// `δ`, harmonics of the period `ν t_c`, m.
+    pub dte: Series,
+    /// Contact metrics.
+    pub contact: ContactSummary,
+    /// Floquet stability (when an oracle was given and it succeeded).
+    pub stability: Option<Stability>,
+    /// A located fold (turning point in speed).
+    pub fold: bool,
+    /// `d(rpm)/ds` along the branch (sign: the direction the branch travels in speed).
+    pub drpm_ds: f64,
+}
+
+/// A bifurcation found from the multipliers between two consecutive points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bifurcation {
+    /// Index of the point before it.
+    pub after_point: usize,
+    /// Speed by linear interpolation of `Π_k (1 + μ_k)` (period doubling) between the
+    /// two points, rpm.
+    pub speed_rpm: f64,
+}
+
+/// A continued branch in speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedBranch {
+    /// Order `N`.
+    pub order: usize,
+    /// Subharmonic index `ν`.
+    pub subharmonic: usize,
+    /// The points along the branch.
+    pub points: Vec<SpeedPoint>,
+    /// Period-doubling points: a real multiplier through −1 (`Π (1 + μ_k)` changes sign).
+    pub period_doublings: Vec<Bifurcation>,
+    /// Why the continuation ended.
+    pub stop: StopReason,
+}
+
+impl SpeedBranch {
+    /// Indices of the folds.
+    pub fn folds(&self) -> Vec<usize> {
+        (0..self.points.len())
+            .filter(|&i| self.points[i].fold)
+            .collect()
+    }
+}
+
+/// Settings of [`continue_speed`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpeedBranchOptions {
+    /// Order `N` along the whole branch.
+    pub order: usize,
+    /// The branch ends where the speed leaves `[min_rpm, max_rpm]`; one of them is the
+    /// target `to_rpm`, the other is this far beyond the start (default: the start speed
+    /// divided or multiplied by 4), so that the branch may turn back past its start.
+    pub beyond_start: f64,
+    /// The arclength and Newton settings (`lambda_min`, `lambda_max`, `direction` are set
+    /// from the speeds).
+    pub continuation: ContinuationOptions,
+}
+
+impl Default for SpeedBranchOptions {
+    fn default() -> Self {
+        SpeedBranchOptions {
+            order: 16,
+            beyond_start: 4.0,
+            continuation: ContinuationOptions {
+                step: 0.01,
+                max_step: 0.05,
+                min_step: 1e-7,
+                max_points: 2000,
+                tolerance: 1e-10,
+                max_iterations: 8,
+                max_turn: 0.2,
+                ..Default::default()
+            },
+        }
+    }
+}
+
+/// Follows the periodic solution of `hbm` from `from_rpm` (the solution Newton reaches
+/// there from the linear one) until the speed reaches `to_rpm`, through its folds, at
+/// order `options.order`. Every point gets its contact metrics and, when `stability` is
+/// given, its multipliers; `progress` sees every accepted point (return `false` to stop).
+pub fn continue_speed(
+    hbm: &BacklashHbm<'_>,
+    from_rpm: f64,
+    to_rpm: f64,
+    options: &SpeedBranchOptions,
+    stability: Option<&mut dyn StabilityOracle>,
+    progress: &mut dyn FnMut(&SpeedPoint) -> bool,
+) -> Result<SpeedBranch> {
+    continue_speed_from(hbm, None, from_rpm, to_rpm, options, stability, progress)
+}
+
+/// [`continue_speed`] from the solution Newton reaches at `from_rpm` from `start`
+/// (harmonics of the period `ν t_c`, padded or truncated to the order) instead of from
+/// the linear solution: a branch found otherwise, e.g. a period-2 orbit (`ν = 2`) seeded
+/// by a transient.
+pub fn continue_speed_from(
+    hbm: &BacklashHbm<'_>,
+    start: Option<&Series>,
+    from_rpm: f64,
+    to_rpm: f64,
+    options: &SpeedBranchOptions,
+    mut stability: Option<&mut dyn StabilityOracle>,
+    progress: &mut dyn FnMut(&SpeedPoint) -> bool,
+) -> Result<SpeedBranch> {
+    check_speed("continue.from", from_rpm)?;
+    check_speed("continue.to", to_rpm)?;
+    if from_rpm == to_rpm {
+        return Err(Error::invalid(
+            "continue.to",
+            "must differ from the start speed",
+        ));
+    }
+    let n = options.order;
+    if n == 0 || n > hbm.max_order() {
+        return Err(Error::invalid(
+            "solver.order",
+            alloc::format!("order {n} is outside 1..={}", hbm.max_order()),
+        ));
+    }
+    if !(options.beyond_start.is_finite() && options.beyond_start > 1.0) {
+        return Err(Error::invalid(
+            "continue.beyond_start",
+            "must be a finite factor above 1",
+        ));
+    }
+    let model = hbm.model();
+    let t_c = model.mesh_period_rpm(from_rpm);
+    let start = match start {
+        None => hbm.solve(n, t_c)?,
+        Some(s) => {
+            let guess = super::harmonic_balance::resize(&DVector::from_vec(s.to_vec()), n);
+            hbm.solve_from(n, t_c, &guess)?
+        }
+    };
+    let s0 = to_series(&start.delta);
+    let delta_scale = s0
+        .mean
+        .abs()
+        .max(s0.amplitude(hbm.subharmonic()))
+        .max(f64::MIN_POSITIVE);
+    let mut problem = SpeedProblem::new(hbm, n, delta_scale, from_rpm);
+    let (lo, hi) = if to_rpm > from_rpm {
+        (from_rpm / options.beyond_start, to_rpm)
+    } else {
+        (to_rpm, from_rpm * options.beyond_start)
+    };
+    let mut copts = options.continuation.clone();
+    copts.lambda_min = problem.lambda(lo);
+    copts.lambda_max = problem.lambda(hi);
+    copts.direction = if to_rpm > from_rpm { 1.0 } else { -1.0 };
+    let law = ContactModel::Backlash(*hbm.law());
+    let nu = hbm.subharmonic();
+    let to_point = |problem: &SpeedProblem<'_, '_>, p: &BranchPoint| -> Result<SpeedPoint> {
+        let delta = &p.u * problem.delta_scale;
+        let dte = to_series(&delta);
+        let rpm = problem.rpm(p.lambda);
+        let contact = ContactSummary::of(model, &law, &dte, nu)?;
+        Ok(SpeedPoint {
+            speed_rpm: rpm,
+            mesh_period: model.mesh_period_rpm(rpm),
+            dte,
+            contact,
+            stability: None,
+            fold: p.fold,
+            drpm_ds: p.dlambda_ds() * rpm / p.lambda,
+        })
+    };
+    let mut cancelled = false;
+    let branch: Branch = {
+        let shadow = SpeedProblem::new(hbm, n, delta_scale, from_rpm);
+        let mut wrapped = |p: &BranchPoint| -> bool {
+            match to_point(&shadow, p) {
+                Ok(sp) => {
+                    let go = progress(&sp);
+                    cancelled |= !go;
+                    go
+                }
+                Err(_) => true,
+            }
+        };
+        continue_branch(
+            &mut problem,
+            &(start.delta / delta_scale),
+            1.0,
+            &copts,
+            &mut wrapped,
+        )?
+    };
+    let _ = cancelled;
+    let mut points = Vec::with_capacity(branch.points.len());
+    for p in &branch.points {
+        let mut sp = to_point(&problem, p)?;
+        if let Some(oracle) = stability.as_deref_mut() {
+            sp.stability = oracle.stability(&sp.dte, nu, sp.speed_rpm).ok();
+        }
+        points.push(sp);
+    }
+    let period_doublings = crossings(&points, -1.0);
+    Ok(SpeedBranch {
+        order: n,
+        subharmonic: nu,
+        points,
+        period_doublings,
+        stop: branch.stop,
+    })
+}
+
+/// `Π_k (z − μ_k)` (real for conjugate pairs): its sign changes where a real multiplier
+/// passes through `z`.
+fn characteristic(st: &Stability, z: f64) -> f64 {
+    let mut p = num_complex::Complex64::new(1.0, 0.0);
+    for m in &st.multipliers {
+        p *= num_complex::Complex64::new(z, 0.0) - m;
+    }
+    p.re
+}
+
+/// Where a real multiplier passes through `z` between consecutive points.
+fn crossings(points: &[SpeedPoint], z: f64) -> Vec<Bifurcation> {
+    let mut out = Vec::new();
+    for (i, w) in points.windows(2).enumerate() {
+        let (Some(a), Some(b)) = (&w[0].stability, &w[1].stability) else {
+            continue;
+        };
+        let (pa, pb) = (characteristic(a, z), characteristic(b, z));
+        if pa * pb < 0.0 {
+            let f = pa / (pa - pb);
+            out.push(Bifurcation {
+                after_point: i,
+                speed_rpm: w[0].speed_rpm + f * (w[1].speed_rpm - w[0].speed_rpm),
+            });
+        }
+    }
+    out
+}

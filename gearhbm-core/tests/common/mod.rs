@@ -1,0 +1,79 @@
+//! Shared fixtures of the contact tests: the nasa-like case (the values of
+//! `examples/cases/nasa-like.toml`), a low-torque unequal pair with a small backlash, and
+//! an independent time-domain reference ([`rk4`]).
+
+#![allow(dead_code)]
+
+pub mod rk4;
+
+use gearhbm_core::geometry::PairInput;
+use gearhbm_core::model::{GearInput, GearModel};
+use gearhbm_core::stiffness::StiffnessInput;
+
+/// `examples/cases/nasa-like.toml`.
+pub fn nasa_like_input() -> GearInput {
+    GearInput {
+        pair: PairInput {
+            pinion_teeth: 28,
+            gear_teeth: 28,
+            base_radius_pinion: 0.04176934,
+            base_radius_gear: 0.04176934,
+            outside_radius_pinion: 0.047625,
+            outside_radius_gear: 0.047625,
+            center_distance: 0.0889,
+            pressure_angle: 20f64.to_radians(),
+        },
+        inertia_pinion: 2.0e-4,
+        inertia_gear: 2.0e-4,
+        torque_pinion: 62.14,
+        torque_gear: None,
+        friction_coefficient: 0.04,
+        damping_ratio: 0.05,
+        stiffness: StiffnessInput::Profile {
+            rho: vec![0.0, 0.1, 0.3, 0.64, 1.0, 1.34, 1.54, 1.64],
+            k: vec![1.5e7, 4.0e7, 8.0e7, 9.5e7, 9.5e7, 8.0e7, 4.0e7, 1.5e7],
+        },
+        static_error: None,
+    }
+}
+
+pub fn nasa_like() -> GearModel {
+    GearModel::new(&nasa_like_input()).unwrap()
+}
+
+/// An unequal pair (25/40 teeth, module 3 mm, unequal inertias, so the friction factor
+/// has `b ≠ 0`) at a low torque, with a static transmission error: with a small backlash
+/// its resonance strikes both flanks.
+pub fn low_torque_input() -> GearInput {
+    let m = 0.003;
+    let alpha = 20f64.to_radians();
+    let (zp, zg) = (25.0, 40.0);
+    let (rp, rg) = (m * zp / 2.0, m * zg / 2.0);
+    GearInput {
+        pair: PairInput {
+            pinion_teeth: 25,
+            gear_teeth: 40,
+            base_radius_pinion: rp * alpha.cos(),
+            base_radius_gear: rg * alpha.cos(),
+            outside_radius_pinion: rp + m,
+            outside_radius_gear: rg + m,
+            center_distance: rp + rg,
+            pressure_angle: alpha,
+        },
+        inertia_pinion: 1.0e-4,
+        inertia_gear: 6.0e-4,
+        torque_pinion: 8.0,
+        torque_gear: None,
+        friction_coefficient: 0.06,
+        damping_ratio: 0.04,
+        stiffness: StiffnessInput::Profile {
+            rho: vec![0.0, 0.2, 0.6, 1.0, 1.4, 1.7],
+            k: vec![2.0e7, 6.0e7, 9.0e7, 9.0e7, 6.0e7, 2.0e7],
+        },
+        static_error: Some((vec![0.0, 0.3, 0.7], vec![0.5e-6, -0.5e-6, 0.2e-6])),
+    }
+}
+
+pub fn low_torque() -> GearModel {
+    GearModel::new(&low_torque_input()).unwrap()
+}
