@@ -199,26 +199,54 @@ impl<'a> BacklashHbm<'a> {
 
     /// `R`, `∂R/∂Δ`, `∂R/∂f` at order `n`, mesh period `t_c` (s).
     pub fn linearize(&self, n: usize, t_c: f64, delta: &DVector<f64>) -> Result<HbmLinearization> {
+        Ok(self.linearize_homotopy(n, t_c, delta, 1.0)?.0)
+    }
+
+    /// The same for the homotopy `R_θ = R_linear + θ (R − R_linear)` from the linear model
+    /// (`θ = 0`) to the backlash model (`θ = 1`), and `∂R_θ/∂θ = R − R_linear` (the
+    /// projected contact correction).
+    pub fn linearize_homotopy(
+        &self,
+        n: usize,
+        t_c: f64,
+        delta: &DVector<f64>,
+        theta: f64,
+    ) -> Result<(HbmLinearization, DVector<f64>)> {
         self.check(n, t_c, delta)?;
         let sys = self.operator.at_order(n, t_c);
         let mut jac = sys.matrix;
         let nu = self.nu as f64;
         let w = core::f64::consts::TAU / (nu * t_c);
         let dim = 2 * n + 1;
-        let damping = self.operator.damping.view((0, 0), (dim, dim));
-        let mut dw_mat = damping.into_owned();
+        let mut dw_mat = self.operator.damping.view((0, 0), (dim, dim)).into_owned();
+        let mut residual = &jac * delta - &sys.rhs;
         let corr = self.correction(n, delta);
-        let mut extra = DVector::zeros(dim);
+        let mut dtheta = DVector::zeros(dim);
         let mut extra_rate = DVector::zeros(dim);
         if corr.active {
             let mk = multiplication_matrix(n, &|q| corr.stiffness.coef(q));
             let mc = times_derivative(&multiplication_matrix(n, &|q| corr.damping.coef(q)));
-            jac += &mk + &mc * w;
-            dw_mat += &mc;
-            extra = DVector::from_vec(corr.force.to_vec());
+            let mut cj = &mk + &mc * w;
             extra_rate = DVector::from_vec(corr.force_rate.to_vec());
+            dtheta = &cj * delta + DVector::from_vec(corr.force.to_vec()) + &extra_rate / t_c;
+            for &(s, jump) in &corr.jumps {
+                let coef = jump / (nu * t_c);
+                let mut phi = DVector::zeros(dim);
+                phi[0] = 1.0;
+                for q in 1..=n {
+                    let x = core::f64::consts::TAU * q as f64 * s;
+                    phi[2 * q - 1] = libm::cos(x);
+                    phi[2 * q] = libm::sin(x);
+                }
+                let mut psi = &phi * 2.0;
+                psi[0] = 1.0;
+                cj.ger(coef, &psi, &phi, 1.0);
+            }
+            jac += cj * theta;
+            dw_mat += mc * theta;
+            residual += &dtheta * theta;
+            extra_rate *= theta;
         }
-        let mut residual = &jac * delta - &sys.rhs + &extra + &extra_rate / t_c;
         // ∂R/∂f: Ω_f = 2π f/ν
         let dwdf = core::f64::consts::TAU / nu;
         let mut d_frequency = &dw_mat * delta * dwdf;
@@ -229,32 +257,21 @@ impl<'a> BacklashHbm<'a> {
         }
         d_frequency -= self.operator.rhs_rate.rows(0, dim);
         d_frequency += &extra_rate;
-        for &(s, jump) in &corr.jumps {
-            let coef = jump / (nu * t_c);
-            let mut phi = DVector::zeros(dim);
-            phi[0] = 1.0;
-            for q in 1..=n {
-                let x = core::f64::consts::TAU * q as f64 * s;
-                phi[2 * q - 1] = libm::cos(x);
-                phi[2 * q] = libm::sin(x);
-            }
-            let mut psi = &phi * 2.0;
-            psi[0] = 1.0;
-            jac.ger(coef, &psi, &phi, 1.0);
-        }
         if !residual.iter().all(|v| v.is_finite()) {
-            residual.fill(f64::NAN);
             return Err(Error::convergence(
                 "nonlinear harmonic balance",
                 "the residual is not finite",
             ));
         }
-        Ok(HbmLinearization {
-            residual,
-            jacobian: jac,
-            d_frequency,
-            contact_loss: corr.active,
-        })
+        Ok((
+            HbmLinearization {
+                residual,
+                jacobian: jac,
+                d_frequency,
+                contact_loss: corr.active,
+            },
+            dtheta,
+        ))
     }
 
     /// The linear (no separation) Galerkin solution at order `n`.

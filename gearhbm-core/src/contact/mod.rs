@@ -27,9 +27,11 @@ pub mod branch;
 pub mod correction;
 pub mod deflection;
 pub mod harmonic_balance;
+pub mod solve;
 pub mod stability;
 pub mod summary;
 
+pub use solve::{BacklashSolution, BacklashSolver, Start};
 pub use summary::{ContactSummary, Impact};
 
 use alloc::format;

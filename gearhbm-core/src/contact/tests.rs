@@ -9,43 +9,6 @@ pub(crate) fn nasa() -> GearModel {
 }
 
 #[test]
-#[ignore]
-fn explore() {
-    let m = nasa();
-    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let hbm = BacklashHbm::new(&m, law, 32, 1).unwrap();
-    for rpm in [
-        8000.0, 9000.0, 10000.0, 11000.0, 12000.0, 13000.0, 13500.0, 14000.0, 14500.0, 15000.0,
-        15500.0, 16000.0, 17000.0, 18000.0, 19000.0,
-    ] {
-        let t_c = m.mesh_period_rpm(rpm);
-        for n in [8, 16, 32] {
-            let lin = hbm.linear_solution(n, t_c).unwrap();
-            match hbm.solve(n, t_c) {
-                Ok(s) => {
-                    let d = super::harmonic_balance::to_series(&s.delta);
-                    let sum = ContactSummary::of(&m, &ContactModel::Backlash(law), &d, 1).unwrap();
-                    println!(
-                        "{rpm} N={n} it={} |d1|={:.4e} lin|d1|={:.4e} mean={:.4e} min={:.4e} sep={:.3} back={:.3}",
-                        s.iterations,
-                        d.amplitude(1),
-                        super::harmonic_balance::to_series(&lin).amplitude(1),
-                        d.mean,
-                        sum.min_deflection,
-                        sum.separated_fraction,
-                        sum.back_fraction
-                    );
-                }
-                Err(e) => println!("{rpm} N={n} error {e}"),
-            }
-        }
-    }
-}
-
-/// `∂R/∂Δ` and `∂R/∂f` against central differences, at a state with separation and
-/// back contact (the linear solution at 15,500 rpm with a small backlash, so that its
-/// `d` crosses both levels), for both damping laws and with a static error.
-#[test]
 fn jacobian_matches_finite_differences() {
     let mut input = nasa_input();
     input.static_error = Some((alloc::vec![0.0, 0.4], alloc::vec![1.0e-6, -0.5e-6]));
@@ -128,211 +91,113 @@ fn no_separation_is_the_linear_solution() {
     let _ = ForceHarmonics::Exact;
 }
 
+/// `min_deflection` and the fractions of linear solutions against a dense evaluation of
+/// `d(τ)` (20,000 points), at speeds below, inside and above the contact-loss range of
+/// nasa-like (≈ 14,000–17,500 rpm).
 #[test]
-#[ignore]
-fn timing() {
+fn linear_contact_summary_against_dense_sampling() {
+    use crate::hbm::SolverOptions;
+    use crate::solver::Solver;
+    let m = nasa();
+    let solver = Solver::new(&m, SolverOptions::default()).unwrap();
+    for (rpm, loss) in [(13000.0, false), (15500.0, true), (18500.0, false)] {
+        let dte = solver.solve(rpm).unwrap().dte;
+        let s = ContactSummary::of(&m, &ContactModel::Linear, &dte, 1).unwrap();
+        assert_eq!(s.contact_loss, loss, "{rpm}");
+        let samples = 20_000;
+        let h = 1.0 / samples as f64;
+        let (mut dense_min, mut sep) = (f64::INFINITY, 0usize);
+        for j in 0..samples {
+            let v = dte.eval(j as f64 * h);
+            dense_min = dense_min.min(v);
+            sep += usize::from(v <= 0.0);
+        }
+        // between samples d dips below the sampled minimum by at most max|d″| h²/8,
+        // max|d″| ≤ Σ (2πn)² |δ_n|
+        let d2: f64 = (1..=dte.harmonics())
+            .map(|n| (core::f64::consts::TAU * n as f64).powi(2) * dte.amplitude(n))
+            .sum();
+        let bound = d2 * h * h / 8.0;
+        assert!(s.min_deflection <= dense_min + 1e-18, "{rpm}");
+        assert!(
+            dense_min - s.min_deflection <= bound + 1e-18,
+            "{rpm}: {} vs {dense_min}",
+            s.min_deflection
+        );
+        // the requirement: right to 1e-3 of the mean deflection
+        assert!((dense_min - s.min_deflection).abs() < 1e-3 * dte.mean);
+        // each switching instant moves the sampled count by at most one sample
+        let dense_sep = sep as f64 * h;
+        assert!(
+            (s.separated_fraction - dense_sep).abs() <= 2.0 * h + 1e-12,
+            "{rpm}: {} vs {dense_sep}",
+            s.separated_fraction
+        );
+        assert!((s.drive_fraction + s.separated_fraction - 1.0).abs() < 1e-12);
+        assert_eq!(s.back_fraction, 0.0);
+        let expect = if loss {
+            Impact::SingleSided
+        } else {
+            Impact::None
+        };
+        assert_eq!(s.impact, expect);
+    }
+}
+
+/// Without separation the orbit's multipliers are those of the linear shooting
+/// reference (the same variational equation, integrated piecewise instead of at once).
+#[test]
+fn stability_without_separation_is_the_linear_monodromy() {
+    use crate::hbm::{Method, SolverOptions, Variant};
+    use crate::solver::Solver;
     let m = nasa();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    for force in [
-        ForceHarmonics::Exact,
-        ForceHarmonics::Aft { oversampling: 4 },
-    ] {
-        for n in [8usize, 16, 32, 64] {
-            let mut hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
-            hbm.force = force;
-            let t_c = m.mesh_period_rpm(15500.0);
-            let s = hbm.solve(n, t_c).unwrap();
-            let t0 = std::time::Instant::now();
-            let reps = 200;
-            for _ in 0..reps {
-                std::hint::black_box(hbm.linearize(n, t_c, &s.delta).unwrap());
-            }
-            let dt = t0.elapsed().as_secs_f64() / reps as f64;
-            let t0 = std::time::Instant::now();
-            for _ in 0..reps {
-                std::hint::black_box(hbm.correction(n, &s.delta));
-            }
-            let dc = t0.elapsed().as_secs_f64() / reps as f64;
-            let dte = super::harmonic_balance::to_series(&s.delta);
-            let t0 = std::time::Instant::now();
-            for _ in 0..reps {
-                let d = super::deflection::Deflection::new(&dte, 1, None);
-                std::hint::black_box(d.intervals(1e-4));
-            }
-            let di = t0.elapsed().as_secs_f64() / reps as f64;
-            println!(
-                "{force:?} N={n}: linearize {:.1} us, correction {:.1} us, intervals {:.1} us, newton its {}",
-                dt * 1e6,
-                dc * 1e6,
-                di * 1e6,
-                s.iterations
-            );
-        }
-    }
-}
-
-#[test]
-#[ignore]
-fn timing_parts() {
-    let m = nasa();
-    let n = 8;
-    let iv = [(0.2, 0.55)];
-    let t0 = std::time::Instant::now();
-    for _ in 0..200 {
-        std::hint::black_box(m.k_total.fourier_restricted(1, &iv, 2 * n));
-    }
-    println!(
-        "K restricted {:.1} us",
-        t0.elapsed().as_secs_f64() / 200.0 * 1e6
-    );
-    let t0 = std::time::Instant::now();
-    for _ in 0..200 {
-        std::hint::black_box(m.c_total.fourier_restricted(1, &iv, 2 * n));
-    }
-    println!(
-        "C restricted {:.1} us",
-        t0.elapsed().as_secs_f64() / 200.0 * 1e6
-    );
-    println!(
-        "K segs {} C segs {} roots per C seg {:?}",
-        m.k_total.segments().len(),
-        m.c_total.segments().len(),
-        m.c_total
-            .segments()
-            .iter()
-            .map(|s| s.roots.len())
-            .collect::<Vec<_>>()
-    );
-}
-
-#[test]
-#[ignore]
-fn gl_phase() {
-    let (x, w) = crate::quadrature::gauss_legendre(16);
-    for th in [4.0f64, 6.0, 8.0, 10.0, 12.0, 14.0] {
-        let mut q = num_complex::Complex64::new(0.0, 0.0);
-        for (a, b) in x.iter().zip(&w) {
-            q += num_complex::Complex64::from_polar(*b, -th * a);
-        }
-        let ex = (num_complex::Complex64::new(1.0, 0.0)
-            - num_complex::Complex64::from_polar(1.0, -th))
-            / num_complex::Complex64::new(0.0, th);
-        println!("{th} {:e}", (q - ex).norm());
-    }
-    println!("{:?}", x);
-    println!("{:?}", w);
-}
-
-#[test]
-#[ignore]
-fn perf_correction() {
-    let m = nasa();
-    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let n = 16;
-    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
-    let t_c = m.mesh_period_rpm(15500.0);
-    let s = hbm.solve(n, t_c).unwrap();
-    let t0 = std::time::Instant::now();
-    for _ in 0..5000 {
-        std::hint::black_box(hbm.correction(n, &s.delta));
-    }
-    println!(
-        "correction {:.1} us",
-        t0.elapsed().as_secs_f64() / 5000.0 * 1e6
-    );
-    let c = hbm.correction(n, &s.delta);
-    println!("{:?}", c.jumps);
-}
-
-#[test]
-#[ignore]
-fn perf_parts2() {
-    let m = nasa();
-    let iv = [(0.5158383990912361, 0.8678586980618255)];
-    let reps = 5000;
-    for h in [16usize, 32, 64] {
-        let t0 = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(m.k_total.fourier_restricted(1, &iv, h));
-        }
-        let a = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
-        let t0 = std::time::Instant::now();
-        for _ in 0..reps {
-            std::hint::black_box(m.c_total.fourier_restricted(1, &iv, h));
-        }
-        let b = t0.elapsed().as_secs_f64() / reps as f64 * 1e6;
-        println!("h={h}: K {a:.1} us, C {b:.1} us");
-    }
-    println!("K knots {:?}", m.k_total.knots());
-    for s in m.c_total.segments() {
-        println!("{:?}", s);
-    }
-}
-
-#[test]
-#[ignore]
-fn explore_branch() {
-    use super::branch::*;
-    let m = nasa();
-    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let n: usize = std::env::var("N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(16);
-    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
-    let mut oracle = OrbitStability::new(&hbm);
-    let opts = SpeedBranchOptions {
-        order: n,
-        ..Default::default()
-    };
-    let t0 = std::time::Instant::now();
-    let b = continue_speed(
-        &hbm,
-        12000.0,
-        19000.0,
-        &opts,
-        Some(&mut oracle),
-        &mut |_| true,
+    let s = BacklashSolver::new(
+        &m,
+        law,
+        &SolverOptions::given(Method::Galerkin, 16, Variant::Exact),
     )
     .unwrap();
-    let dt = t0.elapsed().as_secs_f64();
-    let t0 = std::time::Instant::now();
-    let b2 = continue_speed(&hbm, 12000.0, 19000.0, &opts, None, &mut |_| true).unwrap();
-    let dt2 = t0.elapsed().as_secs_f64();
-    println!(
-        "points {} ({}) time {dt:.3} s, without stability {dt2:.3} s, stop {:?}",
-        b.points.len(),
-        b2.points.len(),
-        b.stop
-    );
-    for (i, p) in b.points.iter().enumerate() {
-        if i % 5 == 0
-            || p.fold
-            || b.period_doublings
-                .iter()
-                .any(|d| d.after_point == i || d.after_point + 1 == i)
-        {
-            let st = p
-                .stability
-                .as_ref()
-                .map(|s| (s.max_multiplier, s.stable, s.multipliers.clone()));
-            println!(
-                "{i} {:.2} |d1|={:.4e} mean={:.4e} min={:.4e} sep={:.3} back={:.3} fold={} st={:?}",
-                p.speed_rpm,
-                p.dte.amplitude(1),
-                p.dte.mean,
-                p.contact.min_deflection,
-                p.contact.separated_fraction,
-                p.contact.back_fraction,
-                p.fold,
-                st
-            );
+    let linear = Solver::new(&m, SolverOptions::default()).unwrap();
+    for rpm in [5000.0, 12000.0] {
+        let a = s
+            .solve_with_stability(rpm)
+            .unwrap()
+            .solution
+            .stability
+            .unwrap();
+        let b = linear.stability(rpm).unwrap();
+        let mut x: alloc::vec::Vec<_> = a.multipliers.clone();
+        let mut y: alloc::vec::Vec<_> = b.multipliers.clone();
+        x.sort_by(|p, q| p.im.total_cmp(&q.im));
+        y.sort_by(|p, q| p.im.total_cmp(&q.im));
+        for (p, q) in x.iter().zip(&y) {
+            // both integrate to near round-off (order 16); the piecewise product adds a
+            // few ulps per piece
+            assert!((p - q).norm() < 1e-10, "{rpm}: {p} vs {q}");
         }
+        assert_eq!(a.stable, b.stable);
     }
-    for f in b.folds() {
-        println!("fold at {:.3} rpm", b.points[f].speed_rpm);
-    }
-    for d in &b.period_doublings {
-        println!("PD at {:.3} rpm after {}", d.speed_rpm, d.after_point);
-    }
+}
+
+/// Above the lower fold (≈13,760 rpm) the linear solution is no start for Newton; the
+/// homotopy from the linear model reaches the only periodic solution, and it solves the
+/// residual.
+#[test]
+fn homotopy_reaches_the_resonant_branch() {
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let n = 12;
+    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
+    let t_c = m.mesh_period_rpm(14000.0);
+    assert!(hbm.solve(n, t_c).is_err());
+    let s = super::solve::homotopy(&hbm, n, t_c).unwrap();
+    let r = hbm.linearize(n, t_c, &s.delta).unwrap();
+    assert!(r.residual.amax() < 1e-9 * m.f_e);
+    let d = super::harmonic_balance::to_series(&s.delta);
+    let sum = ContactSummary::of(&m, &ContactModel::Backlash(law), &d, 1).unwrap();
+    assert_eq!(sum.impact, Impact::SingleSided);
+    // the resonant branch: far above the linear |δ₁| of 1.53e-5 m at this speed
+    assert!(d.amplitude(1) > 2.2e-5, "{}", d.amplitude(1));
+    let _ = DVector::<f64>::zeros(1);
 }
