@@ -344,7 +344,15 @@ pub fn continue_speed_from(
         }
         points.push(sp);
     }
-    let period_doublings = crossings(&points, -1.0);
+    let mut period_doublings = crossings(&points, -1.0);
+    if let Some(oracle) = stability.as_deref_mut() {
+        for pd in &mut period_doublings {
+            let (a, b) = (&points[pd.after_point], &points[pd.after_point + 1]);
+            if let Some(rpm) = refine_crossing(hbm, n, a, b, -1.0, oracle) {
+                pd.speed_rpm = rpm;
+            }
+        }
+    }
     Ok(SpeedBranch {
         order: n,
         subharmonic: nu,
@@ -362,6 +370,75 @@ fn characteristic(st: &Stability, z: f64) -> f64 {
         p *= num_complex::Complex64::new(z, 0.0) - m;
     }
     p.re
+}
+
+/// Locates the speed between the points `a` and `b` of a branch where a real multiplier
+/// passes through `z`, by the Illinois method on `Π (z − μ_k)` at fixed speeds (each
+/// solved by Newton from the interpolated `Δ`). `None` when a solve or a stability fails
+/// (e.g. at a fold between the points), so that the caller keeps the interpolation.
+fn refine_crossing(
+    hbm: &BacklashHbm<'_>,
+    n: usize,
+    a: &SpeedPoint,
+    b: &SpeedPoint,
+    z: f64,
+    oracle: &mut dyn StabilityOracle,
+) -> Option<f64> {
+    if a.fold || b.fold {
+        return None;
+    }
+    let nu = hbm.subharmonic();
+    let model = hbm.model();
+    let (da, db) = (
+        DVector::from_vec(a.dte.to_vec()),
+        DVector::from_vec(b.dte.to_vec()),
+    );
+    let (da, db) = (
+        super::harmonic_balance::resize(&da, n),
+        super::harmonic_balance::resize(&db, n),
+    );
+    let mut eval = |rpm: f64| -> Option<f64> {
+        let f = (rpm - a.speed_rpm) / (b.speed_rpm - a.speed_rpm);
+        let guess = &da + (&db - &da) * f;
+        let s = hbm.solve_from(n, model.mesh_period_rpm(rpm), &guess).ok()?;
+        let st = oracle.stability(&to_series(&s.delta), nu, rpm).ok()?;
+        Some(characteristic(&st, z))
+    };
+    let (mut lo, mut hi) = (a.speed_rpm, b.speed_rpm);
+    let (mut flo, mut fhi) = (
+        characteristic(a.stability.as_ref()?, z),
+        characteristic(b.stability.as_ref()?, z),
+    );
+    if flo * fhi >= 0.0 {
+        return None;
+    }
+    let mut side = 0i8;
+    for _ in 0..60 {
+        let mut c = hi - fhi * (hi - lo) / (fhi - flo);
+        if !((c - lo) * (c - hi) < 0.0) {
+            c = 0.5 * (lo + hi);
+        }
+        let fc = eval(c)?;
+        if fc == 0.0 || (hi - lo).abs() <= 1e-10 * c.abs() {
+            return Some(c);
+        }
+        if (fc > 0.0) == (flo > 0.0) {
+            lo = c;
+            flo = fc;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = c;
+            fhi = fc;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 /// Where a real multiplier passes through `z` between consecutive points.

@@ -201,3 +201,48 @@ fn homotopy_reaches_the_resonant_branch() {
     assert!(d.amplitude(1) > 2.2e-5, "{}", d.amplitude(1));
     let _ = DVector::<f64>::zeros(1);
 }
+
+/// The linear regime loses stability by period doubling at the start and regains it at
+/// the end of the parametric instability region (≈ 30,500–33,000 rpm): the branch
+/// reports both, and at each the linear shooting reference (independent of the harmonic
+/// balance) has its multiplier on either side of −1.
+#[test]
+fn period_doubling_of_the_parametric_instability() {
+    use super::branch::*;
+    use crate::hbm::SolverOptions;
+    use crate::solver::Solver;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&m, law, 16, 1).unwrap();
+    let mut oracle = OrbitStability::new(&hbm);
+    let b = continue_speed(
+        &hbm,
+        29000.0,
+        33500.0,
+        &SpeedBranchOptions::default(),
+        Some(&mut oracle),
+        &mut |_| true,
+    )
+    .unwrap();
+    assert_eq!(b.period_doublings.len(), 2, "{:?}", b.period_doublings);
+    let linear = Solver::new(&m, SolverOptions::default()).unwrap();
+    let min_re = |rpm: f64| {
+        linear
+            .stability(rpm)
+            .unwrap()
+            .multipliers
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::INFINITY, f64::min)
+    };
+    for pd in &b.period_doublings {
+        // the crossing is located to 1e-10 of the speed; 1e-5 either side the multiplier
+        // has moved by about 3e-4 (its slope is 0.05 per 1,000 rpm here)
+        let (lo, hi) = (
+            min_re(pd.speed_rpm * (1.0 - 1e-5)),
+            min_re(pd.speed_rpm * (1.0 + 1e-5)),
+        );
+        assert!((lo + 1.0) * (hi + 1.0) < 0.0, "{}: {lo} {hi}", pd.speed_rpm);
+    }
+    assert!(b.period_doublings[0].speed_rpm > 30000.0 && b.period_doublings[1].speed_rpm < 33000.0);
+}
