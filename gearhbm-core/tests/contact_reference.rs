@@ -1,15 +1,41 @@
-//! The nonlinear harmonic balance of the backlash model against an independent
-//! time-domain reference (event-located RK4 with its own shooting, `common::rk4`).
+//! The nonlinear harmonic balance of the backlash model (docs/model.md §11) against an
+//! independent time-domain reference: `common::rk4`, an event-located fixed-step RK4 with
+//! its own shooting, finite-difference monodromy and shooting continuation, written from
+//! the equation of motion and sharing only the model's coefficient functions.
+//!
+//! Cases: nasa-like with `b_l = 0.1 mm` (single-sided impacts on the resonant branch,
+//! coexisting orbits between its folds, period-2 orbits with back-flank impacts) and a
+//! low-torque unequal pair with a static error and `b_l = 3 µm` (double-sided impacts,
+//! four folds). Every test is heavy and runs in `--release` only.
 
 mod common;
 
-use common::rk4::{Reference, eig2};
+use common::rk4::{Reference, ShootingProblem, eig2};
 use gearhbm_core::contact::branch::{
-    OrbitStability, SpeedBranchOptions, StabilityOracle, continue_speed,
+    OrbitStability, SpeedBranch, SpeedBranchOptions, StabilityOracle, continue_speed,
+    continue_speed_from,
 };
-use gearhbm_core::contact::harmonic_balance::{BacklashHbm, to_series};
-use gearhbm_core::contact::{Backlash, ContactDamping};
+use gearhbm_core::contact::harmonic_balance::{BacklashHbm, resize, to_series};
+use gearhbm_core::contact::{Backlash, BacklashSolver, ContactDamping, Impact};
+use gearhbm_core::continuation::{ContinuationOptions, continue_branch};
+use gearhbm_core::hbm::SolverOptions;
+use gearhbm_core::model::GearModel;
 use gearhbm_core::series::Series;
+use nalgebra::DVector;
+
+/// Uniform RK4 steps per mesh cycle of the orbit comparisons: the RK4 error is
+/// `O((2π h f_n/f_mesh)⁴)` ≈ 1e-11 and the trapezoid rule on the samples, `O(h²)` because
+/// `δ″` jumps, leaves ≈ 1e-7 of `|δ₁|` (measured: the error of the harmonic balance against
+/// it stops falling at 1.3e-7).
+const STEPS: usize = 4000;
+/// The same for the fold comparisons, which need no Fourier coefficients.
+const FOLD_STEPS: usize = 1000;
+/// The accuracy requirement on mesh orders 0..4, relative to `|δ₁|`.
+const ORDERS_TOLERANCE: f64 = 1e-4;
+/// Fold speeds of the two methods, relative.
+const FOLD_TOLERANCE: f64 = 1e-3;
+/// Harmonic balance order of the branches (the automatic order picks 16–32 here).
+const ORDER: usize = 32;
 
 /// `(δ(0), dδ/dτ(0))` of a series over `ν` mesh cycles.
 fn initial_state(dte: &Series, nu: usize) -> [f64; 2] {
@@ -23,7 +49,7 @@ fn initial_state(dte: &Series, nu: usize) -> [f64; 2] {
     [v, dv]
 }
 
-/// `max_{n=0..4} |δ_n − δ_n^ref| / |δ_1^ref|` in mesh orders.
+/// `max_{n=0..4} |δ_n − δ_n^ref| / |δ_1^ref|` over mesh orders (harmonic `n ν`).
 fn error(dte: &Series, reference: &[(f64, f64)], nu: usize) -> f64 {
     let scale = reference[nu].0.hypot(reference[nu].1);
     (0..=4)
@@ -36,168 +62,384 @@ fn error(dte: &Series, reference: &[(f64, f64)], nu: usize) -> f64 {
         / scale
 }
 
-#[test]
-#[ignore]
-fn explore() {
-    let m = common::nasa_like();
-    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let hbm = BacklashHbm::new(&m, law, 64, 1).unwrap();
-    let n = 16;
-    let opts = SpeedBranchOptions {
-        order: n,
+fn series_of(h: &[(f64, f64)]) -> Series {
+    let mut s = Series::zeros(h.len() - 1);
+    s.mean = h[0].0;
+    for (q, &(a, b)) in h.iter().enumerate().skip(1) {
+        s.cos[q - 1] = a;
+        s.sin[q - 1] = b;
+    }
+    s
+}
+
+/// Every orbit of `branch` at `rpm` (one per stretch of the branch that crosses it),
+/// solved at that speed by Newton from the interpolated neighbours.
+fn orbits_at(hbm: &BacklashHbm<'_>, branch: &SpeedBranch, rpm: f64) -> Vec<Series> {
+    let t_c = hbm.model().mesh_period_rpm(rpm);
+    let mut out = Vec::new();
+    for w in branch.points.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if (a.speed_rpm - rpm) * (b.speed_rpm - rpm) > 0.0 || a.speed_rpm == b.speed_rpm {
+            continue;
+        }
+        let f = (rpm - a.speed_rpm) / (b.speed_rpm - a.speed_rpm);
+        let (da, db) = (
+            DVector::from_vec(a.dte.to_vec()),
+            DVector::from_vec(b.dte.to_vec()),
+        );
+        let guess = resize(&(&da + (&db - &da) * f), branch.order);
+        let s = hbm.solve_from(branch.order, t_c, &guess).unwrap();
+        out.push(to_series(&s.delta));
+    }
+    out
+}
+
+/// Compares one harmonic balance orbit with the reference orbit through its state:
+/// mesh orders 0..4 within [`ORDERS_TOLERANCE`], the stability flag, the multipliers.
+fn compare_orbit(
+    model: &GearModel,
+    law: &Backlash,
+    hbm: &BacklashHbm<'_>,
+    dte: &Series,
+    nu: usize,
+    rpm: f64,
+) -> (f64, bool) {
+    let r = Reference::new(
+        model,
+        law.backlash,
+        law.damping == ContactDamping::Always,
+        rpm,
+        STEPS,
+    );
+    let x = r.periodic(initial_state(dte, nu), nu).unwrap_or_else(|| {
+        panic!("{rpm}: the reference found no orbit near the harmonic balance one")
+    });
+    let h = r.harmonics(x, nu, 4 * nu);
+    let err = error(dte, &h, nu);
+    let mu = eig2(r.monodromy(x, nu));
+    let st = OrbitStability::new(hbm).stability(dte, nu, rpm).unwrap();
+    let ref_max = mu.iter().map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max);
+    println!(
+        "{rpm:9.2} rpm ν={nu}: |δ₁| {:.5e}, error {err:.2e}, max|μ| {:.6} (reference {ref_max:.6})",
+        h[nu].0.hypot(h[nu].1),
+        st.max_multiplier
+    );
+    assert!(err < ORDERS_TOLERANCE, "{rpm}: error {err:.3e}");
+    assert_eq!(
+        st.stable,
+        ref_max < 1.0,
+        "{rpm}: stability {} vs reference {ref_max}",
+        st.max_multiplier
+    );
+    // the multipliers follow the orbit's switching instants, which carry the harmonic
+    // balance error (≈ 1e-5 here); the finite differences add ≈ 1e-6
+    assert!(
+        (st.max_multiplier - ref_max).abs() < 2e-3,
+        "{rpm}: {} vs {ref_max}",
+        st.max_multiplier
+    );
+    (err, st.stable)
+}
+
+/// The fold speeds of the reference's shooting continuation over the same speeds.
+fn reference_folds(
+    model: &GearModel,
+    law: &Backlash,
+    start: &Series,
+    nu: usize,
+    from: f64,
+    to: f64,
+) -> Vec<f64> {
+    let scale = start.mean.abs().max(start.amplitude(nu));
+    let mut p = ShootingProblem {
+        model,
+        backlash: law.backlash,
+        damping_always: law.damping == ContactDamping::Always,
+        steps: FOLD_STEPS,
+        nu,
+        scale,
+        rpm_1: from,
+    };
+    let u0 = p.unknowns(initial_state(start, nu));
+    let opts = ContinuationOptions {
+        lambda_min: to.min(from) / from / 4.0,
+        lambda_max: to.max(from) / from,
+        direction: if to > from { 1.0 } else { -1.0 },
+        step: 0.01,
+        max_step: 0.05,
+        max_turn: 0.2,
+        tolerance: 1e-9,
+        max_points: 2000,
         ..Default::default()
     };
-    let mut oracle = OrbitStability::new(&hbm);
-    let b = continue_speed(&hbm, 12000.0, 19000.0, &opts, None, &mut |_| true).unwrap();
-    for target in [12000.0, 15500.0, 17000.0] {
-        for (i, w) in b.points.windows(2).enumerate() {
-            if (w[0].speed_rpm - target) * (w[1].speed_rpm - target) <= 0.0 {
-                let p = &w[0];
-                let rpm = p.speed_rpm;
-                let r = Reference::new(&m, 1e-4, false, rpm, 2000);
-                let x0 = initial_state(&p.dte, 1);
-                let Some(xp) = r.periodic(x0, 1) else {
-                    println!("{rpm}: reference did not converge");
-                    continue;
-                };
-                let h = r.harmonics(xp, 1, 8);
-                let mono = r.monodromy(xp, 1);
-                let mu = eig2(mono);
-                let st = oracle.stability(&p.dte, 1, rpm).unwrap();
-                // HBM at several orders from the branch point, same speed
-                let t_c = m.mesh_period_rpm(rpm);
-                for nn in [8usize, 16, 32, 64] {
-                    let start = gearhbm_core::contact::harmonic_balance::resize(
-                        &nalgebra::DVector::from_vec(p.dte.to_vec()),
-                        nn,
-                    );
-                    let s = hbm.solve_from(nn, t_c, &start).unwrap();
-                    println!(
-                        "{rpm:.1} (pt {i}) N={nn} err={:.3e}",
-                        error(&to_series(&s.delta), &h, 1)
-                    );
-                }
-                println!(
-                    "   ref |d1|={:.6e} mean={:.6e}; hbm mu={:?}; ref mu={:?}",
-                    h[1].0.hypot(h[1].1),
-                    h[0].0,
-                    st.multipliers,
-                    mu
-                );
-            }
-        }
+    let b = continue_branch(&mut p, &u0, 1.0, &opts, &mut |_| true).unwrap();
+    b.folds()
+        .iter()
+        .map(|&i| b.points[i].lambda * from)
+        .collect()
+}
+
+fn compare_folds(hbm_folds: &[f64], reference: &[f64]) {
+    println!("folds: harmonic balance {hbm_folds:.3?}, reference {reference:.3?}");
+    assert_eq!(hbm_folds.len(), reference.len());
+    for (a, b) in hbm_folds.iter().zip(reference) {
+        assert!((a - b).abs() < FOLD_TOLERANCE * b, "fold {a} vs {b}");
     }
 }
 
-#[test]
-#[ignore]
-fn explore_period2() {
-    let m = common::nasa_like();
-    for rpm in [16000.0, 16500.0, 17000.0, 17500.0, 18000.0, 19000.0] {
-        let r = Reference::new(&m, 1e-4, false, rpm, 1000);
-        for x0 in [
-            [-1e-4, 0.0],
-            [-5e-5, 0.0],
-            [0.0, 0.0],
-            [6e-5, 0.0],
-            [1e-5, 3e-4],
-            [1e-5, -3e-4],
-            [-8e-5, 5e-4],
-        ] {
-            let p = r.integrate(x0, 600);
-            let s = &p.samples;
-            let mm = r.steps;
-            let last = |k: usize| s[s.len() - k * mm];
-            let (a1, a2, a3, a4) = (last(1), last(2), last(3), last(4));
-            let minv = s[s.len() - 4 * mm..]
-                .iter()
-                .cloned()
-                .fold(f64::INFINITY, f64::min);
-            let maxv = s[s.len() - 4 * mm..]
-                .iter()
-                .cloned()
-                .fold(f64::NEG_INFINITY, f64::max);
-            println!(
-                "{rpm} x0={x0:?}: d(0) last cycles {a4:.4e} {a3:.4e} {a2:.4e} {a1:.4e}; min {minv:.3e} max {maxv:.3e} events/cycle {:.2}",
-                p.events as f64 / 600.0
-            );
-        }
-    }
+fn branch(hbm: &BacklashHbm<'_>, start: Option<&Series>, from: f64, to: f64) -> SpeedBranch {
+    let mut oracle = OrbitStability::new(hbm);
+    let opts = SpeedBranchOptions {
+        order: ORDER,
+        ..Default::default()
+    };
+    continue_speed_from(hbm, start, from, to, &opts, Some(&mut oracle), &mut |_| {
+        true
+    })
+    .unwrap()
 }
 
+/// nasa-like, `b_l = 0.1 mm`: the resonant branch leans down to a fold near 9,400 rpm and
+/// the non-resonant one ends at a fold near 13,800 rpm. At 12,000 rpm three orbits
+/// coexist (stable, unstable, stable), at 15,500 and 17,000 rpm one period-1 orbit.
 #[test]
-#[ignore]
-fn explore_period2_branch() {
-    let m = common::nasa_like();
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: hundreds of reference periods"
+)]
+fn nasa_like_orbits_folds_and_stability() {
+    let model = common::nasa_like();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let n: usize = std::env::var("N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(32);
-    let hbm = BacklashHbm::new(&m, law, n, 2).unwrap();
+    let hbm = BacklashHbm::new(&model, law, ORDER, 1).unwrap();
+    let b = branch(&hbm, None, 12000.0, 19000.0);
+    let folds: Vec<f64> = b.folds().iter().map(|&i| b.points[i].speed_rpm).collect();
+    assert_eq!(folds.len(), 2);
+    let at = orbits_at(&hbm, &b, 12000.0);
+    assert_eq!(at.len(), 3);
+    let flags: Vec<bool> = at
+        .iter()
+        .map(|d| compare_orbit(&model, &law, &hbm, d, 1, 12000.0).1)
+        .collect();
+    assert_eq!(flags, [true, false, true]);
+    for rpm in [15500.0, 17000.0] {
+        let at = orbits_at(&hbm, &b, rpm);
+        assert_eq!(at.len(), 1);
+        compare_orbit(&model, &law, &hbm, &at[0], 1, rpm);
+    }
+    compare_folds(
+        &folds,
+        &reference_folds(&model, &law, &b.points[0].dte, 1, 12000.0, 19000.0),
+    );
+}
+
+/// The automatic order's solution (Newton or the homotopy from the linear one) is within
+/// the tolerance of the reference, and its error estimate is not below its true error.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "release only: reference periods")]
+fn automatic_order_is_honest() {
+    let model = common::nasa_like();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let solver = BacklashSolver::new(&model, law, &SolverOptions::default()).unwrap();
+    for rpm in [12000.0, 14000.0, 15500.0, 17000.0, 18000.0] {
+        let s = solver.solve(rpm).unwrap();
+        let r = Reference::new(&model, law.backlash, false, rpm, STEPS);
+        let x = r.periodic(initial_state(&s.solution.dte, 1), 1).unwrap();
+        let err = error(&s.solution.dte, &r.harmonics(x, 1, 4), 1);
+        let est = s.solution.error_estimate.unwrap();
+        println!(
+            "{rpm}: order {}, estimate {est:.2e}, error {err:.2e}, {:?}",
+            s.solution.order, s.start
+        );
+        assert_eq!(s.solution.converged, Some(true));
+        assert!(err < ORDERS_TOLERANCE, "{rpm}: {err}");
+        // the reference's own floor is ≈ 1.3e-7 (see STEPS)
+        assert!(
+            est >= err - 2e-7,
+            "{rpm}: estimate {est:.2e} below the error {err:.2e}"
+        );
+    }
+}
+
+/// The low-torque pair with `b_l = 3 µm`: the resonance strikes both flanks; four folds.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "release only: hundreds of reference periods"
+)]
+fn low_torque_double_sided_impacts() {
+    let model = common::low_torque();
+    let law = Backlash::new(3e-6, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&model, law, ORDER, 1).unwrap();
+    let (from, to) = (10000.0, 22000.0);
+    let b = branch(&hbm, None, from, to);
+    let folds: Vec<f64> = b.folds().iter().map(|&i| b.points[i].speed_rpm).collect();
+    assert_eq!(folds.len(), 4, "{folds:?}");
+    assert!(
+        b.points
+            .iter()
+            .any(|p| p.contact.impact == Impact::DoubleSided
+                && p.stability.as_ref().is_some_and(|s| s.stable))
+    );
+    for rpm in [13000.0, 15500.0, 19000.0] {
+        for d in orbits_at(&hbm, &b, rpm) {
+            compare_orbit(&model, &law, &hbm, &d, 1, rpm);
+        }
+    }
+    compare_folds(
+        &folds,
+        &reference_folds(&model, &law, &b.points[0].dte, 1, from, to),
+    );
+}
+
+/// Long transients from several initial states end on the stable harmonic balance
+/// orbits: at 12,000 rpm on either stable period-1 orbit, at 17,000 rpm on the period-1
+/// orbit or on the period-2 orbit (ν = 2) — both attractors are reached.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "release only: long transients")]
+fn transients_end_on_the_stable_orbits() {
+    let model = common::nasa_like();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm1 = BacklashHbm::new(&model, law, ORDER, 1).unwrap();
+    let hbm2 = BacklashHbm::new(&model, law, ORDER, 2).unwrap();
+    let b = branch(&hbm1, None, 12000.0, 19000.0);
+    let starts = [
+        [-1e-4, 0.0],
+        [-5e-5, 0.0],
+        [0.0, 0.0],
+        [6e-5, 0.0],
+        [1e-5, 3e-4],
+        [1e-5, -3e-4],
+        [-8e-5, 5e-4],
+    ];
+    for rpm in [12000.0, 17000.0] {
+        let mut stable: Vec<(Series, usize)> = orbits_at(&hbm1, &b, rpm)
+            .into_iter()
+            .filter(|d| {
+                OrbitStability::new(&hbm1)
+                    .stability(d, 1, rpm)
+                    .unwrap()
+                    .stable
+            })
+            .map(|d| (d, 1))
+            .collect();
+        let r = Reference::new(&model, law.backlash, false, rpm, 2000);
+        let mut hits = vec![0; stable.len() + 1];
+        for x0 in starts {
+            let end = r.integrate(x0, 600).end;
+            // period 1 or 2: the state after one more cycle tells
+            let one = r.integrate(end, 1).end;
+            let nu = if (one[0] - end[0]).abs() < 1e-9 * end[0].abs().max(1e-6) {
+                1
+            } else {
+                2
+            };
+            let x = r.periodic(end, nu).unwrap();
+            let h = r.harmonics(x, nu, 4 * nu);
+            if nu == 2 && stable.iter().all(|(_, n)| *n == 1) {
+                // the period-2 orbit by harmonic balance, seeded by this transient
+                let t_c = model.mesh_period_rpm(rpm);
+                let seed = resize(
+                    &DVector::from_vec(series_of(&r.harmonics(x, 2, ORDER)).to_vec()),
+                    ORDER,
+                );
+                let s = hbm2.solve_from(ORDER, t_c, &seed).unwrap();
+                stable.push((to_series(&s.delta), 2));
+                hits.push(0);
+            }
+            let k = stable
+                .iter()
+                .position(|(d, n)| *n == nu && error(d, &h, nu) < ORDERS_TOLERANCE)
+                .unwrap_or_else(|| {
+                    panic!("{rpm}: transient from {x0:?} (period {nu}) ends on no stable orbit")
+                });
+            hits[k] += 1;
+        }
+        println!(
+            "{rpm}: attractors {:?} reached {hits:?} times",
+            stable.iter().map(|s| s.1).collect::<Vec<_>>()
+        );
+        assert!(
+            stable.len() >= 2 && hits[..stable.len()].iter().all(|&c| c > 0),
+            "{rpm}: {hits:?}"
+        );
+    }
+}
+
+/// The period-2 orbits of nasa-like above ≈16,400 rpm: the harmonic balance at ν = 2,
+/// seeded by a transient at 17,000 rpm, matches the reference orbit, and its branch turns
+/// at a fold where the reference's shooting continuation of the period-2 orbit turns.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "release only: reference periods")]
+fn period_two_orbits_and_their_fold() {
+    let model = common::nasa_like();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&model, law, ORDER, 2).unwrap();
     let rpm = 17000.0;
-    let r = Reference::new(&m, 1e-4, false, rpm, 2000);
-    let p = r.integrate([-1e-4, 0.0], 400);
-    let x0 = p.end;
-    let xp = r.periodic(x0, 2).unwrap();
-    let h = r.harmonics(xp, 2, n);
-    let mut seed = Series::zeros(n);
-    seed.mean = h[0].0;
-    for q in 1..=n {
-        seed.cos[q - 1] = h[q].0;
-        seed.sin[q - 1] = h[q].1;
-    }
-    let mono = r.monodromy(xp, 2);
-    println!("ref period-2 at {rpm}: mu = {:?}", eig2(mono));
+    let r = Reference::new(&model, law.backlash, false, rpm, STEPS);
+    let x = r.periodic(r.integrate([-1e-4, 0.0], 400).end, 2).unwrap();
+    let seed = series_of(&r.harmonics(x, 2, ORDER));
     let mut oracle = OrbitStability::new(&hbm);
     let opts = SpeedBranchOptions {
-        order: n,
+        order: ORDER,
         ..Default::default()
     };
-    for to in [15000.0, 19000.0] {
-        let b = gearhbm_core::contact::branch::continue_speed_from(
-            &hbm,
-            Some(&seed),
-            rpm,
-            to,
-            &opts,
-            Some(&mut oracle),
-            &mut |_| true,
-        )
-        .unwrap();
-        println!("to {to}: {} points, stop {:?}", b.points.len(), b.stop);
-        for (i, p) in b.points.iter().enumerate() {
-            if (p.speed_rpm > 29000.0 && (i % 3 == 0 || p.fold) && i < 700)
-                || p.fold
-                || i % 100 == 0
-            {
-                let st = p
-                    .stability
-                    .as_ref()
-                    .map(|s| (s.max_multiplier, s.stable, s.multipliers.clone()));
-                println!(
-                    "{i} {:.2} |d_1/2|={:.4e} |d1|={:.4e} mean={:.4e} min={:.4e} sep={:.3} back={:.3} fold={} st={:?}",
-                    p.speed_rpm,
-                    p.dte.amplitude(1),
-                    p.dte.amplitude(2),
-                    p.dte.mean,
-                    p.contact.min_deflection,
-                    p.contact.separated_fraction,
-                    p.contact.back_fraction,
-                    p.fold,
-                    st
-                );
+    // downwards to the fold and a little past it
+    let mut after_fold = 0;
+    let b = continue_speed_from(
+        &hbm,
+        Some(&seed),
+        rpm,
+        15000.0,
+        &opts,
+        Some(&mut oracle),
+        &mut |p| {
+            if after_fold > 0 || p.fold {
+                after_fold += 1;
             }
+            after_fold < 5
+        },
+    )
+    .unwrap();
+    let start = &b.points[0];
+    assert_eq!(start.contact.impact, Impact::DoubleSided);
+    compare_orbit(&model, &law, &hbm, &start.dte, 2, rpm);
+    let folds: Vec<f64> = b.folds().iter().map(|&i| b.points[i].speed_rpm).collect();
+    assert_eq!(folds.len(), 1);
+    // the reference continuation from the same orbit, to the same fold
+    let scale = start.dte.mean.abs().max(start.dte.amplitude(2));
+    let mut p = ShootingProblem {
+        model: &model,
+        backlash: law.backlash,
+        damping_always: false,
+        steps: FOLD_STEPS,
+        nu: 2,
+        scale,
+        rpm_1: rpm,
+    };
+    let u0 = p.unknowns(x);
+    let mut seen = 0;
+    let copts = ContinuationOptions {
+        lambda_min: 15000.0 / rpm,
+        lambda_max: 1.0,
+        direction: -1.0,
+        step: 0.01,
+        max_step: 0.05,
+        max_turn: 0.2,
+        tolerance: 1e-9,
+        ..Default::default()
+    };
+    let rb = continue_branch(&mut p, &u0, 1.0, &copts, &mut |q| {
+        if seen > 0 || q.fold {
+            seen += 1;
         }
-        for f in b.folds() {
-            println!("fold at {:.3}", b.points[f].speed_rpm);
-        }
-        for d in &b.period_doublings {
-            println!("PD at {:.3}", d.speed_rpm);
-        }
-        if to == 15000.0 {
-            // error of the period-2 HBM at the start against the reference
-            println!("err at start {:.3e}", error(&b.points[0].dte, &h, 2));
-        }
-    }
+        seen < 3
+    })
+    .unwrap();
+    let rf: Vec<f64> = rb
+        .folds()
+        .iter()
+        .map(|&i| rb.points[i].lambda * rpm)
+        .collect();
+    compare_folds(&folds, &rf);
+    let _ = continue_speed;
 }

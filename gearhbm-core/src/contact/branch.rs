@@ -345,7 +345,7 @@ pub fn continue_speed_from(
         points.push(sp);
     }
     let mut period_doublings = crossings(&points, -1.0);
-    if let Some(oracle) = stability.as_deref_mut() {
+    if let Some(oracle) = stability {
         for pd in &mut period_doublings {
             let (a, b) = (&points[pd.after_point], &points[pd.after_point + 1]);
             if let Some(rpm) = refine_crossing(hbm, n, a, b, -1.0, oracle) {
@@ -415,7 +415,7 @@ fn refine_crossing(
     let mut side = 0i8;
     for _ in 0..60 {
         let mut c = hi - fhi * (hi - lo) / (fhi - flo);
-        if !((c - lo) * (c - hi) < 0.0) {
+        if (c - lo) * (c - hi) >= 0.0 || c.is_nan() {
             c = 0.5 * (lo + hi);
         }
         let fc = eval(c)?;

@@ -97,7 +97,7 @@ impl<'a> BacklashSolver<'a> {
         let nu = self.hbm.subharmonic();
         let (delta, n, iterations, start, estimate) = match self.order {
             Order::Given(n) => {
-                let (s, start) = self.from_linear(n, t_c)?;
+                let (s, start) = self.reach_from_linear(n, t_c)?;
                 (s.delta, n, s.iterations, start, None)
             }
             Order::Auto {
@@ -111,7 +111,7 @@ impl<'a> BacklashSolver<'a> {
                 for &n in &list {
                     let s = match &prev {
                         None => {
-                            let (s, st) = self.from_linear(n, t_c)?;
+                            let (s, st) = self.reach_from_linear(n, t_c)?;
                             start = st;
                             s
                         }
@@ -177,7 +177,7 @@ impl<'a> BacklashSolver<'a> {
     }
 
     /// Newton from the linear solution at order `n`, else the homotopy.
-    fn from_linear(&self, n: usize, t_c: f64) -> Result<(NewtonSolution, Start)> {
+    fn reach_from_linear(&self, n: usize, t_c: f64) -> Result<(NewtonSolution, Start)> {
         match self.hbm.solve(n, t_c) {
             Ok(s) => Ok((s, Start::Newton)),
             Err(Error::Convergence { .. }) | Err(Error::Singular { .. }) => {

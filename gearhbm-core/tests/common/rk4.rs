@@ -263,7 +263,11 @@ impl<'a> Reference<'a> {
     /// The monodromy matrix by central differences of the period map (steps `h_δ`,
     /// `h_v` relative to the state scale).
     pub fn monodromy(&self, x0: [f64; 2], nu: usize) -> [[f64; 2]; 2] {
-        let scale = [x0[0].abs().max(1e-9), x0[1].abs().max(1e-9)];
+        let s = x0[0]
+            .abs()
+            .max(x0[1].abs() / std::f64::consts::TAU)
+            .max(1e-12);
+        let scale = [s, s * std::f64::consts::TAU];
         let mut m = [[0.0; 2]; 2];
         for j in 0..2 {
             let h = 1e-6 * scale[j];
@@ -284,7 +288,13 @@ impl<'a> Reference<'a> {
     pub fn periodic(&self, mut x: [f64; 2], nu: usize) -> Option<[f64; 2]> {
         for _ in 0..30 {
             let r = self.map_residual(x, nu);
-            let scale = [x[0].abs().max(1e-9), x[1].abs().max(1e-9)];
+            // one scale for both components (dδ/dτ ≈ 2π δ): a component that happens to
+            // be near zero must not ask for an accuracy below the map's round-off
+            let s = x[0]
+                .abs()
+                .max(x[1].abs() / std::f64::consts::TAU)
+                .max(1e-12);
+            let scale = [s, s * std::f64::consts::TAU];
             let mut j = [[0.0; 2]; 2];
             for c in 0..2 {
                 let h = 1e-7 * scale[c];
@@ -301,7 +311,7 @@ impl<'a> Reference<'a> {
                 -(-j[1][0] * r[0] + j[0][0] * r[1]) / det,
             ];
             x = [x[0] + dx[0], x[1] + dx[1]];
-            if dx[0].abs() <= 1e-13 * scale[0] && dx[1].abs() <= 1e-13 * scale[1] {
+            if dx[0].abs() <= 1e-12 * scale[0] && dx[1].abs() <= 1e-12 * scale[1] {
                 return Some(x);
             }
         }
@@ -355,5 +365,87 @@ pub fn eig2(m: [[f64; 2]; 2]) -> [(f64, f64); 2] {
     } else {
         let r = (-disc).sqrt();
         [(0.5 * tr, r), (0.5 * tr, -r)]
+    }
+}
+
+/// The periodic-orbit condition `P(x) − x = 0` of the RK4 period map as a continuation
+/// problem in speed, with forward-difference derivatives: `u = (δ(0)/s, dδ/dτ(0)/(2π s))`,
+/// `λ = rpm/rpm_1`.
+pub struct ShootingProblem<'a> {
+    pub model: &'a GearModel,
+    pub backlash: f64,
+    pub damping_always: bool,
+    pub steps: usize,
+    pub nu: usize,
+    pub scale: f64,
+    pub rpm_1: f64,
+}
+
+impl ShootingProblem<'_> {
+    pub fn state(&self, u: &nalgebra::DVector<f64>) -> [f64; 2] {
+        [u[0] * self.scale, u[1] * self.scale * std::f64::consts::TAU]
+    }
+
+    pub fn unknowns(&self, x: [f64; 2]) -> nalgebra::DVector<f64> {
+        nalgebra::DVector::from_vec(vec![
+            x[0] / self.scale,
+            x[1] / (self.scale * std::f64::consts::TAU),
+        ])
+    }
+
+    fn reference(&self, lambda: f64) -> Reference<'_> {
+        Reference::new(
+            self.model,
+            self.backlash,
+            self.damping_always,
+            lambda * self.rpm_1,
+            self.steps,
+        )
+    }
+
+    fn scaled_residual(
+        &self,
+        r: &Reference<'_>,
+        u: &nalgebra::DVector<f64>,
+    ) -> nalgebra::DVector<f64> {
+        let e = r.map_residual(self.state(u), self.nu);
+        self.unknowns(e)
+    }
+}
+
+impl gearhbm_core::continuation::ContinuationProblem for ShootingProblem<'_> {
+    fn dim(&self) -> usize {
+        2
+    }
+
+    fn residual(
+        &mut self,
+        u: &nalgebra::DVector<f64>,
+        lambda: f64,
+    ) -> gearhbm_core::error::Result<nalgebra::DVector<f64>> {
+        Ok(self.scaled_residual(&self.reference(lambda), u))
+    }
+
+    fn linearize(
+        &mut self,
+        u: &nalgebra::DVector<f64>,
+        lambda: f64,
+    ) -> gearhbm_core::error::Result<gearhbm_core::continuation::Linearization> {
+        let r = self.reference(lambda);
+        let f = self.scaled_residual(&r, u);
+        let h = 1e-7;
+        let mut du = nalgebra::DMatrix::zeros(2, 2);
+        for j in 0..2 {
+            let mut up = u.clone();
+            up[j] += h;
+            du.set_column(j, &((self.scaled_residual(&r, &up) - &f) / h));
+        }
+        let rl = self.reference(lambda + h);
+        let dlambda = (self.scaled_residual(&rl, u) - &f) / h;
+        Ok(gearhbm_core::continuation::Linearization {
+            residual: f,
+            du,
+            dlambda,
+        })
     }
 }
