@@ -34,13 +34,16 @@ use super::{Backlash, ContactDamping, ContactState};
 use crate::error::Result;
 use crate::model::GearModel;
 use crate::periodic::PeriodicFn;
+use crate::periodic::table::FourierTable;
 use crate::series::Series;
 
 /// `σ`, `β` and their products with `ε`: the speed-independent functions of the
 /// correction.
-#[derive(Clone, Debug, PartialEq)]
 pub struct CorrectionFunctions {
     backlash: f64,
+    /// Tabulated square-root pieces for one `ν` and harmonic range (see
+    /// [`CorrectionFunctions::tabulate`]).
+    tables: Option<Tables>,
     sep_k: PeriodicFn,
     sep_c: PeriodicFn,
     back_k: PeriodicFn,
@@ -48,6 +51,13 @@ pub struct CorrectionFunctions {
     /// `K₁ b_l` (zero for `b_l = ∞`, where there is no back contact).
     back_force: PeriodicFn,
     eps: Option<EpsTerms>,
+}
+
+/// [`FourierTable`]s of the functions, in the order of [`CorrectionFunctions::all`].
+struct Tables {
+    nu: usize,
+    h: usize,
+    of: Vec<FourierTable>,
 }
 
 /// `σ_k ε`, `σ_c ε′`, `β_k ε`, `β_c ε′` (`ε′ = dε/dτ`).
@@ -111,6 +121,7 @@ impl CorrectionFunctions {
         };
         Ok(CorrectionFunctions {
             backlash: law.backlash,
+            tables: None,
             sep_k,
             sep_c,
             back_k,
@@ -118,6 +129,42 @@ impl CorrectionFunctions {
             back_force,
             eps,
         })
+    }
+
+    /// The functions, in a fixed order (the ε products last when present).
+    fn all(&self) -> Vec<&PeriodicFn> {
+        let mut v = alloc::vec![
+            &self.sep_k,
+            &self.sep_c,
+            &self.back_k,
+            &self.back_c,
+            &self.back_force
+        ];
+        if let Some(e) = &self.eps {
+            v.extend([&e.sep_k, &e.sep_c, &e.back_k, &e.back_c]);
+        }
+        v
+    }
+
+    /// Tabulates the functions' square-root pieces for the period of `nu` mesh cycles and
+    /// harmonics `0..=h` (see [`FourierTable`]); [`CorrectionFunctions::exact`] then
+    /// uses the tables when they cover its order. Memory: about `16 (h + 1)` bytes per
+    /// quadrature panel, `ω_h/8` panels per unit of `τ` and square-root term.
+    pub fn tabulate(&mut self, nu: usize, h: usize) {
+        let of = self
+            .all()
+            .into_iter()
+            .map(|f| FourierTable::new(f, nu, h))
+            .collect();
+        self.tables = Some(Tables { nu, h, of });
+    }
+
+    /// Adds the restricted coefficients of function `index` of [`CorrectionFunctions::all`].
+    fn restricted(&self, index: usize, nu: usize, intervals: &[(f64, f64)], acc: &mut [Complex64]) {
+        match &self.tables {
+            Some(t) if t.nu == nu && acc.len() <= t.h + 1 => t.of[index].accumulate(intervals, acc),
+            _ => self.all()[index].accumulate_restricted(nu, intervals, acc),
+        }
     }
 
     /// Total backlash `b_l`, m.
@@ -152,24 +199,24 @@ impl CorrectionFunctions {
         let zero1 = || alloc::vec![Complex64::new(0.0, 0.0); n + 1];
         let (mut k, mut c, mut f, mut fr) = (zero2(), zero2(), zero1(), zero1());
         if !sep.is_empty() {
-            self.sep_k.accumulate_restricted(nu, &sep, &mut k);
-            self.sep_c.accumulate_restricted(nu, &sep, &mut c);
+            self.restricted(0, nu, &sep, &mut k);
+            self.restricted(1, nu, &sep, &mut c);
         }
         if !back.is_empty() {
-            self.back_k.accumulate_restricted(nu, &back, &mut k);
-            self.back_c.accumulate_restricted(nu, &back, &mut c);
-            self.back_force.accumulate_restricted(nu, &back, &mut f);
+            self.restricted(2, nu, &back, &mut k);
+            self.restricted(3, nu, &back, &mut c);
+            self.restricted(4, nu, &back, &mut f);
         }
-        if let Some(e) = &self.eps {
+        if self.eps.is_some() {
             let mut ke = zero1();
             let mut ce = zero1();
             if !sep.is_empty() {
-                e.sep_k.accumulate_restricted(nu, &sep, &mut ke);
-                e.sep_c.accumulate_restricted(nu, &sep, &mut ce);
+                self.restricted(5, nu, &sep, &mut ke);
+                self.restricted(6, nu, &sep, &mut ce);
             }
             if !back.is_empty() {
-                e.back_k.accumulate_restricted(nu, &back, &mut ke);
-                e.back_c.accumulate_restricted(nu, &back, &mut ce);
+                self.restricted(7, nu, &back, &mut ke);
+                self.restricted(8, nu, &back, &mut ce);
             }
             for (fi, x) in f.iter_mut().zip(&ke) {
                 *fi -= x;

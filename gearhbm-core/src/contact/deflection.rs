@@ -4,7 +4,7 @@
 //!
 //! `δ` is a truncated Fourier series in `s` and `ε` piecewise linear, so `d` is smooth
 //! between the nodes of `ε`. Roots and extrema are bracketed on a grid that contains those
-//! nodes and resolves the highest harmonic 8 times per period (fine enough that a pair
+//! nodes and samples the highest harmonic 4 times per period (fine enough that a pair
 //! of roots between two grid points would also need an extremum of `d′` there: each
 //! grid interval is checked for an interior extremum of `d` by the sign of `d′` at its
 //! ends), then refined by the Illinois method to round-off.
@@ -16,7 +16,7 @@ use crate::periodic::PeriodicFn;
 use crate::series::Series;
 
 /// Grid points per period of the highest harmonic.
-const POINTS_PER_WAVE: usize = 8;
+const POINTS_PER_WAVE: usize = 4;
 /// Fewest grid points per period.
 const MIN_POINTS: usize = 64;
 /// Illinois iterations (each at least halves the bracket every second step).
@@ -206,7 +206,7 @@ impl<'a> Deflection<'a> {
                 if fa == 0.0 {
                     r.push(a);
                 } else if fa * fb < 0.0 {
-                    r.push(illinois(|s| self.eval(s) - level, a, fa, b, fb));
+                    r.push(self.root(level, a, fa, b, fb));
                 }
             }
         }
@@ -214,6 +214,37 @@ impl<'a> Deflection<'a> {
         r.sort_by(f64::total_cmp);
         r.dedup_by(|a, b| (*a - *b).abs() <= 1e-15);
         r
+    }
+
+    /// The root of `d = level` in `[a, b]` (`d − level` of opposite signs `fa`, `fb` at the
+    /// ends, no interior extremum): Newton from the secant point, kept inside the
+    /// shrinking bracket (bisection when a step leaves it).
+    fn root(&self, level: f64, mut a: f64, fa: f64, mut b: f64, fb: f64) -> f64 {
+        let mid = 0.5 * (a + b);
+        let up = fb > fa;
+        let mut s = a - fa * (b - a) / (fb - fa);
+        for _ in 0..ROOT_ITERATIONS {
+            let (v, dv) = self.dte_and_slope(s);
+            let g = v - self.eps_at(s) - level;
+            if g == 0.0 {
+                return s;
+            }
+            if (g > 0.0) == up {
+                b = s;
+            } else {
+                a = s;
+            }
+            let slope = dv - self.eps_slope(mid);
+            let mut next = s - g / slope;
+            if !(next > a && next < b) {
+                next = 0.5 * (a + b);
+            }
+            if (next - s).abs() <= ROOT_BRACKET || b - a <= ROOT_BRACKET {
+                return next;
+            }
+            s = next;
+        }
+        s
     }
 
     /// The contact states over the period for backlash `b_l` (`∞`: no back flank), as

@@ -88,10 +88,14 @@ pub struct NewtonSolution {
     pub residual: f64,
 }
 
+/// Orders up to which the square-root pieces of the correction are tabulated (above it
+/// they are integrated afresh at every evaluation; the tables of order `N` take about
+/// `0.3 N²` kB for nasa-like).
+pub const TABULATED_ORDER: usize = 64;
+
 /// The nonlinear harmonic balance of one gear model under the backlash law, prepared
 /// for any speed up to its maximum order (lower orders use the leading blocks of the
 /// variant E Galerkin operator).
-#[derive(Clone, Debug)]
 pub struct BacklashHbm<'a> {
     model: &'a GearModel,
     law: Backlash,
@@ -121,12 +125,14 @@ impl<'a> BacklashHbm<'a> {
         if nu == 0 {
             return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
         }
+        let mut functions = CorrectionFunctions::new(model, &law)?;
+        functions.tabulate(nu, 2 * max_order.min(TABULATED_ORDER));
         Ok(BacklashHbm {
             model,
             law,
             nu,
             operator: galerkin_operator(model, Variant::Exact, max_order, nu)?,
-            functions: CorrectionFunctions::new(model, &law)?,
+            functions,
             force: ForceHarmonics::Exact,
             newton: NewtonOptions::default(),
         })

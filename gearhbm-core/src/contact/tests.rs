@@ -246,3 +246,48 @@ fn period_doubling_of_the_parametric_instability() {
     }
     assert!(b.period_doublings[0].speed_rpm > 30000.0 && b.period_doublings[1].speed_rpm < 33000.0);
 }
+
+#[test]
+#[ignore]
+fn perf_branch() {
+    use super::branch::*;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let n: usize = std::env::var("N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(16);
+    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
+    let opts = SpeedBranchOptions {
+        order: n,
+        ..Default::default()
+    };
+    let reps = 10;
+    let t0 = std::time::Instant::now();
+    let mut pts = 0;
+    for _ in 0..reps {
+        let mut oracle = OrbitStability::new(&hbm);
+        let b = continue_speed(
+            &hbm,
+            12000.0,
+            19000.0,
+            &opts,
+            Some(&mut oracle),
+            &mut |_| true,
+        )
+        .unwrap();
+        pts = b.points.len();
+    }
+    println!(
+        "with stability: {:.1} ms for {pts} points",
+        t0.elapsed().as_secs_f64() / reps as f64 * 1e3
+    );
+    let t0 = std::time::Instant::now();
+    for _ in 0..reps {
+        continue_speed(&hbm, 12000.0, 19000.0, &opts, None, &mut |_| true).unwrap();
+    }
+    println!(
+        "without: {:.1} ms",
+        t0.elapsed().as_secs_f64() / reps as f64 * 1e3
+    );
+}

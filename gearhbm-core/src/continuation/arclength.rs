@@ -103,6 +103,9 @@ struct Corrected {
     x: DVector<f64>,
     lin: Linearization,
     iterations: usize,
+    /// `[R_u R_λ; borderᵀ]⁻¹ e_{n+1}` from the last iterate's factorisation: the
+    /// (unnormalised) tangent for the same border, at no extra factorisation.
+    tangent: Option<DVector<f64>>,
 }
 
 /// Newton on `R(x) = 0`, `border · (x − x_p) = 0` from `x_p`. `None` when it fails,
@@ -126,16 +129,23 @@ fn correct_on_plane<P: ContinuationProblem + ?Sized>(
         let mut f = DVector::zeros(n + 1);
         f.rows_mut(0, n).copy_from(&lin.residual);
         f[n] = border.dot(&(&x - x_p));
-        let dx = lu_solve(bordered(&lin, border), &(-f))?;
+        let lu = bordered(&lin, border).lu();
+        let dx = lu
+            .solve(&(-f))
+            .filter(|v| v.iter().all(|e| e.is_finite()))?;
         x += &dx;
         if (&x - x_p).norm() > reach {
             return None;
         }
         if inf_norm(&dx) <= opts.tolerance * (1.0 + inf_norm(&x)) {
+            let mut e = DVector::zeros(n + 1);
+            e[n] = 1.0;
+            let tangent = lu.solve(&e).filter(|v| v.iter().all(|e| e.is_finite()));
             return Some(Corrected {
                 x,
                 lin,
                 iterations: it,
+                tangent,
             });
         }
     }
@@ -147,7 +157,11 @@ fn tangent(lin: &Linearization, previous: &DVector<f64>) -> Option<DVector<f64>>
     let n = lin.residual.len();
     let mut rhs = DVector::zeros(n + 1);
     rhs[n] = 1.0;
-    let t = lu_solve(bordered(lin, previous), &rhs)?;
+    orient(&lu_solve(bordered(lin, previous), &rhs)?, previous)
+}
+
+/// `t/|t|` with the orientation of `previous`.
+fn orient(t: &DVector<f64>, previous: &DVector<f64>) -> Option<DVector<f64>> {
     let norm = t.norm();
     if !(norm.is_finite() && norm > 0.0) {
         return None;
@@ -311,7 +325,13 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         let t_k = &last.tangent;
         let x_p = &x_k + t_k * ds;
         let accepted = correct_on_plane(problem, &x_p, t_k, ds, opts)
-            .and_then(|c| tangent(&c.lin, t_k).map(|t| (c, t)))
+            .and_then(|c| {
+                let t = match &c.tangent {
+                    Some(t) => orient(t, t_k),
+                    None => tangent(&c.lin, t_k),
+                };
+                t.map(|t| (c, t))
+            })
             .filter(|(_, t)| {
                 ds <= opts.min_step || libm::acos(t.dot(t_k).clamp(-1.0, 1.0)) <= opts.max_turn
             });

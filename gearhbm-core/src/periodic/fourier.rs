@@ -9,7 +9,7 @@ use super::Segment;
 /// Phase change `ω Δx` allowed in one quadrature panel. A 16-point Gauss–Legendre rule
 /// integrates `e^{-iωx}` over a panel with `|ωΔx| ≤ 8` to round-off (measured: 9e-17
 /// relative at 8, 3e-16 at 14), so 8 keeps a margin for the smooth amplitude factors.
-const PANEL_PHASE: f64 = 8.0;
+pub(super) const PANEL_PHASE: f64 = 8.0;
 /// Nodes of the 16-point Gauss–Legendre rule on `[0, 1]`, as
 /// [`crate::quadrature::gauss_legendre`]`(16)` computes them (a test checks they agree);
 /// kept as constants because the rule is needed for every panel of every restricted
@@ -155,17 +155,32 @@ fn accumulate_root(
     let du = (ub - ua) / panels as f64;
     for p in 0..panels {
         let u0 = ua + du * p as f64;
-        for (x01, w01) in GL16_X.iter().zip(&GL16_W) {
-            let u = u0 + du * x01;
-            let x = (u * u - l0) / l1;
-            let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
-            let tau = start + x;
-            let step = Complex64::from_polar(1.0, -omega1 * tau);
-            let mut z = Complex64::new(weight, 0.0);
-            for a in acc.iter_mut() {
-                *a += z;
-                z *= step;
-            }
+        root_panel(root, start, omega1, u0, u0 + du, acc);
+    }
+}
+
+/// Adds `∫_{u0}^{u1} q(x(u)) u (2u/l1) e^{−iω_n (start + x(u))} du` with `x = (u² − l0)/l1`
+/// — the piece `x(u0)..x(u1)` of `∫ q(x) sqrt(l0 + l1 x) e^{−iω_n (start + x)} dx` — by one
+/// 16-point Gauss–Legendre panel in `u`, for `n = 0..acc.len()`.
+pub(super) fn root_panel(
+    root: &super::RootTerm,
+    start: f64,
+    omega1: f64,
+    u0: f64,
+    u1: f64,
+    acc: &mut [Complex64],
+) {
+    let [l0, l1] = root.lin;
+    let du = u1 - u0;
+    for (x01, w01) in GL16_X.iter().zip(&GL16_W) {
+        let u = u0 + du * x01;
+        let x = (u * u - l0) / l1;
+        let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
+        let step = Complex64::from_polar(1.0, -omega1 * (start + x));
+        let mut z = Complex64::new(weight, 0.0);
+        for a in acc.iter_mut() {
+            *a += z;
+            z *= step;
         }
     }
 }

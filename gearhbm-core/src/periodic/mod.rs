@@ -9,6 +9,7 @@
 mod fourier;
 pub(crate) mod poly;
 mod restricted;
+pub mod table;
 
 use alloc::string::ToString;
 use alloc::vec::Vec;
