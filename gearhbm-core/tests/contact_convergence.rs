@@ -48,9 +48,9 @@ fn study(model: &GearModel, law: Backlash, rpm: f64, start: &DVector<f64>) -> Ro
     let h = r.harmonics(x, 1, 4);
     let mut reference = Series::zeros(4);
     reference.mean = h[0].0;
-    for q in 1..=4 {
-        reference.cos[q - 1] = h[q].0;
-        reference.sin[q - 1] = h[q].1;
+    for (q, &(a, b)) in h.iter().enumerate().skip(1) {
+        reference.cos[q - 1] = a;
+        reference.sin[q - 1] = b;
     }
     let mut exact_ref = Vec::new();
     let mut exact_self = Vec::new();
