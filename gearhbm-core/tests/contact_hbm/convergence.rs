@@ -1,12 +1,10 @@
 //! Convergence with the order N of the nonlinear harmonic balance of the backlash model
 //! (docs/contact.md): the contact force's harmonics by exact integrals between the
 //! switching instants against alternating frequency/time (AFT), measured against the
-//! independent RK4 reference of `common::rk4` and against the exact method at N = 256.
+//! independent RK4 reference of `crate::rk4` and against the exact method at N = 256.
 //! Run with `--nocapture` for the table docs/contact.md shows.
 
-mod common;
-
-use common::rk4::Reference;
+use crate::rk4::Reference;
 use gearhbm_core::contact::harmonic_balance::{BacklashHbm, ForceHarmonics, resize, to_series};
 use gearhbm_core::contact::{Backlash, ContactDamping};
 use gearhbm_core::model::GearModel;
@@ -107,9 +105,9 @@ fn fmt(v: &[f64]) -> String {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "release only: orders up to 256")]
 fn exact_integrals_beat_aft() {
-    let nasa = common::nasa_like();
+    let nasa = crate::fixtures::nasa_like();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let low = common::low_torque();
+    let low = crate::fixtures::low_torque();
     let law_low = Backlash::new(3e-6, ContactDamping::Contact).unwrap();
     let cases: Vec<(&str, &GearModel, Backlash, f64)> = vec![
         ("nasa-like 15,500 rpm (single-sided)", &nasa, law, 15500.0),

@@ -14,7 +14,7 @@
 use gearhbm_core::model::GearModel;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
+enum Mode {
     Drive,
     Separated,
     Back,
@@ -38,8 +38,6 @@ pub struct Period {
     pub end: [f64; 2],
     /// `δ` at the uniform points `j/M` of each cycle (`M ν` values, from `τ = 0`).
     pub samples: Vec<f64>,
-    /// Switching events.
-    pub events: usize,
 }
 
 impl<'a> Reference<'a> {
@@ -78,7 +76,7 @@ impl<'a> Reference<'a> {
         }
     }
 
-    pub fn mode_of(&self, d: f64) -> Mode {
+    fn mode_of(&self, d: f64) -> Mode {
         if d > 0.0 {
             Mode::Drive
         } else if d > -self.backlash {
@@ -140,15 +138,8 @@ impl<'a> Reference<'a> {
         x[0] - self.eps(tau).0
     }
 
-    /// Integrates one smooth step `[a, b]` (cycle offset `r`), locating every switch.
-    fn step(
-        &self,
-        a: f64,
-        b: f64,
-        mut x: [f64; 2],
-        mut mode: Mode,
-        events: &mut usize,
-    ) -> ([f64; 2], Mode) {
+    /// Integrates one smooth step `[a, b]`, locating every switch.
+    fn step(&self, a: f64, b: f64, mut x: [f64; 2], mut mode: Mode) -> ([f64; 2], Mode) {
         let mut t = a;
         for _ in 0..8 {
             let h = b - t;
@@ -213,7 +204,6 @@ impl<'a> Reference<'a> {
             let th = 0.5 * (lo + hi);
             x = self.rk4(a, b, t, th, x, mode);
             t += th;
-            *events += 1;
             mode = if level == 0.0 {
                 if mode == Mode::Drive {
                     Mode::Separated
@@ -234,7 +224,6 @@ impl<'a> Reference<'a> {
         let mut x = x0;
         let mut mode = self.mode_of(self.d_at(0.0, x));
         let mut samples = Vec::with_capacity(cycles * self.steps);
-        let mut events = 0;
         for _ in 0..cycles {
             let mut next_uniform = 0;
             for (i, w) in self.grid.windows(2).enumerate() {
@@ -242,16 +231,12 @@ impl<'a> Reference<'a> {
                     samples.push(x[0]);
                     next_uniform += 1;
                 }
-                let (y, m) = self.step(w[0], w[1], x, mode, &mut events);
+                let (y, m) = self.step(w[0], w[1], x, mode);
                 x = y;
                 mode = m;
             }
         }
-        Period {
-            end: x,
-            samples,
-            events,
-        }
+        Period { end: x, samples }
     }
 
     /// `P(x0) − x0` over `nu` cycles.

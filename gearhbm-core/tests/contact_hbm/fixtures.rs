@@ -1,17 +1,13 @@
-//! Shared fixtures of the contact tests: the nasa-like case (the values of
-//! `examples/cases/nasa-like.toml`), a low-torque unequal pair with a small backlash, and
-//! an independent time-domain reference ([`rk4`]).
-
-#![allow(dead_code)]
-
-pub mod rk4;
+//! Fixtures: the nasa-like case (the values of `examples/cases/nasa-like.toml`) and a
+//! low-torque unequal pair with a static error, whose resonance with a small backlash
+//! strikes both flanks.
 
 use gearhbm_core::geometry::PairInput;
 use gearhbm_core::model::{GearInput, GearModel};
 use gearhbm_core::stiffness::StiffnessInput;
 
 /// `examples/cases/nasa-like.toml`.
-pub fn nasa_like_input() -> GearInput {
+fn nasa_like_input() -> GearInput {
     GearInput {
         pair: PairInput {
             pinion_teeth: 28,
@@ -44,7 +40,7 @@ pub fn nasa_like() -> GearModel {
 /// An unequal pair (25/40 teeth, module 3 mm, unequal inertias, so the friction factor
 /// has `b ≠ 0`) at a low torque, with a static transmission error: with a small backlash
 /// its resonance strikes both flanks.
-pub fn low_torque_input() -> GearInput {
+fn low_torque_input() -> GearInput {
     let m = 0.003;
     let alpha = 20f64.to_radians();
     let (zp, zg) = (25.0, 40.0);

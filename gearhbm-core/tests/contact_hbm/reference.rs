@@ -1,5 +1,5 @@
 //! The nonlinear harmonic balance of the backlash model (docs/model.md §11) against an
-//! independent time-domain reference: `common::rk4`, an event-located fixed-step RK4 with
+//! independent time-domain reference: `crate::rk4`, an event-located fixed-step RK4 with
 //! its own shooting, finite-difference monodromy and shooting continuation, written from
 //! the equation of motion and sharing only the model's coefficient functions.
 //!
@@ -8,9 +8,7 @@
 //! low-torque unequal pair with a static error and `b_l = 3 µm` (double-sided impacts,
 //! four folds). Every test is heavy and runs in `--release` only.
 
-mod common;
-
-use common::rk4::{Reference, ShootingProblem, eig2};
+use crate::rk4::{Reference, ShootingProblem, eig2};
 use gearhbm_core::contact::branch::{
     OrbitStability, SpeedBranch, SpeedBranchOptions, StabilityOracle, continue_speed,
     continue_speed_from,
@@ -208,7 +206,7 @@ fn branch(hbm: &BacklashHbm<'_>, start: Option<&Series>, from: f64, to: f64) -> 
     ignore = "release only: hundreds of reference periods"
 )]
 fn nasa_like_orbits_folds_and_stability() {
-    let model = common::nasa_like();
+    let model = crate::fixtures::nasa_like();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
     let hbm = BacklashHbm::new(&model, law, ORDER, 1).unwrap();
     let b = branch(&hbm, None, 12000.0, 19000.0);
@@ -237,7 +235,7 @@ fn nasa_like_orbits_folds_and_stability() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "release only: reference periods")]
 fn automatic_order_is_honest() {
-    let model = common::nasa_like();
+    let model = crate::fixtures::nasa_like();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
     let solver = BacklashSolver::new(&model, law, &SolverOptions::default()).unwrap();
     for rpm in [12000.0, 14000.0, 15500.0, 17000.0, 18000.0] {
@@ -267,7 +265,7 @@ fn automatic_order_is_honest() {
     ignore = "release only: hundreds of reference periods"
 )]
 fn low_torque_double_sided_impacts() {
-    let model = common::low_torque();
+    let model = crate::fixtures::low_torque();
     let law = Backlash::new(3e-6, ContactDamping::Contact).unwrap();
     let hbm = BacklashHbm::new(&model, law, ORDER, 1).unwrap();
     let (from, to) = (10000.0, 22000.0);
@@ -297,7 +295,7 @@ fn low_torque_double_sided_impacts() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "release only: long transients")]
 fn transients_end_on_the_stable_orbits() {
-    let model = common::nasa_like();
+    let model = crate::fixtures::nasa_like();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
     let hbm1 = BacklashHbm::new(&model, law, ORDER, 1).unwrap();
     let hbm2 = BacklashHbm::new(&model, law, ORDER, 2).unwrap();
@@ -371,7 +369,7 @@ fn transients_end_on_the_stable_orbits() {
 #[test]
 #[cfg_attr(debug_assertions, ignore = "release only: reference periods")]
 fn period_two_orbits_and_their_fold() {
-    let model = common::nasa_like();
+    let model = crate::fixtures::nasa_like();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
     let hbm = BacklashHbm::new(&model, law, ORDER, 2).unwrap();
     let rpm = 17000.0;
@@ -442,4 +440,41 @@ fn period_two_orbits_and_their_fold() {
         .collect();
     compare_folds(&folds, &rf);
     let _ = continue_speed;
+}
+
+/// The reference itself, where it can be checked exactly: without separation (nasa-like
+/// at 5,000 rpm, `d > 0` throughout) its orbit is the linear model's, whose shooting
+/// reference (Gauss–Legendre, order 16) is independent of it.
+#[test]
+fn reference_is_the_linear_shooting_without_separation() {
+    use gearhbm_core::hbm::{Method, Variant};
+    use gearhbm_core::solver::Solver;
+    let model = crate::fixtures::nasa_like();
+    let rpm = 5000.0;
+    let linear = Solver::new(
+        &model,
+        SolverOptions::given(Method::Time, 4, Variant::Exact),
+    )
+    .unwrap()
+    .solve(rpm)
+    .unwrap()
+    .dte;
+    let r = Reference::new(&model, 1e-4, false, rpm, 1000);
+    let x = r.periodic(initial_state(&linear, 1), 1).unwrap();
+    let h = r.harmonics(x, 1, 4);
+    // RK4 at 1000 steps: (2π f_n/(f_mesh 1000))⁴ ≈ 1e-9; the trapezoid rule on a function
+    // whose δ″ jumps at the stiffness knots: ≈ (2π/1000)²/12 ≈ 3e-6 of the jumps' share
+    let err = error(&linear, &h, 1);
+    assert!(err < 1e-5, "{err:e}");
+    let mono = eig2(r.monodromy(x, 1));
+    let st = Solver::new(&model, SolverOptions::default())
+        .unwrap()
+        .stability(rpm)
+        .unwrap();
+    let ref_max = mono.iter().map(|(a, b)| a.hypot(*b)).fold(0.0, f64::max);
+    assert!(
+        (st.max_multiplier - ref_max).abs() < 1e-6,
+        "{} vs {ref_max}",
+        st.max_multiplier
+    );
 }
