@@ -22,6 +22,9 @@ use crate::series::Series;
 use crate::solution::Stability;
 use crate::time::ShootingOptions;
 
+/// Two consecutive folds closer than this (relative speed) are a branch point.
+const BRANCH_POINT_TOLERANCE: f64 = 1e-7;
+
 /// Maps a periodic solution to its Floquet stability: `(δ, ν, pinion rpm) → Stability`.
 /// [`OrbitStability`] is the harmonic balance one; a shooting-based monodromy (with
 /// saltation matrices) plugs in the same way.
@@ -154,6 +157,23 @@ pub struct SpeedPoint {
     pub fold: bool,
     /// `d(rpm)/ds` along the branch (sign: the direction the branch travels in speed).
     pub drpm_ds: f64,
+    /// The unit tangent in the scaled unknowns `(Δ/δ_s, rpm/rpm_1)` of the module
+    /// documentation (for [`SpeedBranch::error_estimates`]).
+    pub tangent: DVector<f64>,
+}
+
+/// The error estimate of one branch point of order `N` against order `2N` (see
+/// [`SpeedBranch::error_estimates`]). Both numbers are twice the change between the
+/// orders: the branch reported is the order-`N` one, and where its error falls at least
+/// as `1/N` (here it falls about as `N⁻³`), `e_N ≤ 2 |x_N − x_2N|`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointError {
+    /// `2 max_{n=0..4} |Δ(A_n − iB_n)| / |δ₁|` between the point and its order-`2N`
+    /// counterpart (the scale of the automatic order's estimate).
+    pub change: f64,
+    /// `2 |rpm_2N − rpm_N| / rpm_N`: at a fold, the estimate of the fold speed's
+    /// relative error.
+    pub speed_shift: f64,
 }
 
 /// A bifurcation found from the multipliers between two consecutive points.
@@ -179,6 +199,16 @@ pub struct SpeedBranch {
     pub period_doublings: Vec<Bifurcation>,
     /// Why the continuation ended.
     pub stop: StopReason,
+    /// Where the branch met another one, rpm: two folds in a row at the same speed
+    /// mean a vertical segment, which a period-`ν` branch (`ν ≥ 2`) follows where it
+    /// grows out of a period doubling of the shorter orbit while that orbit keeps contact
+    /// (the system is linear there, so a whole segment of orbits exists at that speed).
+    /// The continuation stops there (`stop` is then [`StopReason::Cancelled`]).
+    pub branch_point: Option<f64>,
+    /// `δ_s` of the scaled unknowns, m.
+    pub delta_scale: f64,
+    /// `rpm_1` of the scaled unknowns (the start speed), rpm.
+    pub rpm_scale: f64,
 }
 
 impl SpeedBranch {
@@ -187,6 +217,57 @@ impl SpeedBranch {
         (0..self.points.len())
             .filter(|&i| self.points[i].fold)
             .collect()
+    }
+
+    /// Error estimates of every point against order `2N`: the point is corrected onto the
+    /// order-`2N` harmonic balance of `hbm` (whose maximum order must be at least `2N`)
+    /// along the normal hyperplane of the branch, `t · (x − x_N) = 0`, which stays regular
+    /// at the folds where a correction at fixed speed would not. `None` where that
+    /// Newton fails.
+    pub fn error_estimates(&self, hbm: &BacklashHbm<'_>) -> Result<Vec<Option<PointError>>> {
+        let n = self.order;
+        let m = 2 * n;
+        if hbm.max_order() < m || hbm.subharmonic() != self.subharmonic {
+            return Err(Error::invalid(
+                "solver.max_order",
+                alloc::format!(
+                    "the error estimate of an order-{n} branch needs a harmonic balance of order {m} with ν = {}",
+                    self.subharmonic
+                ),
+            ));
+        }
+        let mut problem = SpeedProblem::new(hbm, m, self.delta_scale, self.rpm_scale);
+        let opts = ContinuationOptions {
+            max_iterations: 12,
+            ..Default::default()
+        };
+        let nu = self.subharmonic;
+        Ok(self
+            .points
+            .iter()
+            .map(|p| {
+                let u = super::harmonic_balance::resize(&DVector::from_vec(p.dte.to_vec()), m)
+                    / self.delta_scale;
+                let lambda = p.speed_rpm / self.rpm_scale;
+                let k = p.tangent.len() - 1;
+                let mut border = DVector::zeros(2 * m + 2);
+                border.rows_mut(0, k).copy_from(&p.tangent.rows(0, k));
+                border[2 * m + 1] = p.tangent[k];
+                let (u2, l2, _) = crate::continuation::correct_on_hyperplane(
+                    &mut problem,
+                    &u,
+                    lambda,
+                    &border,
+                    &opts,
+                )
+                .ok()?;
+                let fine = to_series(&(u2 * self.delta_scale));
+                Some(PointError {
+                    change: 2.0 * crate::hbm::auto::change_estimate(&p.dte, &fine, nu),
+                    speed_shift: 2.0 * (l2 - lambda).abs() / lambda,
+                })
+            })
+            .collect())
     }
 }
 
@@ -248,7 +329,7 @@ pub fn continue_speed_from(
     from_rpm: f64,
     to_rpm: f64,
     options: &SpeedBranchOptions,
-    mut stability: Option<&mut dyn StabilityOracle>,
+    stability: Option<&mut dyn StabilityOracle>,
     progress: &mut dyn FnMut(&SpeedPoint) -> bool,
 ) -> Result<SpeedBranch> {
     check_speed("continue.from", from_rpm)?;
@@ -312,18 +393,25 @@ pub fn continue_speed_from(
             stability: None,
             fold: p.fold,
             drpm_ds: p.dlambda_ds() * rpm / p.lambda,
+            tangent: p.tangent.clone(),
         })
     };
-    let mut cancelled = false;
+    let mut branch_point = None;
     let branch: Branch = {
         let shadow = SpeedProblem::new(hbm, n, delta_scale, from_rpm);
+        let mut last_fold: Option<f64> = None;
         let mut wrapped = |p: &BranchPoint| -> bool {
-            match to_point(&shadow, p) {
-                Ok(sp) => {
-                    let go = progress(&sp);
-                    cancelled |= !go;
-                    go
+            if p.fold {
+                if let Some(l) = last_fold
+                    && (p.lambda - l).abs() <= BRANCH_POINT_TOLERANCE * l
+                {
+                    branch_point = Some(shadow.rpm(p.lambda));
+                    return false;
                 }
+                last_fold = Some(p.lambda);
+            }
+            match to_point(&shadow, p) {
+                Ok(sp) => progress(&sp),
                 Err(_) => true,
             }
         };
@@ -335,31 +423,121 @@ pub fn continue_speed_from(
             &mut wrapped,
         )?
     };
-    let _ = cancelled;
-    let mut points = Vec::with_capacity(branch.points.len());
-    for p in &branch.points {
-        let mut sp = to_point(&problem, p)?;
-        if let Some(oracle) = stability.as_deref_mut() {
-            sp.stability = oracle.stability(&sp.dte, nu, sp.speed_rpm).ok();
-        }
-        points.push(sp);
-    }
-    let mut period_doublings = crossings(&points, -1.0);
-    if let Some(oracle) = stability {
-        for pd in &mut period_doublings {
-            let (a, b) = (&points[pd.after_point], &points[pd.after_point + 1]);
-            if let Some(rpm) = refine_crossing(hbm, n, a, b, -1.0, oracle) {
-                pd.speed_rpm = rpm;
-            }
-        }
-    }
-    Ok(SpeedBranch {
+    let points = branch
+        .points
+        .iter()
+        .map(|p| to_point(&problem, p))
+        .collect::<Result<Vec<_>>>()?;
+    let mut out = SpeedBranch {
         order: n,
         subharmonic: nu,
         points,
-        period_doublings,
+        period_doublings: Vec::new(),
         stop: branch.stop,
-    })
+        branch_point,
+        delta_scale,
+        rpm_scale: from_rpm,
+    };
+    if let Some(oracle) = stability {
+        out.attach_stability(hbm, oracle);
+    }
+    Ok(out)
+}
+
+impl SpeedBranch {
+    /// Computes every point's stability with `oracle` (a failure leaves it `None`), then
+    /// finds the period doublings between consecutive points and refines their speeds
+    /// with `hbm` (of this branch's order and `ν`).
+    pub fn attach_stability(&mut self, hbm: &BacklashHbm<'_>, oracle: &mut dyn StabilityOracle) {
+        let nu = self.subharmonic;
+        for p in &mut self.points {
+            p.stability = oracle.stability(&p.dte, nu, p.speed_rpm).ok();
+        }
+        let mut pds = crossings(&self.points, -1.0);
+        for pd in &mut pds {
+            let (a, b) = (
+                &self.points[pd.after_point],
+                &self.points[pd.after_point + 1],
+            );
+            if let Some(rpm) = refine_crossing(hbm, self.order, a, b, -1.0, oracle) {
+                pd.speed_rpm = rpm;
+            }
+        }
+        self.period_doublings = pds;
+    }
+}
+
+/// A branch at the automatic order with its per-point error estimates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AutoBranch {
+    /// The branch at the order used.
+    pub branch: SpeedBranch,
+    /// Per point: the estimate against twice the order (see
+    /// [`SpeedBranch::error_estimates`]).
+    pub estimates: Vec<Option<PointError>>,
+    /// Whether every estimate (its `change` and its `speed_shift`) is below the
+    /// tolerance; `false` when the maximum order was reached first.
+    pub converged: bool,
+}
+
+/// [`continue_speed_from`] at the automatic order: the branch at `N = 16, 32, …` (while
+/// `2N ≤ max_order`) until every point's [`PointError`] against order `2N` — both the
+/// change of the mesh orders 0..4 relative to `|δ₁|` and the relative speed shift, which
+/// is the fold-speed error at a fold — is below `tolerance`. Stability (when asked for)
+/// is computed for the accepted branch only; `progress` sees the points of every pass.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_speed_auto(
+    model: &crate::model::GearModel,
+    law: crate::contact::Backlash,
+    nu: usize,
+    start: Option<&Series>,
+    from_rpm: f64,
+    to_rpm: f64,
+    tolerance: f64,
+    max_order: usize,
+    options: &SpeedBranchOptions,
+    stability: Option<&mut dyn StabilityOracle>,
+    progress: &mut dyn FnMut(&SpeedPoint) -> bool,
+) -> Result<AutoBranch> {
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(Error::invalid(
+            "solver.tolerance",
+            "must be a positive finite number",
+        ));
+    }
+    if max_order < 32 {
+        return Err(Error::invalid(
+            "solver.max_order",
+            "the automatic order of a branch compares N = 16 with 32: at least 32",
+        ));
+    }
+    let mut n = 16;
+    loop {
+        let hbm = BacklashHbm::new(model, law, n, nu)?;
+        let fine = BacklashHbm::new(model, law, 2 * n, nu)?;
+        let opts = SpeedBranchOptions {
+            order: n,
+            ..options.clone()
+        };
+        let mut branch = continue_speed_from(&hbm, start, from_rpm, to_rpm, &opts, None, progress)?;
+        let estimates = branch.error_estimates(&fine)?;
+        let worst = estimates
+            .iter()
+            .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
+            .fold(0.0, f64::max);
+        let converged = worst < tolerance;
+        if converged || 4 * n > max_order {
+            if let Some(oracle) = stability {
+                branch.attach_stability(&hbm, oracle);
+            }
+            return Ok(AutoBranch {
+                branch,
+                estimates,
+                converged,
+            });
+        }
+        n *= 2;
+    }
 }
 
 /// `Π_k (z − μ_k)` (real for conjugate pairs): its sign changes where a real multiplier

@@ -152,6 +152,38 @@ fn correct_on_plane<P: ContinuationProblem + ?Sized>(
     None
 }
 
+/// Newton on `R(u, λ) = 0` with the constraint `border · ((u, λ) − x_p) = 0` from
+/// `x_p = (u_p, λ_p)`: the point of the branch on a hyperplane (for example the point of
+/// a nearby branch normal to a known tangent). Returns `(u, λ)` and the iterations, or an
+/// [`Error::Convergence`].
+pub fn correct_on_hyperplane<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    u_p: &DVector<f64>,
+    lambda_p: f64,
+    border: &DVector<f64>,
+    opts: &ContinuationOptions,
+) -> Result<(DVector<f64>, f64, usize)> {
+    let x_p = stack(u_p, lambda_p);
+    if border.len() != x_p.len() {
+        return Err(Error::invalid(
+            "continuation",
+            format!(
+                "the border has {} entries, (u, λ) {}",
+                border.len(),
+                x_p.len()
+            ),
+        ));
+    }
+    let c = correct_on_plane(problem, &x_p, border, f64::INFINITY, opts).ok_or_else(|| {
+        Error::convergence(
+            "continuation corrector",
+            format!("Newton on the hyperplane through λ = {lambda_p} did not converge"),
+        )
+    })?;
+    let (u, lambda) = split(&c.x);
+    Ok((u, lambda, c.iterations))
+}
+
 /// The unit tangent at a point, oriented like `previous`.
 fn tangent(lin: &Linearization, previous: &DVector<f64>) -> Option<DVector<f64>> {
     let n = lin.residual.len();

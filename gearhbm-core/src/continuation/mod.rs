@@ -30,7 +30,7 @@ mod options;
 #[cfg(test)]
 mod tests;
 
-pub use arclength::{continue_branch, correct_fixed};
+pub use arclength::{continue_branch, correct_fixed, correct_on_hyperplane};
 pub use branch::{Branch, BranchPoint, StopReason};
 pub use options::ContinuationOptions;
 

@@ -11,7 +11,7 @@
 use crate::rk4::{Reference, ShootingProblem, eig2};
 use gearhbm_core::contact::branch::{
     OrbitStability, SpeedBranch, SpeedBranchOptions, StabilityOracle, continue_speed,
-    continue_speed_from,
+    continue_speed_auto, continue_speed_from,
 };
 use gearhbm_core::contact::harmonic_balance::{BacklashHbm, resize, to_series};
 use gearhbm_core::contact::{Backlash, BacklashSolver, ContactDamping, Impact};
@@ -224,10 +224,39 @@ fn nasa_like_orbits_folds_and_stability() {
         assert_eq!(at.len(), 1);
         compare_orbit(&model, &law, &hbm, &at[0], 1, rpm);
     }
-    compare_folds(
-        &folds,
-        &reference_folds(&model, &law, &b.points[0].dte, 1, 12000.0, 19000.0),
-    );
+    let reference = reference_folds(&model, &law, &b.points[0].dte, 1, 12000.0, 19000.0);
+    compare_folds(&folds, &reference);
+    // the automatic order of the branch: its fold-speed estimates are not below the
+    // true fold-speed errors (the reference's own error is ≈ (2π/1000)⁴ ≈ 2e-9)
+    let auto = continue_speed_auto(
+        &model,
+        law,
+        1,
+        None,
+        12000.0,
+        19000.0,
+        1e-4,
+        256,
+        &SpeedBranchOptions::default(),
+        None,
+        &mut |_| true,
+    )
+    .unwrap();
+    assert!(auto.converged);
+    let af = auto.branch.folds();
+    assert_eq!(af.len(), reference.len());
+    for (&i, r) in af.iter().zip(&reference) {
+        let err = (auto.branch.points[i].speed_rpm - r).abs() / r;
+        let est = auto.estimates[i].unwrap().speed_shift;
+        println!(
+            "auto order {}: fold {:.3} rpm, error {err:.2e}, estimate {est:.2e}",
+            auto.branch.order, auto.branch.points[i].speed_rpm
+        );
+        assert!(
+            est >= err - 1e-8,
+            "fold {r}: estimate {est:.2e} below the error {err:.2e}"
+        );
+    }
 }
 
 /// The automatic order's solution (Newton or the homotopy from the linear one) is within
@@ -439,6 +468,25 @@ fn period_two_orbits_and_their_fold() {
         .map(|&i| rb.points[i].lambda * rpm)
         .collect();
     compare_folds(&folds, &rf);
+    // past the fold the unstable period-2 orbits grow out of the period doubling of the
+    // period-1 orbit where it still keeps contact (≈ 30,589 rpm, the start of the
+    // parametric instability): the continuation reports that branch point and stops
+    let whole =
+        continue_speed_from(&hbm, Some(&seed), rpm, 15000.0, &opts, None, &mut |_| true).unwrap();
+    let bp = whole.branch_point.expect("branch point");
+    println!("period-2 branch meets the period-1 orbit at {bp:.3} rpm");
+    let linear = gearhbm_core::solver::Solver::new(&model, SolverOptions::default()).unwrap();
+    let min_re = |r: f64| {
+        linear
+            .stability(r)
+            .unwrap()
+            .multipliers
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::INFINITY, f64::min)
+    };
+    // there the linear model's multiplier passes −1 (to the continuation's fold tolerance)
+    assert!((min_re(bp * (1.0 - 1e-5)) + 1.0) * (min_re(bp * (1.0 + 1e-5)) + 1.0) < 0.0);
     let _ = continue_speed;
 }
 
