@@ -22,6 +22,13 @@
 //! matters only with [`ContactDamping::Always`]). The damping weight is `w = h′(d)`
 //! with [`ContactDamping::Contact`] and `w ≡ 1` with [`ContactDamping::Always`]. Where
 //! `d > 0` over the whole period this is the linear equation of docs/model.md §3.
+//!
+//! The modules (docs/contact.md describes the methods and their measured accuracy):
+//! [`summary`] the contact metrics of any periodic solution, [`deflection`] the mesh
+//! deflection's switching instants and minimum, [`correction`] the harmonics of the
+//! contact force, [`harmonic_balance`] the nonlinear Galerkin residual, Jacobian and
+//! Newton, [`solve`] one speed (Newton, homotopy, automatic order), [`stability`] the
+//! Floquet multipliers along an orbit, [`branch`] the continuation in speed.
 
 pub mod branch;
 pub mod correction;
