@@ -149,11 +149,15 @@ impl PeriodicLinearSystem for Piece<'_> {
     }
 }
 
-/// The integrator settings for the pieces: 8 Gauss–Legendre stages (order 16) and the
-/// step rule of [`ShootingOptions`] on each piece (at most one step per unit of `u`
-/// unless the dynamics need more), which keeps the multipliers near round-off.
+/// The integrator settings for the pieces: 4 Gauss–Legendre stages (order 8) at half the
+/// default step of [`ShootingOptions`], at least one step per piece and per unit of `u`.
+/// Along the nasa-like branch 12,000–19,000 rpm (order 16) the largest multiplier moves
+/// by at most 4e-9 from order 16 at the default step — far below the harmonic balance
+/// orbit's own error — at less than half the cost.
 pub fn orbit_shooting_options() -> ShootingOptions {
     ShootingOptions {
+        stages: 4,
+        step_scale: 0.5,
         harmonics: 0,
         min_steps_per_segment: 1,
         max_step: 1.0,

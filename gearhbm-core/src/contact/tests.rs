@@ -152,31 +152,42 @@ fn stability_without_separation_is_the_linear_monodromy() {
     use crate::solver::Solver;
     let m = nasa();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let s = BacklashSolver::new(
+    let mut s = BacklashSolver::new(
         &m,
         law,
         &SolverOptions::given(Method::Galerkin, 16, Variant::Exact),
     )
     .unwrap();
     let linear = Solver::new(&m, SolverOptions::default()).unwrap();
-    for rpm in [5000.0, 12000.0] {
-        let a = s
-            .solve_with_stability(rpm)
-            .unwrap()
-            .solution
-            .stability
-            .unwrap();
-        let b = linear.stability(rpm).unwrap();
-        let mut x: alloc::vec::Vec<_> = a.multipliers.clone();
-        let mut y: alloc::vec::Vec<_> = b.multipliers.clone();
-        x.sort_by(|p, q| p.im.total_cmp(&q.im));
-        y.sort_by(|p, q| p.im.total_cmp(&q.im));
-        for (p, q) in x.iter().zip(&y) {
-            // both integrate to near round-off (order 16); the piecewise product adds a
-            // few ulps per piece
-            assert!((p - q).norm() < 1e-10, "{rpm}: {p} vs {q}");
+    // order 16 on both sides: a few ulps per piece; the default (order 8 at half the
+    // step): its truncation error, ≈ 3e-10 here
+    let order16 = crate::time::ShootingOptions {
+        stages: 8,
+        step_scale: 1.0,
+        ..super::stability::orbit_shooting_options()
+    };
+    for (opts, tol) in [
+        (order16, 1e-10),
+        (super::stability::orbit_shooting_options(), 2e-9),
+    ] {
+        s.shooting = opts;
+        for rpm in [5000.0, 12000.0] {
+            let a = s
+                .solve_with_stability(rpm)
+                .unwrap()
+                .solution
+                .stability
+                .unwrap();
+            let b = linear.stability(rpm).unwrap();
+            let mut x: alloc::vec::Vec<_> = a.multipliers.clone();
+            let mut y: alloc::vec::Vec<_> = b.multipliers.clone();
+            x.sort_by(|p, q| p.im.total_cmp(&q.im));
+            y.sort_by(|p, q| p.im.total_cmp(&q.im));
+            for (p, q) in x.iter().zip(&y) {
+                assert!((p - q).norm() < tol, "{rpm}: {p} vs {q}");
+            }
+            assert_eq!(a.stable, b.stable);
         }
-        assert_eq!(a.stable, b.stable);
     }
 }
 
