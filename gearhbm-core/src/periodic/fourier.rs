@@ -8,11 +8,50 @@ use super::Segment;
 use crate::quadrature::gauss_legendre;
 
 /// Phase change `ω Δx` allowed in one quadrature panel. A 16-point Gauss–Legendre rule
-/// integrates `e^{-iωx}` over a panel with `|ωΔx| ≤ 4` to about 1e-20 relative, far
-/// below round-off.
-const PANEL_PHASE: f64 = 4.0;
-/// Points of the Gauss–Legendre rule used per panel.
-const PANEL_POINTS: usize = 16;
+/// integrates `e^{-iωx}` over a panel with `|ωΔx| ≤ 8` to round-off (measured: 9e-17
+/// relative at 8, 3e-16 at 14), so 8 keeps a margin for the smooth amplitude factors.
+pub(super) const PANEL_PHASE: f64 = 8.0;
+/// Nodes of the 16-point Gauss–Legendre rule on `[0, 1]`, as
+/// [`crate::quadrature::gauss_legendre`]`(16)` computes them (a test checks they agree);
+/// kept as constants because the rule is needed for every panel of every restricted
+/// Fourier integral of the contact correction.
+const GL16_X: [f64; 16] = [
+    0.005299532504175031,
+    0.0277124884633837,
+    0.06718439880608412,
+    0.1222977958224985,
+    0.19106187779867811,
+    0.2709916111713863,
+    0.35919822461037054,
+    0.4524937450811813,
+    0.5475062549188188,
+    0.6408017753896295,
+    0.7290083888286136,
+    0.8089381222013219,
+    0.8777022041775016,
+    0.9328156011939159,
+    0.9722875115366163,
+    0.994700467495825,
+];
+/// Weights of the same rule.
+const GL16_W: [f64; 16] = [
+    0.013576229705877029,
+    0.031126761969323888,
+    0.04757925584124645,
+    0.06231448562776697,
+    0.07479799440828841,
+    0.08457825969750128,
+    0.0913017075224618,
+    0.09472530522753424,
+    0.09472530522753424,
+    0.0913017075224618,
+    0.08457825969750128,
+    0.07479799440828841,
+    0.06231448562776697,
+    0.04757925584124645,
+    0.031126761969323888,
+    0.013576229705877029,
+];
 
 /// `∫₀ʰ x^k e^{−iωx} dx` for `k = 0..=deg`.
 ///
@@ -24,15 +63,17 @@ pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Com
     out.clear();
     let wh = omega * h;
     if wh.abs() < 2.0 {
+        let mut hk1 = 1.0;
         for k in 0..=deg {
             // Σ_m (−iω)^m h^{m+k+1} / (m! (m+k+1))
-            let mut term = Complex64::new(libm::pow(h, (k + 1) as f64), 0.0); // (−iωh)^m/m! · h^{k+1}
+            hk1 *= h;
+            let mut term = Complex64::new(hk1, 0.0); // (−iωh)^m/m! · h^{k+1}
             let mut sum = term / (k as f64 + 1.0);
             for m in 1..60 {
                 term *= Complex64::new(0.0, -wh) / m as f64;
                 let add = term / (m + k + 1) as f64;
                 sum += add;
-                if add.norm() <= 1e-18 * sum.norm() {
+                if add.norm_sqr() <= 1e-36 * sum.norm_sqr() {
                     break;
                 }
             }
@@ -83,7 +124,14 @@ pub(crate) fn transform(knots: &[f64], segs: &[Segment], h: usize) -> Vec<Comple
     let mut moments = Vec::new();
     for (j, s) in segs.iter().enumerate() {
         if steep[j] {
-            accumulate_poly(&s.poly, knots[j], lens[j], &mut acc, &mut moments);
+            accumulate_poly(
+                &s.poly,
+                knots[j],
+                lens[j],
+                core::f64::consts::TAU,
+                &mut acc,
+                &mut moments,
+            );
         } else {
             // closed-form mean
             let mut hk = lens[j];
@@ -97,7 +145,14 @@ pub(crate) fn transform(knots: &[f64], segs: &[Segment], h: usize) -> Vec<Comple
     let mut rules = Rules::default();
     for (j, s) in segs.iter().enumerate() {
         for root in &s.roots {
-            accumulate_root(root, knots[j], lens[j], &mut acc, &mut rules);
+            accumulate_root(
+                root,
+                knots[j],
+                lens[j],
+                core::f64::consts::TAU,
+                &mut acc,
+                &mut rules,
+            );
         }
     }
     acc
@@ -209,21 +264,25 @@ fn jumps(knots: &[f64], segs: &[Segment], lens: &[f64], steep: &[bool], acc: &mu
     }
 }
 
-/// Adds `∫_seg p(τ − start) e^{−iω_n τ} dτ` for `n = 0..=h` to `acc[n]`, segment
-/// `[start, start + len)`, by the moments of [`monomial_moments`].
+/// Adds `∫_seg p(τ − start) e^{−iω_n τ} dτ`, `ω_n = n ω_1`, for `n = 0..=h` to
+/// `acc[n]`, segment `[start, start + len)`, by the moments of [`monomial_moments`].
 fn accumulate_poly(
     p: &[f64],
     start: f64,
     len: f64,
+    omega1: f64,
     acc: &mut [Complex64],
     moments: &mut Vec<Complex64>,
 ) {
+    // trailing zero coefficients (products of pieces keep them) cost moments for nothing
+    let used = p.iter().rposition(|c| *c != 0.0).map_or(0, |i| i + 1);
+    let p = &p[..used];
     if p.is_empty() {
         return;
     }
     let deg = p.len() - 1;
     for (n, a) in acc.iter_mut().enumerate() {
-        let w = core::f64::consts::TAU * n as f64;
+        let w = omega1 * n as f64;
         monomial_moments(w, len, deg, moments);
         let mut s = Complex64::new(0.0, 0.0);
         for (c, m) in p.iter().zip(moments.iter()) {
@@ -233,16 +292,16 @@ fn accumulate_poly(
     }
 }
 
-/// Adds `∫_seg v(τ) e^{−iω_n τ} dτ` for `n = 0..=h` to `acc[n]`, for segment
-/// `[start, start + len)`, segment by segment (the reference the tests compare
-/// [`transform`] with).
-#[cfg(test)]
-pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, acc: &mut [Complex64]) {
+/// Adds `∫_seg v(τ) e^{−iω_n τ} dτ`, `ω_n = n ω_1`, for `n = 0..=h` to `acc[n]`, for
+/// segment `[start, start + len)`, segment by segment (`ω_1 = 2π` for the mesh harmonics;
+/// `2π/ν` for the harmonics of a period of `ν` mesh cycles). The contact correction
+/// integrates over parts of segments with it; the tests compare [`transform`] with it.
+pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, omega1: f64, acc: &mut [Complex64]) {
     let mut moments = Vec::new();
-    accumulate_poly(&seg.poly, start, len, acc, &mut moments);
+    accumulate_poly(&seg.poly, start, len, omega1, acc, &mut moments);
     let mut rules = Rules::default();
     for root in &seg.roots {
-        accumulate_root(root, start, len, acc, &mut rules);
+        accumulate_root(root, start, len, omega1, acc, &mut rules);
     }
 }
 
@@ -321,12 +380,13 @@ fn accumulate_root(
     root: &super::RootTerm,
     start: f64,
     len: f64,
+    omega1: f64,
     acc: &mut [Complex64],
     rules: &mut Rules,
 ) {
     let [l0, l1] = root.lin;
     let hmax = acc.len().saturating_sub(1) as f64;
-    let wmax = core::f64::consts::TAU * hmax.max(1.0);
+    let wmax = omega1 * hmax.max(1.0);
     if l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs() {
         let c = libm::sqrt(l0.max(0.0));
         let mut moments = Vec::new();
@@ -334,13 +394,14 @@ fn accumulate_root(
             &super::poly::scale(&root.poly, c),
             start,
             len,
+            omega1,
             acc,
             &mut moments,
         );
         return;
     }
     let add = |acc: &mut [Complex64], weight: f64, tau: f64| {
-        let step = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
+        let step = Complex64::from_polar(1.0, -omega1 * tau);
         let mut z = Complex64::new(weight, 0.0);
         for a in acc.iter_mut() {
             *a += z;
@@ -363,15 +424,35 @@ fn accumulate_root(
     let dxdu_max = 2.0 * ua.max(ub) / l1.abs();
     let span = (ub - ua).abs();
     let panels = (libm::ceil(wmax * dxdu_max * span / PANEL_PHASE) as usize).max(2);
-    let (gx, gw) = rules.get(PANEL_POINTS);
     let du = (ub - ua) / panels as f64;
     for p in 0..panels {
         let u0 = ua + du * p as f64;
-        for (x01, w01) in gx.iter().zip(gw) {
-            let u = u0 + du * x01;
-            let x = (u * u - l0) / l1;
-            let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
-            add(acc, weight, start + x);
+        root_panel(root, start, omega1, u0, u0 + du, acc);
+    }
+}
+
+/// Adds `∫_{u0}^{u1} q(x(u)) u (2u/l1) e^{−iω_n (start + x(u))} du` with `x = (u² − l0)/l1`
+/// — the piece `x(u0)..x(u1)` of `∫ q(x) sqrt(l0 + l1 x) e^{−iω_n (start + x)} dx` — by one
+/// 16-point Gauss–Legendre panel in `u`, for `n = 0..acc.len()`.
+pub(super) fn root_panel(
+    root: &super::RootTerm,
+    start: f64,
+    omega1: f64,
+    u0: f64,
+    u1: f64,
+    acc: &mut [Complex64],
+) {
+    let [l0, l1] = root.lin;
+    let du = u1 - u0;
+    for (x01, w01) in GL16_X.iter().zip(&GL16_W) {
+        let u = u0 + du * x01;
+        let x = (u * u - l0) / l1;
+        let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
+        let step = Complex64::from_polar(1.0, -omega1 * (start + x));
+        let mut z = Complex64::new(weight, 0.0);
+        for a in acc.iter_mut() {
+            *a += z;
+            z *= step;
         }
     }
 }
@@ -379,6 +460,14 @@ fn accumulate_root(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gauss_legendre_constants() {
+        let (x, w) = crate::quadrature::gauss_legendre(16);
+        for j in 0..16 {
+            assert!((x[j] - GL16_X[j]).abs() <= 1e-16 && (w[j] - GL16_W[j]).abs() <= 1e-16);
+        }
+    }
 
     /// [`transform`] against the segment-by-segment moments and quadrature it replaces,
     /// on functions with jumps, kinks, products, square roots (one vanishing at an end),
@@ -423,7 +512,7 @@ mod tests {
                 let mut slow = alloc::vec![Complex64::new(0.0, 0.0); h + 1];
                 for (j, s) in f.segments().iter().enumerate() {
                     let k = f.knots();
-                    accumulate(s, k[j], k[j + 1] - k[j], &mut slow);
+                    accumulate(s, k[j], k[j + 1] - k[j], core::f64::consts::TAU, &mut slow);
                 }
                 let scale = slow.iter().map(|z| z.norm()).fold(0.0, f64::max);
                 for (n, (a, b)) in fast.iter().zip(&slow).enumerate() {

@@ -1,0 +1,259 @@
+use super::harmonic_balance::{BacklashHbm, ForceHarmonics};
+use super::*;
+use crate::model::GearModel;
+use crate::model::tests::nasa_input;
+use nalgebra::DVector;
+
+pub(crate) fn nasa() -> GearModel {
+    GearModel::new(&nasa_input()).unwrap()
+}
+
+#[test]
+fn jacobian_matches_finite_differences() {
+    let mut input = nasa_input();
+    input.static_error = Some((alloc::vec![0.0, 0.4], alloc::vec![1.0e-6, -0.5e-6]));
+    for (model, damping) in [
+        (nasa(), ContactDamping::Contact),
+        (GearModel::new(&input).unwrap(), ContactDamping::Always),
+    ] {
+        let law = Backlash::new(5e-6, damping).unwrap();
+        let n = 6;
+        let hbm = BacklashHbm::new(&model, law, n, 1).unwrap();
+        let t_c = model.mesh_period_rpm(15500.0);
+        let x = hbm.linear_solution(n, t_c).unwrap();
+        let lin = hbm.linearize(n, t_c, &x).unwrap();
+        let corr = hbm.correction(n, &x);
+        assert!(corr.jumps.len() >= 4, "{:?}", corr.jumps);
+        let scale = x.amax();
+        // central differences: truncation h² R‴ ~ h²/|x|² relative, round-off ε|R|/h;
+        // h = 1e-5 |x| balances them near 1e-10 relative to the Jacobian's scale
+        let h = 1e-5 * scale;
+        let jmax = lin.jacobian.amax();
+        for j in 0..x.len() {
+            let mut xp = x.clone();
+            let mut xm = x.clone();
+            xp[j] += h;
+            xm[j] -= h;
+            let rp = hbm.linearize(n, t_c, &xp).unwrap().residual;
+            let rm = hbm.linearize(n, t_c, &xm).unwrap().residual;
+            let fd = (rp - rm) / (2.0 * h);
+            for i in 0..x.len() {
+                let err = (fd[i] - lin.jacobian[(i, j)]).abs();
+                assert!(
+                    err < 1e-7 * jmax,
+                    "({i},{j}) fd {} vs {} ({damping:?})",
+                    fd[i],
+                    lin.jacobian[(i, j)]
+                );
+            }
+        }
+        let f = 1.0 / t_c;
+        let hf = 1e-6 * f;
+        let rp = hbm.linearize(n, 1.0 / (f + hf), &x).unwrap().residual;
+        let rm = hbm.linearize(n, 1.0 / (f - hf), &x).unwrap().residual;
+        let fd = (rp - rm) / (2.0 * hf);
+        let dmax = lin.d_frequency.amax();
+        for i in 0..x.len() {
+            assert!(
+                (fd[i] - lin.d_frequency[i]).abs() < 1e-7 * dmax,
+                "df {i}: {} vs {}",
+                fd[i],
+                lin.d_frequency[i]
+            );
+        }
+    }
+}
+
+/// Where `d > 0` throughout, Newton returns the linear solution to round-off (the
+/// correction is exactly zero and the first step is the round-off of the linear solve).
+#[test]
+fn no_separation_is_the_linear_solution() {
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&m, law, 16, 1).unwrap();
+    for rpm in [2000.0, 12000.0, 19000.0] {
+        let t_c = m.mesh_period_rpm(rpm);
+        let lin = hbm.linear_solution(16, t_c).unwrap();
+        let s = hbm.solve(16, t_c).unwrap();
+        let diff = (&s.delta - &lin).amax();
+        assert!(diff <= 1e-14 * lin.amax(), "{rpm}: {diff:e}");
+        let sum = ContactSummary::of(
+            &m,
+            &ContactModel::Backlash(law),
+            &super::harmonic_balance::to_series(&s.delta),
+            1,
+        )
+        .unwrap();
+        assert_eq!(sum.impact, Impact::None);
+        assert_eq!(sum.drive_fraction, 1.0);
+    }
+    let _ = DVector::<f64>::zeros(1);
+    let _ = ForceHarmonics::Exact;
+}
+
+/// `min_deflection` and the fractions of linear solutions against a dense evaluation of
+/// `d(τ)` (20,000 points), at speeds below, inside and above the contact-loss range of
+/// nasa-like (≈ 14,000–17,500 rpm).
+#[test]
+fn linear_contact_summary_against_dense_sampling() {
+    use crate::hbm::SolverOptions;
+    use crate::solver::Solver;
+    let m = nasa();
+    let solver = Solver::new(&m, SolverOptions::default()).unwrap();
+    for (rpm, loss) in [(13000.0, false), (15500.0, true), (18500.0, false)] {
+        let dte = solver.solve(rpm).unwrap().dte;
+        let s = ContactSummary::of(&m, &ContactModel::Linear, &dte, 1).unwrap();
+        assert_eq!(s.contact_loss, loss, "{rpm}");
+        let samples = 20_000;
+        let h = 1.0 / samples as f64;
+        let (mut dense_min, mut sep) = (f64::INFINITY, 0usize);
+        for j in 0..samples {
+            let v = dte.eval(j as f64 * h);
+            dense_min = dense_min.min(v);
+            sep += usize::from(v <= 0.0);
+        }
+        // between samples d dips below the sampled minimum by at most max|d″| h²/8,
+        // max|d″| ≤ Σ (2πn)² |δ_n|
+        let d2: f64 = (1..=dte.harmonics())
+            .map(|n| (core::f64::consts::TAU * n as f64).powi(2) * dte.amplitude(n))
+            .sum();
+        let bound = d2 * h * h / 8.0;
+        assert!(s.min_deflection <= dense_min + 1e-18, "{rpm}");
+        assert!(
+            dense_min - s.min_deflection <= bound + 1e-18,
+            "{rpm}: {} vs {dense_min}",
+            s.min_deflection
+        );
+        // the requirement: right to 1e-3 of the mean deflection
+        assert!((dense_min - s.min_deflection).abs() < 1e-3 * dte.mean);
+        // each switching instant moves the sampled count by at most one sample
+        let dense_sep = sep as f64 * h;
+        assert!(
+            (s.separated_fraction - dense_sep).abs() <= 2.0 * h + 1e-12,
+            "{rpm}: {} vs {dense_sep}",
+            s.separated_fraction
+        );
+        assert!((s.drive_fraction + s.separated_fraction - 1.0).abs() < 1e-12);
+        assert_eq!(s.back_fraction, 0.0);
+        let expect = if loss {
+            Impact::SingleSided
+        } else {
+            Impact::None
+        };
+        assert_eq!(s.impact, expect);
+    }
+}
+
+/// Without separation the orbit's multipliers are those of the linear shooting
+/// reference (the same variational equation, integrated piecewise instead of at once).
+#[test]
+fn stability_without_separation_is_the_linear_monodromy() {
+    use crate::hbm::{Method, SolverOptions, Variant};
+    use crate::solver::Solver;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let mut s = BacklashSolver::new(
+        &m,
+        law,
+        &SolverOptions::given(Method::Galerkin, 16, Variant::Exact),
+    )
+    .unwrap();
+    let linear = Solver::new(&m, SolverOptions::default()).unwrap();
+    // order 16 on both sides: a few ulps per piece; the default (order 8 at half the
+    // step): its truncation error, ≈ 3e-10 here
+    let order16 = crate::time::ShootingOptions {
+        stages: 8,
+        step_scale: 1.0,
+        ..super::stability::orbit_shooting_options()
+    };
+    for (opts, tol) in [
+        (order16, 1e-10),
+        (super::stability::orbit_shooting_options(), 2e-9),
+    ] {
+        s.shooting = opts;
+        for rpm in [5000.0, 12000.0] {
+            let a = s
+                .solve_with_stability(rpm)
+                .unwrap()
+                .solution
+                .stability
+                .unwrap();
+            let b = linear.stability(rpm).unwrap();
+            let mut x: alloc::vec::Vec<_> = a.multipliers.clone();
+            let mut y: alloc::vec::Vec<_> = b.multipliers.clone();
+            x.sort_by(|p, q| p.im.total_cmp(&q.im));
+            y.sort_by(|p, q| p.im.total_cmp(&q.im));
+            for (p, q) in x.iter().zip(&y) {
+                assert!((p - q).norm() < tol, "{rpm}: {p} vs {q}");
+            }
+            assert_eq!(a.stable, b.stable);
+        }
+    }
+}
+
+/// Above the lower fold (≈13,760 rpm) the linear solution is no start for Newton; the
+/// homotopy from the linear model reaches the only periodic solution, and it solves the
+/// residual.
+#[test]
+fn homotopy_reaches_the_resonant_branch() {
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let n = 12;
+    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
+    let t_c = m.mesh_period_rpm(14000.0);
+    assert!(hbm.solve(n, t_c).is_err());
+    let s = super::solve::homotopy(&hbm, n, t_c).unwrap();
+    let r = hbm.linearize(n, t_c, &s.delta).unwrap();
+    assert!(r.residual.amax() < 1e-9 * m.f_e);
+    let d = super::harmonic_balance::to_series(&s.delta);
+    let sum = ContactSummary::of(&m, &ContactModel::Backlash(law), &d, 1).unwrap();
+    assert_eq!(sum.impact, Impact::SingleSided);
+    // the resonant branch: far above the linear |δ₁| of 1.53e-5 m at this speed
+    assert!(d.amplitude(1) > 2.2e-5, "{}", d.amplitude(1));
+    let _ = DVector::<f64>::zeros(1);
+}
+
+/// The linear regime loses stability by period doubling at the start and regains it at
+/// the end of the parametric instability region (≈ 30,500–33,000 rpm): the branch
+/// reports both, and at each the linear shooting reference (independent of the harmonic
+/// balance) has its multiplier on either side of −1.
+#[test]
+fn period_doubling_of_the_parametric_instability() {
+    use super::branch::*;
+    use crate::hbm::SolverOptions;
+    use crate::solver::Solver;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&m, law, 16, 1).unwrap();
+    let mut oracle = OrbitStability::new(&hbm);
+    let b = continue_speed(
+        &hbm,
+        29000.0,
+        33500.0,
+        &SpeedBranchOptions::default(),
+        Some(&mut oracle),
+        &mut |_| true,
+    )
+    .unwrap();
+    assert_eq!(b.period_doublings.len(), 2, "{:?}", b.period_doublings);
+    let linear = Solver::new(&m, SolverOptions::default()).unwrap();
+    let min_re = |rpm: f64| {
+        linear
+            .stability(rpm)
+            .unwrap()
+            .multipliers
+            .iter()
+            .map(|z| z.re)
+            .fold(f64::INFINITY, f64::min)
+    };
+    for pd in &b.period_doublings {
+        // the crossing is located to 1e-10 of the speed; 1e-5 either side the multiplier
+        // has moved by about 3e-4 (its slope is 0.05 per 1,000 rpm here)
+        let (lo, hi) = (
+            min_re(pd.speed_rpm * (1.0 - 1e-5)),
+            min_re(pd.speed_rpm * (1.0 + 1e-5)),
+        );
+        assert!((lo + 1.0) * (hi + 1.0) < 0.0, "{}: {lo} {hi}", pd.speed_rpm);
+    }
+    assert!(b.period_doublings[0].speed_rpm > 30000.0 && b.period_doublings[1].speed_rpm < 33000.0);
+}
