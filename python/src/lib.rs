@@ -1,0 +1,44 @@
+//! The Python extension module `gearhbm._gearhbm` (re-exported by the `gearhbm`
+//! package): the library API of `gearhbm-case` with numpy arrays. No numerics here: the
+//! library owns the model; this crate converts values and releases the GIL while it
+//! solves.
+
+mod case;
+mod error;
+mod modes;
+mod response;
+mod series;
+mod solver_args;
+mod sweep;
+mod values;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _gearhbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    let err = py.get_type::<error::CaseError>();
+    // the class default, for instances raised from Python code without a key
+    err.setattr("key", py.None())?;
+    m.add("CaseError", err)?;
+    m.add(
+        "NUMERIC_KEYS",
+        pyo3::types::PyTuple::new(py, gearhbm_case::NUMERIC_KEYS)?,
+    )?;
+    m.add_class::<case::PyCase>()?;
+    m.add_class::<response::PyResponse>()?;
+    m.add_class::<series::PySeries>()?;
+    m.add_class::<sweep::PySweep>()?;
+    m.add_class::<modes::PyModes>()?;
+    m.add_class::<modes::PyCriticalSpeeds>()?;
+    m.add_function(wrap_pyfunction!(resolve_key, m)?)?;
+    Ok(())
+}
+
+/// The dotted case-file key a name stands for (`"friction_coefficient"` →
+/// `"mesh.friction_coefficient"`); raises `CaseError` for an unknown or ambiguous name.
+#[pyfunction]
+fn resolve_key(key: &str) -> PyResult<String> {
+    gearhbm_case::resolve_key(key).map_err(|e| error::case_error(Some(key), e.to_string()))
+}

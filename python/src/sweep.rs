@@ -1,0 +1,353 @@
+//! `Case.sweep`: many speeds in one call, solved by the library in parallel with the
+//! GIL released, returned as 2-D arrays (speeds × harmonics).
+
+use std::sync::{Arc, Mutex};
+
+use gearhbm_case::{Case, Outputs, Response, SweepOptions};
+use gearhbm_core::hbm::Order;
+use gearhbm_core::series::Series;
+use numpy::ndarray::Array2;
+use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
+use pyo3::prelude::*;
+
+use crate::error::{OrRaise, argument};
+use crate::series::phasors;
+
+/// DTE harmonics per speed (`H`), as the command line's `--harmonics`: no more than an
+/// explicit order `N` has; with the automatic order `H`, zero beyond a speed's order.
+pub fn columns(harmonics: usize, case: &Case) -> usize {
+    match case.options().order {
+        Order::Given(n) => harmonics.min(n),
+        Order::Auto { .. } => harmonics,
+    }
+}
+
+/// Rows of complex phasors, amplitudes and phases of one series per speed.
+struct Block {
+    width: usize,
+    phasor: Vec<Complex64>,
+    amplitude: Vec<f64>,
+    phase: Vec<f64>,
+}
+
+impl Block {
+    fn new(width: usize, rows: usize) -> Block {
+        Block {
+            width,
+            phasor: Vec::with_capacity(width * rows),
+            amplitude: Vec::with_capacity(width * rows),
+            phase: Vec::with_capacity(width * rows),
+        }
+    }
+
+    /// Harmonics `1..=width` of `s` (`Series::coef` is zero beyond its own: a truncated
+    /// order has no higher harmonics).
+    fn push(&mut self, s: &Series) {
+        self.phasor.extend(phasors(s, self.width));
+        self.amplitude
+            .extend((1..=self.width).map(|q| s.amplitude(q)));
+        self.phase.extend((1..=self.width).map(|q| s.phase(q)));
+    }
+}
+
+/// The columns of a sweep as they are collected, speed by speed.
+struct Rows {
+    speed_rpm: Vec<f64>,
+    order: Vec<i64>,
+    subharmonic: Vec<usize>,
+    error_estimate: Vec<Option<f64>>,
+    converged: Vec<Option<bool>>,
+    max_multiplier: Vec<Option<f64>>,
+    stable: Vec<Option<bool>>,
+    dte_mean: Vec<f64>,
+    dte: Block,
+    bearings: Option<[Block; 4]>,
+}
+
+impl Rows {
+    fn new(n: usize, h: usize, bearings: bool) -> Rows {
+        Rows {
+            speed_rpm: Vec::with_capacity(n),
+            order: Vec::with_capacity(n),
+            subharmonic: Vec::with_capacity(n),
+            error_estimate: Vec::with_capacity(n),
+            converged: Vec::with_capacity(n),
+            max_multiplier: Vec::with_capacity(n),
+            stable: Vec::with_capacity(n),
+            dte_mean: Vec::with_capacity(n),
+            dte: Block::new(h, n),
+            bearings: bearings.then(|| {
+                [
+                    Block::new(2 * h, n),
+                    Block::new(3 * h, n),
+                    Block::new(2 * h, n),
+                    Block::new(3 * h, n),
+                ]
+            }),
+        }
+    }
+
+    fn push(&mut self, r: &Response) -> Result<(), String> {
+        let s = &r.solution;
+        self.speed_rpm.push(s.speed_rpm);
+        self.order
+            .push(i64::try_from(s.order).map_err(|e| e.to_string())?);
+        self.subharmonic.push(s.subharmonic.max(1));
+        self.error_estimate.push(s.error_estimate);
+        self.converged.push(s.converged);
+        self.max_multiplier
+            .push(s.stability.as_ref().map(|x| x.max_multiplier));
+        self.stable.push(s.stability.as_ref().map(|x| x.stable));
+        self.dte_mean.push(s.dte.mean);
+        self.dte.push(&s.dte);
+        if let Some(blocks) = &mut self.bearings {
+            let b = r
+                .bearings
+                .as_ref()
+                .ok_or_else(|| "a response without bearing motion".to_string())?;
+            for (block, x) in blocks.iter_mut().zip([&b.xp, &b.yp, &b.xg, &b.yg]) {
+                block.push(x);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Every speed's value, or None when any speed lacks it (it is then absent for the
+/// whole sweep, e.g. the error estimate of an explicit order).
+fn all<T: Copy>(v: &[Option<T>]) -> Option<Vec<T>> {
+    v.iter().copied().collect()
+}
+
+/// Rayon pools of a given size, built once per size: `threads=n` runs the sweep's
+/// speeds on `n` threads instead of the global pool (one per core).
+static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
+
+fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
+    if threads == 0 {
+        return Err(argument(
+            "threads",
+            "must be at least 1 (or None for all cores)",
+        ));
+    }
+    let mut pools = POOLS
+        .lock()
+        .map_err(|_| argument("threads", "the thread-pool registry is poisoned"))?;
+    if let Some((_, p)) = pools.iter().find(|(n, _)| *n == threads) {
+        return Ok(Arc::clone(p));
+    }
+    let p = Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| argument("threads", e))?,
+    );
+    pools.push((threads, Arc::clone(&p)));
+    Ok(p)
+}
+
+/// A sweep's results: one row per speed, in the order of the speeds.
+#[pyclass(frozen, module = "gearhbm", name = "Sweep")]
+pub struct PySweep {
+    /// Pinion speeds, rpm, shape `(S,)`.
+    #[pyo3(get)]
+    speed_rpm: Py<PyArray1<f64>>,
+    /// Mesh frequency `z_p n / 60`, Hz, shape `(S,)`.
+    #[pyo3(get)]
+    mesh_frequency_hz: Py<PyArray1<f64>>,
+    /// Fundamental `mesh_frequency_hz / subharmonic`, Hz, shape `(S,)`: column `q − 1`
+    /// of the harmonic arrays is harmonic `q` of it.
+    #[pyo3(get)]
+    fundamental_hz: Py<PyArray1<f64>>,
+    /// Harmonic order `N` per speed, int64, shape `(S,)`.
+    #[pyo3(get)]
+    order: Py<PyArray1<i64>>,
+    /// The automatic order's error estimate per speed, shape `(S,)`; None with an
+    /// explicit order.
+    #[pyo3(get)]
+    error_estimate: Option<Py<PyArray1<f64>>>,
+    /// Whether the automatic order met its tolerance, bool, shape `(S,)`; else None.
+    #[pyo3(get)]
+    converged: Option<Py<PyArray1<bool>>>,
+    /// Largest Floquet multiplier per speed (with `stability=True`), else None.
+    #[pyo3(get)]
+    max_floquet_multiplier: Option<Py<PyArray1<f64>>>,
+    /// Floquet stability per speed (with `stability=True`), else None.
+    #[pyo3(get)]
+    stable: Option<Py<PyArray1<bool>>>,
+    /// Mean DTE `A_0`, m, shape `(S,)`.
+    #[pyo3(get)]
+    dte_mean: Py<PyArray1<f64>>,
+    /// DTE phasors `A_q − i B_q`, m, complex128, shape `(S, H)`.
+    #[pyo3(get)]
+    dte: Py<PyArray2<Complex64>>,
+    /// DTE amplitudes `|δ_q|`, m, shape `(S, H)`.
+    #[pyo3(get)]
+    dte_amplitude: Py<PyArray2<f64>>,
+    /// DTE phases `arg(A_q − i B_q)`, rad, shape `(S, H)`.
+    #[pyo3(get)]
+    dte_phase: Py<PyArray2<f64>>,
+    /// Pinion LOA bearing displacement phasors, m, shape `(S, 2H)`; None without
+    /// bearings.
+    #[pyo3(get)]
+    xp: Option<Py<PyArray2<Complex64>>>,
+    /// Pinion OLOA displacement phasors, m, shape `(S, 3H)`; None without bearings.
+    #[pyo3(get)]
+    yp: Option<Py<PyArray2<Complex64>>>,
+    /// Gear LOA displacement phasors, m, shape `(S, 2H)`; None without bearings.
+    #[pyo3(get)]
+    xg: Option<Py<PyArray2<Complex64>>>,
+    /// Gear OLOA displacement phasors, m, shape `(S, 3H)`; None without bearings.
+    #[pyo3(get)]
+    yg: Option<Py<PyArray2<Complex64>>>,
+    /// `|x_p,q|`, m, shape `(S, 2H)`; None without bearings.
+    #[pyo3(get)]
+    xp_amplitude: Option<Py<PyArray2<f64>>>,
+    /// `|y_p,q|`, m, shape `(S, 3H)`; None without bearings.
+    #[pyo3(get)]
+    yp_amplitude: Option<Py<PyArray2<f64>>>,
+    /// `|x_g,q|`, m, shape `(S, 2H)`; None without bearings.
+    #[pyo3(get)]
+    xg_amplitude: Option<Py<PyArray2<f64>>>,
+    /// `|y_g,q|`, m, shape `(S, 3H)`; None without bearings.
+    #[pyo3(get)]
+    yg_amplitude: Option<Py<PyArray2<f64>>>,
+    /// DTE harmonics per speed `H`.
+    #[pyo3(get)]
+    harmonics: usize,
+    /// `"sdof"` or `"6dof"`.
+    #[pyo3(get)]
+    model: &'static str,
+    /// `"fixed"`, `"galerkin"`, `"collocation"` or `"time"`.
+    #[pyo3(get)]
+    method: &'static str,
+    /// Subharmonic index `ν`.
+    #[pyo3(get)]
+    subharmonic: usize,
+    len: usize,
+}
+
+/// What one sweep is asked for.
+pub struct SweepRequest {
+    /// Pinion speeds, rpm.
+    pub speeds: Vec<f64>,
+    /// DTE harmonics per speed (before the explicit-order cap).
+    pub harmonics: usize,
+    /// The library's options.
+    pub options: SweepOptions,
+    /// Rayon threads (None: the global pool).
+    pub threads: Option<usize>,
+}
+
+/// Runs the sweep with the GIL released and returns its arrays.
+pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep> {
+    if req.harmonics == 0 {
+        return Err(argument("harmonics", "must be at least 1"));
+    }
+    let h = columns(req.harmonics, case);
+    let bearings = case.bearings().is_some();
+    let options = SweepOptions {
+        outputs: if bearings {
+            Outputs::All
+        } else {
+            req.options.outputs
+        },
+        ..req.options
+    };
+    let pool = req.threads.map(pool).transpose()?;
+    let speeds = req.speeds;
+    let n = speeds.len();
+    let rows = py.detach(|| {
+        let mut rows = Rows::new(n, h, bearings);
+        let mut run = || case.sweep_each(&speeds, &options, |r| rows.push(&r));
+        match &pool {
+            Some(p) => p.install(run),
+            None => run(),
+        }
+        .map(|()| rows)
+    });
+    let rows = rows.py()?;
+    let teeth = f64::from(case.input().pair.pinion_teeth);
+    let mesh: Vec<f64> = rows.speed_rpm.iter().map(|&s| teeth * s / 60.0).collect();
+    let fundamental: Vec<f64> = mesh
+        .iter()
+        .zip(&rows.subharmonic)
+        .map(|(m, &nu)| m / nu as f64)
+        .collect();
+    let v1 = |v: Vec<f64>| PyArray1::from_vec(py, v).unbind();
+    let b1 = |v: Vec<bool>| PyArray1::from_vec(py, v).unbind();
+    let grid = |w: usize, v: Vec<f64>| -> PyResult<Py<PyArray2<f64>>> {
+        Ok(Array2::from_shape_vec((n, w), v)
+            .map_err(|e| argument("harmonics", e))?
+            .into_pyarray(py)
+            .unbind())
+    };
+    let cgrid = |w: usize, v: Vec<Complex64>| -> PyResult<Py<PyArray2<Complex64>>> {
+        Ok(Array2::from_shape_vec((n, w), v)
+            .map_err(|e| argument("harmonics", e))?
+            .into_pyarray(py)
+            .unbind())
+    };
+    let options = case.options();
+    let nu = rows
+        .subharmonic
+        .first()
+        .copied()
+        .unwrap_or(options.subharmonic);
+    let mut out = PySweep {
+        speed_rpm: v1(rows.speed_rpm),
+        mesh_frequency_hz: v1(mesh),
+        fundamental_hz: v1(fundamental),
+        order: PyArray1::from_vec(py, rows.order).unbind(),
+        error_estimate: all(&rows.error_estimate).map(v1),
+        converged: all(&rows.converged).map(b1),
+        max_floquet_multiplier: all(&rows.max_multiplier).map(v1),
+        stable: all(&rows.stable).map(b1),
+        dte_mean: v1(rows.dte_mean),
+        dte: cgrid(h, rows.dte.phasor)?,
+        dte_amplitude: grid(h, rows.dte.amplitude)?,
+        dte_phase: grid(h, rows.dte.phase)?,
+        xp: None,
+        yp: None,
+        xg: None,
+        yg: None,
+        xp_amplitude: None,
+        yp_amplitude: None,
+        xg_amplitude: None,
+        yg_amplitude: None,
+        harmonics: h,
+        model: options_model(&req.options),
+        method: options.method.name(),
+        subharmonic: nu,
+        len: n,
+    };
+    if let Some([xp, yp, xg, yg]) = rows.bearings {
+        out.xp_amplitude = Some(grid(xp.width, xp.amplitude)?);
+        out.xp = Some(cgrid(xp.width, xp.phasor)?);
+        out.yp_amplitude = Some(grid(yp.width, yp.amplitude)?);
+        out.yp = Some(cgrid(yp.width, yp.phasor)?);
+        out.xg_amplitude = Some(grid(xg.width, xg.amplitude)?);
+        out.xg = Some(cgrid(xg.width, xg.phasor)?);
+        out.yg_amplitude = Some(grid(yg.width, yg.amplitude)?);
+        out.yg = Some(cgrid(yg.width, yg.phasor)?);
+    }
+    Ok(out)
+}
+
+fn options_model(o: &SweepOptions) -> &'static str {
+    o.model.name()
+}
+
+#[pymethods]
+impl PySweep {
+    fn __len__(&self) -> usize {
+        self.len
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Sweep(speeds={}, harmonics={}, model={:?}, method={:?})",
+            self.len, self.harmonics, self.model, self.method
+        )
+    }
+}

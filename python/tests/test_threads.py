@@ -1,0 +1,80 @@
+"""The GIL is released while the library solves: other Python threads keep running
+during a sweep, and sweeps in several threads at once give the same results as one at
+a time. (How much faster threads are is measured in benches/python_dask.py, not here.)"""
+
+import threading
+import time
+
+import numpy as np
+
+SPEEDS = np.linspace(500.0, 9000.0, 150)
+
+
+def heartbeat_during(work):
+    """Runs `work` in a thread while this thread counts; returns the sweep's interval
+    and the times at which this thread ran Python code."""
+    box = {}
+
+    def run():
+        box["start"] = time.perf_counter()
+        box["result"] = work()
+        box["end"] = time.perf_counter()
+
+    t = threading.Thread(target=run)
+    beats = [time.perf_counter()]
+    t.start()
+    while t.is_alive():
+        beats.append(time.perf_counter())
+    beats.append(time.perf_counter())
+    t.join()
+    return box, np.array(beats)
+
+
+def longest_pause(beats, start, end):
+    """The longest interval between two heartbeats that overlaps [start, end]."""
+    lo, hi = beats[:-1], beats[1:]
+    overlapping = (hi > start) & (lo < end)
+    return float((hi - lo)[overlapping].max())
+
+
+def test_python_runs_while_a_sweep_solves(nasa):
+    """With the GIL held through the sweep, this thread could not run between the
+    sweep's start and end: one pause would span the whole sweep. Released, the pauses
+    are scheduler time slices (milliseconds); half the sweep's duration separates the
+    two cases by a wide margin on a loaded machine too."""
+    box, beats = heartbeat_during(lambda: nasa.sweep(SPEEDS, threads=1))
+    duration = box["end"] - box["start"]
+    assert duration > 0.05, "the sweep is too short to tell"
+    assert len(box["result"]) == len(SPEEDS)
+    pause = longest_pause(beats, box["start"], box["end"])
+    assert pause < 0.5 * duration, (pause, duration)
+
+
+def test_python_runs_while_a_solve_solves(nasa):
+    box, beats = heartbeat_during(
+        lambda: [nasa.solve(float(rpm), order=64) for rpm in SPEEDS[:40]]
+    )
+    duration = box["end"] - box["start"]
+    # between solves the worker thread holds the GIL for microseconds only, so the
+    # longest pause is again a time slice, not a solve
+    pause = longest_pause(beats, box["start"], box["end"])
+    assert pause < 0.5 * duration, (pause, duration)
+
+
+def test_concurrent_sweeps_agree_with_serial_ones(nasa):
+    cases = [nasa, nasa.replace(torque_pinion=40.0, friction_coefficient=0.07)]
+    serial = [c.sweep(SPEEDS[::5], harmonics=4) for c in cases]
+    results = [None, None]
+
+    def run(i):
+        results[i] = cases[i].sweep(SPEEDS[::5], harmonics=4, threads=1)
+
+    threads = [threading.Thread(target=run, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for got, want in zip(results, serial):
+        np.testing.assert_array_equal(got.dte, want.dte)
+        np.testing.assert_array_equal(got.order, want.order)
+        np.testing.assert_array_equal(got.xp, want.xp)
