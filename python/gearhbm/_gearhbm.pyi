@@ -1,0 +1,280 @@
+"""Type stubs of the extension module `gearhbm._gearhbm` (re-exported by `gearhbm`).
+
+Units are SI: m, N, kg, s, N/m; speeds in rpm, frequencies in Hz, phases in rad.
+Harmonic `q` of every series is `q × fundamental_hz` (the mesh frequency divided by the
+subharmonic index ν; with ν = 1 harmonic q is mesh order q).
+"""
+
+import os
+from typing import Any, Literal, Mapping, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+NUMERIC_KEYS: tuple[str, ...]
+"""The numeric keys of the case file by dotted name (`"mesh.friction_coefficient"`)."""
+
+Method = Literal["fixed", "galerkin", "collocation", "time"]
+Coefficients = Literal["exact", "truncated"]
+Model = Literal["sdof", "6dof"]
+Order = Union[int, Literal["auto"]]
+FloatArray = npt.NDArray[np.float64]
+ComplexArray = npt.NDArray[np.complex128]
+IntArray = npt.NDArray[np.int64]
+BoolArray = npt.NDArray[np.bool_]
+
+class CaseError(ValueError):
+    """A case, a value or a solve was refused. The message is the library's (it names
+    the file and the key)."""
+
+    key: str | None
+    """The dotted case-file key (`"mesh.friction_coefficient"`) or the argument
+    (`"harmonics"`) the error names; None when only the message names it (a TOML syntax
+    error, a missing section)."""
+
+def resolve_key(key: str) -> str:
+    """The dotted case-file key a name stands for (`"friction_coefficient"` →
+    `"mesh.friction_coefficient"`). Raises CaseError for an unknown or ambiguous name."""
+
+class Series:
+    """`x(τ) = mean + Σ_{q=1..H} (cos[q-1] cos 2πqτ + sin[q-1] sin 2πqτ)`, `τ` the
+    dimensionless time over one period of the fundamental. Unit: m for the DTE and
+    bearing displacements, N for loads and friction forces."""
+
+    mean: float
+    """`A_0`."""
+    cos: FloatArray
+    """`A_1 … A_H`, shape `(H,)`."""
+    sin: FloatArray
+    """`B_1 … B_H`, shape `(H,)`."""
+    amplitude: FloatArray
+    """`|x_q| = sqrt(A_q² + B_q²)`, shape `(H,)`."""
+    phase: FloatArray
+    """`φ_q = arg(A_q − i B_q)`, rad: the term is `|x_q| cos(2πqτ + φ_q)`."""
+    phasor: ComplexArray
+    """`A_q − i B_q`, shape `(H,)`: `x(τ) = mean + Re Σ_q phasor_q e^{i2πqτ}`."""
+    @property
+    def harmonics(self) -> int:
+        """`H`."""
+    def eval(self, tau: float | npt.ArrayLike) -> Any:
+        """`x(τ)` at dimensionless times `tau` (float → float, array → float64 array)."""
+    def __len__(self) -> int: ...
+
+class Response:
+    """The periodic response at one pinion speed (what `gearhbm solve --format json`
+    prints)."""
+
+    speed_rpm: float
+    """Pinion speed, rpm."""
+    model: Model
+    mesh_frequency_hz: float
+    """`z_p n / 60`, Hz."""
+    fundamental_hz: float
+    """`mesh_frequency_hz / subharmonic`, Hz."""
+    order: int
+    """Harmonic order N (chosen by the automatic order, or given)."""
+    method: Method
+    coefficients: Coefficients | None
+    """Coefficient variant of fixed and galerkin, else None."""
+    subharmonic: int
+    error_estimate: float | None
+    """The automatic order's error estimate, relative to |δ_1|; None with a given N."""
+    converged: bool | None
+    """Whether the automatic order met its tolerance; None with a given N."""
+    stable: bool | None
+    """Floquet stability (largest multiplier < 1)."""
+    max_floquet_multiplier: float | None
+    floquet_multipliers: ComplexArray | None
+    contact_ratio: float
+    pitch_point: float
+    """Pitch point, base pitches from the start of contact."""
+    m_e: float
+    """Effective mass, kg."""
+    f_e: float
+    """Effective force, N."""
+    dte: Series
+    """Dynamic transmission error δ, m (N harmonics)."""
+    mesh_load: list[Series]
+    """Dynamic normal load per tooth pair, N (2N harmonics)."""
+    friction_force: list[Series]
+    """Friction force per tooth pair, N (3N harmonics)."""
+    xp: Series | None
+    """Pinion bearing displacement along the line of action, m (2N); None without
+    bearings."""
+    yp: Series | None
+    """Pinion displacement off the line of action, m (3N)."""
+    xg: Series | None
+    """Gear displacement along the line of action, m (2N)."""
+    yg: Series | None
+    """Gear displacement off the line of action, m (3N)."""
+    yp_over_xp: list[float | None] | None
+    """`|y_p,n| / |x_p,n|` for mesh orders 1..N/ν (None where x_p,n = 0)."""
+
+class Sweep:
+    """One row per speed, in the order of the speeds; S speeds, H DTE harmonics."""
+
+    speed_rpm: FloatArray
+    """`(S,)`, rpm."""
+    mesh_frequency_hz: FloatArray
+    """`(S,)`, Hz."""
+    fundamental_hz: FloatArray
+    """`(S,)`, Hz; column q-1 of the harmonic arrays is harmonic q of it."""
+    order: IntArray
+    """`(S,)`, the harmonic order N of each speed."""
+    error_estimate: FloatArray | None
+    """`(S,)`; None with an explicit order."""
+    converged: BoolArray | None
+    max_floquet_multiplier: FloatArray | None
+    """`(S,)` with `stability=True`, else None."""
+    stable: BoolArray | None
+    dte_mean: FloatArray
+    """`(S,)`, m."""
+    dte: ComplexArray
+    """`(S, H)` phasors `A_q − i B_q`, m (zero beyond a speed's order)."""
+    dte_amplitude: FloatArray
+    """`(S, H)`, m."""
+    dte_phase: FloatArray
+    """`(S, H)`, rad."""
+    xp: ComplexArray | None
+    """`(S, 2H)`, m; None without bearings."""
+    yp: ComplexArray | None
+    """`(S, 3H)`, m."""
+    xg: ComplexArray | None
+    """`(S, 2H)`, m."""
+    yg: ComplexArray | None
+    """`(S, 3H)`, m."""
+    xp_amplitude: FloatArray | None
+    yp_amplitude: FloatArray | None
+    xg_amplitude: FloatArray | None
+    yg_amplitude: FloatArray | None
+    harmonics: int
+    """H."""
+    model: Model
+    method: Method
+    subharmonic: int
+    def __len__(self) -> int: ...
+
+class Modes:
+    mean_mesh_stiffness: float
+    """`k_m = mean(Σ k_i)`, N/m."""
+    sdof_hz: float
+    """`sqrt(k_m/m_e)/(2π)`, Hz."""
+    modes_hz: FloatArray
+    """Line-of-action natural frequencies, Hz, ascending; `(3,)` with bearings, `(0,)`
+    without."""
+
+class CriticalSpeeds:
+    """One row per (mesh order, mode), by order then mode."""
+
+    order: IntArray
+    """Mesh order n ≥ 1."""
+    mode: IntArray
+    """0: the SDOF frequency; j ≥ 1: `modes_hz[j-1]`."""
+    speed_rpm: FloatArray
+    """`60 f_j / (n z_p)`, rpm."""
+    band_rpm: FloatArray
+    """`(K, 2)`: `speed × (1 ∓ margin)`, rpm."""
+    def __len__(self) -> int: ...
+
+class Case:
+    """One gear pair case, checked like a case file (docs/case-file.md). Immutable;
+    pickles as its self-contained TOML text."""
+
+    @staticmethod
+    def from_toml(
+        source: str | os.PathLike[str], /, *, base: str | os.PathLike[str] | None = None
+    ) -> Case:
+        """A case file (a path) or TOML text (a str with a line break or an `=`); CSV
+        tables (`file = "…"`) are read relative to the file, or to `base` for text."""
+    @staticmethod
+    def from_dict(
+        table: Mapping[str, Any], /, *, base: str | os.PathLike[str] | None = None
+    ) -> Case:
+        """A case from a dict shaped like the case file (lists or numpy arrays for
+        arrays)."""
+    def to_toml(self) -> str:
+        """The case as self-contained TOML text."""
+    def to_dict(self) -> dict[str, Any]:
+        """The case as a dict of sections."""
+    def get(self, key: str) -> Any:
+        """The value of a key (dotted, or its unambiguous last part), None if unset."""
+    def replace(self, changes: Mapping[str, Any] | None = None, /, **keys: Any) -> Case:
+        """A changed copy: `replace(torque_pinion=31.07)`, or dotted keys in a dict
+        (`replace({"mesh.static_error.e": e, "solver.method": "time"})`); checked like
+        a case file. Units of the case file (SI)."""
+    def at_torque(self, torque: float) -> Case:
+        """A copy at pinion torque `torque` (N m); a given torque_gear scales with it,
+        and geometry stiffness is recomputed."""
+    def solve(
+        self,
+        speed_rpm: float | None = None,
+        *,
+        method: Method | None = None,
+        order: Order | None = None,
+        coefficients: Coefficients | None = None,
+        points: int | None = None,
+        subharmonic: int | None = None,
+        tolerance: float | None = None,
+        max_order: int | None = None,
+        model: Model = "sdof",
+    ) -> Response:
+        """The periodic response at `speed_rpm` (rpm; default `[load] speed_rpm`) with
+        stability, loads, friction and bearing motion. Keywords override `[solver]`
+        (None keeps the case's); model "6dof" needs bearings, method "time" and an
+        explicit order. Releases the GIL while solving."""
+    def sweep(
+        self,
+        speeds: npt.ArrayLike,
+        *,
+        harmonics: int = 8,
+        stability: bool = False,
+        model: Model = "sdof",
+        threads: int | None = None,
+        method: Method | None = None,
+        order: Order | None = None,
+        coefficients: Coefficients | None = None,
+        points: int | None = None,
+        subharmonic: int | None = None,
+        tolerance: float | None = None,
+        max_order: int | None = None,
+    ) -> Sweep:
+        """Every speed of `speeds` (rpm), solved in parallel by the library with the GIL
+        released; `(S, H)` arrays with `H = harmonics` (no more than an explicit order).
+        `threads`: threads for this sweep (default all cores)."""
+    def modes(self) -> Modes:
+        """Natural frequencies, Hz."""
+    def critical_speeds(self, orders: int = 4, margin: float = 0.1) -> CriticalSpeeds:
+        """Critical speeds of mesh orders 1..orders, rpm, with ±margin bands."""
+    @property
+    def origin(self) -> str:
+        """The path the case came from, or "case"."""
+    @property
+    def speed_rpm(self) -> float | None:
+        """`[load] speed_rpm`, rpm."""
+    @property
+    def has_bearings(self) -> bool: ...
+    @property
+    def pinion_teeth(self) -> int: ...
+    @property
+    def solver(self) -> dict[str, Any]:
+        """Resolved solver options: method, coefficients, order, (tolerance,
+        max_order), points, subharmonic."""
+    @property
+    def contact(self) -> dict[str, Any]:
+        """`{"model": "linear"}` or `{"model": "backlash", "backlash": m, "damping":
+        "contact" | "always"}`."""
+    @staticmethod
+    def _from_pickle(text: str, origin: str) -> Case: ...
+    def __reduce__(self) -> tuple[Any, tuple[str, str]]: ...
+    def __eq__(self, other: object) -> bool: ...
+    def __copy__(self) -> Case: ...
+    def __deepcopy__(self, memo: Any) -> Case: ...
+
+    # Coming with the library's nonlinear contact and stability maps (docs/python.md,
+    # "Coming"); the names and shapes below are the plan, not yet implemented:
+    #   def continuation(self, from_rpm: float, to_rpm: float, *, harmonics: int = 8,
+    #                    **solver) -> Branch: ...        # `gearhbm continue`
+    #   def stability_map(self, speeds: ArrayLike, key: str, values: ArrayLike,
+    #                     **solver) -> StabilityMap: ...  # `gearhbm stability-map`
