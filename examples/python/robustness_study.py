@@ -16,6 +16,7 @@ speed and mesh order) and prints the spread of the peak of each mesh order.
 
 import argparse
 import pathlib
+import sys
 import time
 
 import numpy as np
@@ -71,13 +72,19 @@ def run_study(client, cases, speeds, harmonics=4):
     `(variants, speeds, harmonics)`, the orders `(variants, speeds)` and the solve
     seconds per task as measured in the workers."""
     if __name__ != "__main__":
-        # imported (a test, a notebook): the workers import this module to unpickle
-        # `sweep_task`, so send them the file (run as a script, Dask sends the functions
-        # of __main__ by value)
-        client.upload_file(__file__)
-    speeds = np.asarray(speeds, dtype=float)
-    [speeds_f] = client.scatter([speeds], broadcast=True)
-    futures = client.map(sweep_task, cases, [speeds_f] * len(cases),
+        # imported (a test, a notebook): the workers need not have this module, so its
+        # functions travel by value, as a script's (__main__) do
+        import cloudpickle
+
+        cloudpickle.register_pickle_by_value(sys.modules[__name__])
+
+    def task(case, speeds, harmonics):
+        # a local function: Dask pickles it with cloudpickle (by value), together with
+        # the module-level functions it calls
+        return sweep_task(case, speeds, harmonics)
+
+    speeds = np.asarray(speeds, dtype=float)  # a few hundred bytes: sent with each task
+    futures = client.map(task, cases, [speeds] * len(cases),
                          [harmonics] * len(cases), pure=False)
     results = client.gather(futures)
     amp = np.stack([r[0] for r in results])

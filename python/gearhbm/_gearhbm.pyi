@@ -6,24 +6,37 @@ subharmonic index ν; with ν = 1 harmonic q is mesh order q).
 """
 
 import os
-from typing import Any, Literal, Mapping, Sequence, Union
+from typing import Any, Literal, Mapping, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "__version__",
+    "CaseError",
+    "NUMERIC_KEYS",
+    "Case",
+    "Response",
+    "Series",
+    "Sweep",
+    "Modes",
+    "CriticalSpeeds",
+    "resolve_key",
+]
 
 __version__: str
 
 NUMERIC_KEYS: tuple[str, ...]
 """The numeric keys of the case file by dotted name (`"mesh.friction_coefficient"`)."""
 
-Method = Literal["fixed", "galerkin", "collocation", "time"]
-Coefficients = Literal["exact", "truncated"]
-Model = Literal["sdof", "6dof"]
-Order = Union[int, Literal["auto"]]
-FloatArray = npt.NDArray[np.float64]
-ComplexArray = npt.NDArray[np.complex128]
-IntArray = npt.NDArray[np.int64]
-BoolArray = npt.NDArray[np.bool_]
+_Method = Literal["fixed", "galerkin", "collocation", "time"]
+_Coefficients = Literal["exact", "truncated"]
+_Model = Literal["sdof", "6dof"]
+_Order = Union[int, Literal["auto"]]
+_FloatArray = npt.NDArray[np.float64]
+_ComplexArray = npt.NDArray[np.complex128]
+_IntArray = npt.NDArray[np.int64]
+_BoolArray = npt.NDArray[np.bool_]
 
 class CaseError(ValueError):
     """A case, a value or a solve was refused. The message is the library's (it names
@@ -38,6 +51,7 @@ def resolve_key(key: str) -> str:
     """The dotted case-file key a name stands for (`"friction_coefficient"` →
     `"mesh.friction_coefficient"`). Raises CaseError for an unknown or ambiguous name."""
 
+@final
 class Series:
     """`x(τ) = mean + Σ_{q=1..H} (cos[q-1] cos 2πqτ + sin[q-1] sin 2πqτ)`, `τ` the
     dimensionless time over one period of the fundamental. Unit: m for the DTE and
@@ -45,15 +59,15 @@ class Series:
 
     mean: float
     """`A_0`."""
-    cos: FloatArray
+    cos: _FloatArray
     """`A_1 … A_H`, shape `(H,)`."""
-    sin: FloatArray
+    sin: _FloatArray
     """`B_1 … B_H`, shape `(H,)`."""
-    amplitude: FloatArray
+    amplitude: _FloatArray
     """`|x_q| = sqrt(A_q² + B_q²)`, shape `(H,)`."""
-    phase: FloatArray
+    phase: _FloatArray
     """`φ_q = arg(A_q − i B_q)`, rad: the term is `|x_q| cos(2πqτ + φ_q)`."""
-    phasor: ComplexArray
+    phasor: _ComplexArray
     """`A_q − i B_q`, shape `(H,)`: `x(τ) = mean + Re Σ_q phasor_q e^{i2πqτ}`."""
     @property
     def harmonics(self) -> int:
@@ -62,21 +76,22 @@ class Series:
         """`x(τ)` at dimensionless times `tau` (float → float, array → float64 array)."""
     def __len__(self) -> int: ...
 
+@final
 class Response:
     """The periodic response at one pinion speed (what `gearhbm solve --format json`
     prints)."""
 
     speed_rpm: float
     """Pinion speed, rpm."""
-    model: Model
+    model: _Model
     mesh_frequency_hz: float
     """`z_p n / 60`, Hz."""
     fundamental_hz: float
     """`mesh_frequency_hz / subharmonic`, Hz."""
     order: int
     """Harmonic order N (chosen by the automatic order, or given)."""
-    method: Method
-    coefficients: Coefficients | None
+    method: _Method
+    coefficients: _Coefficients | None
     """Coefficient variant of fixed and galerkin, else None."""
     subharmonic: int
     error_estimate: float | None
@@ -86,7 +101,7 @@ class Response:
     stable: bool | None
     """Floquet stability (largest multiplier < 1)."""
     max_floquet_multiplier: float | None
-    floquet_multipliers: ComplexArray | None
+    floquet_multipliers: _ComplexArray | None
     contact_ratio: float
     pitch_point: float
     """Pitch point, base pitches from the start of contact."""
@@ -112,72 +127,76 @@ class Response:
     yp_over_xp: list[float | None] | None
     """`|y_p,n| / |x_p,n|` for mesh orders 1..N/ν (None where x_p,n = 0)."""
 
+@final
 class Sweep:
     """One row per speed, in the order of the speeds; S speeds, H DTE harmonics."""
 
-    speed_rpm: FloatArray
+    speed_rpm: _FloatArray
     """`(S,)`, rpm."""
-    mesh_frequency_hz: FloatArray
+    mesh_frequency_hz: _FloatArray
     """`(S,)`, Hz."""
-    fundamental_hz: FloatArray
+    fundamental_hz: _FloatArray
     """`(S,)`, Hz; column q-1 of the harmonic arrays is harmonic q of it."""
-    order: IntArray
+    order: _IntArray
     """`(S,)`, the harmonic order N of each speed."""
-    error_estimate: FloatArray | None
+    error_estimate: _FloatArray | None
     """`(S,)`; None with an explicit order."""
-    converged: BoolArray | None
-    max_floquet_multiplier: FloatArray | None
+    converged: _BoolArray | None
+    max_floquet_multiplier: _FloatArray | None
     """`(S,)` with `stability=True`, else None."""
-    stable: BoolArray | None
-    dte_mean: FloatArray
+    stable: _BoolArray | None
+    dte_mean: _FloatArray
     """`(S,)`, m."""
-    dte: ComplexArray
+    dte: _ComplexArray
     """`(S, H)` phasors `A_q − i B_q`, m (zero beyond a speed's order)."""
-    dte_amplitude: FloatArray
+    dte_amplitude: _FloatArray
     """`(S, H)`, m."""
-    dte_phase: FloatArray
+    dte_phase: _FloatArray
     """`(S, H)`, rad."""
-    xp: ComplexArray | None
+    xp: _ComplexArray | None
     """`(S, 2H)`, m; None without bearings."""
-    yp: ComplexArray | None
+    yp: _ComplexArray | None
     """`(S, 3H)`, m."""
-    xg: ComplexArray | None
+    xg: _ComplexArray | None
     """`(S, 2H)`, m."""
-    yg: ComplexArray | None
+    yg: _ComplexArray | None
     """`(S, 3H)`, m."""
-    xp_amplitude: FloatArray | None
-    yp_amplitude: FloatArray | None
-    xg_amplitude: FloatArray | None
-    yg_amplitude: FloatArray | None
+    xp_amplitude: _FloatArray | None
+    yp_amplitude: _FloatArray | None
+    xg_amplitude: _FloatArray | None
+    yg_amplitude: _FloatArray | None
     harmonics: int
     """H."""
-    model: Model
-    method: Method
+    model: _Model
+    method: _Method
     subharmonic: int
     def __len__(self) -> int: ...
 
+@final
 class Modes:
     mean_mesh_stiffness: float
     """`k_m = mean(Σ k_i)`, N/m."""
     sdof_hz: float
     """`sqrt(k_m/m_e)/(2π)`, Hz."""
-    modes_hz: FloatArray
+    modes_hz: _FloatArray
     """Line-of-action natural frequencies, Hz, ascending; `(3,)` with bearings, `(0,)`
     without."""
 
+@final
 class CriticalSpeeds:
     """One row per (mesh order, mode), by order then mode."""
 
-    order: IntArray
+    order: _IntArray
     """Mesh order n ≥ 1."""
-    mode: IntArray
+    mode: _IntArray
     """0: the SDOF frequency; j ≥ 1: `modes_hz[j-1]`."""
-    speed_rpm: FloatArray
+    speed_rpm: _FloatArray
     """`60 f_j / (n z_p)`, rpm."""
-    band_rpm: FloatArray
+    band_rpm: _FloatArray
     """`(K, 2)`: `speed × (1 ∓ margin)`, rpm."""
     def __len__(self) -> int: ...
 
+@final
 class Case:
     """One gear pair case, checked like a case file (docs/case-file.md). Immutable;
     pickles as its self-contained TOML text."""
@@ -211,14 +230,14 @@ class Case:
         self,
         speed_rpm: float | None = None,
         *,
-        method: Method | None = None,
-        order: Order | None = None,
-        coefficients: Coefficients | None = None,
+        method: _Method | None = None,
+        order: _Order | None = None,
+        coefficients: _Coefficients | None = None,
         points: int | None = None,
         subharmonic: int | None = None,
         tolerance: float | None = None,
         max_order: int | None = None,
-        model: Model = "sdof",
+        model: _Model = "sdof",
     ) -> Response:
         """The periodic response at `speed_rpm` (rpm; default `[load] speed_rpm`) with
         stability, loads, friction and bearing motion. Keywords override `[solver]`
@@ -230,11 +249,11 @@ class Case:
         *,
         harmonics: int = 8,
         stability: bool = False,
-        model: Model = "sdof",
+        model: _Model = "sdof",
         threads: int | None = None,
-        method: Method | None = None,
-        order: Order | None = None,
-        coefficients: Coefficients | None = None,
+        method: _Method | None = None,
+        order: _Order | None = None,
+        coefficients: _Coefficients | None = None,
         points: int | None = None,
         subharmonic: int | None = None,
         tolerance: float | None = None,
@@ -268,7 +287,7 @@ class Case:
     @staticmethod
     def _from_pickle(text: str, origin: str) -> Case: ...
     def __reduce__(self) -> tuple[Any, tuple[str, str]]: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
     def __copy__(self) -> Case: ...
     def __deepcopy__(self, memo: Any) -> Case: ...
 
