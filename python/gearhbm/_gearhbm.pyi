@@ -6,7 +6,9 @@ subharmonic index ν; with ν = 1 harmonic q is mesh order q).
 """
 
 import os
-from typing import Any, Literal, Mapping, Union, final
+from typing import Any, Literal, Mapping, TypedDict, Union, final
+
+from typing_extensions import Unpack
 
 import numpy as np
 import numpy.typing as npt
@@ -37,6 +39,22 @@ _FloatArray = npt.NDArray[np.float64]
 _ComplexArray = npt.NDArray[np.complex128]
 _IntArray = npt.NDArray[np.int64]
 _BoolArray = npt.NDArray[np.bool_]
+
+class _Solver(TypedDict, total=False):
+    """Overrides of `[solver]` for one call (None or absent: the case's value)."""
+
+    method: _Method | None
+    order: _Order | None
+    """N ≥ 1, or "auto" (galerkin only)."""
+    coefficients: _Coefficients | None
+    points: int | None
+    """Collocation points M ≥ 2N + 1 (0: 8(2N + 1))."""
+    subharmonic: int | None
+    """ν ≥ 1: the fundamental is the mesh frequency / ν."""
+    tolerance: float | None
+    """Of the automatic order, relative to |δ_1|."""
+    max_order: int | None
+    """Largest automatic order, ≥ 16."""
 
 class CaseError(ValueError):
     """A case, a value or a solve was refused. The message is the library's (it names
@@ -230,14 +248,8 @@ class Case:
         self,
         speed_rpm: float | None = None,
         *,
-        method: _Method | None = None,
-        order: _Order | None = None,
-        coefficients: _Coefficients | None = None,
-        points: int | None = None,
-        subharmonic: int | None = None,
-        tolerance: float | None = None,
-        max_order: int | None = None,
         model: _Model = "sdof",
+        **solver: Unpack[_Solver],
     ) -> Response:
         """The periodic response at `speed_rpm` (rpm; default `[load] speed_rpm`) with
         stability, loads, friction and bearing motion. Keywords override `[solver]`
@@ -251,13 +263,7 @@ class Case:
         stability: bool = False,
         model: _Model = "sdof",
         threads: int | None = None,
-        method: _Method | None = None,
-        order: _Order | None = None,
-        coefficients: _Coefficients | None = None,
-        points: int | None = None,
-        subharmonic: int | None = None,
-        tolerance: float | None = None,
-        max_order: int | None = None,
+        **solver: Unpack[_Solver],
     ) -> Sweep:
         """Every speed of `speeds` (rpm), solved in parallel by the library with the GIL
         released; `(S, H)` arrays with `H = harmonics` (no more than an explicit order).

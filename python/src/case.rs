@@ -145,34 +145,15 @@ impl PyCase {
     /// "auto"), `coefficients` ("exact", "truncated"), `points`, `subharmonic`,
     /// `tolerance`, `max_order`; `model` is "sdof" or "6dof" (shooting, needs bearings,
     /// method "time" and an explicit order). The GIL is released while it solves.
-    #[pyo3(signature = (
-        speed_rpm = None, *, method = None, order = None, coefficients = None,
-        points = None, subharmonic = None, tolerance = None, max_order = None,
-        model = "sdof"
-    ))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (speed_rpm = None, *, model = "sdof", **solver))]
     fn solve(
         &self,
         py: Python<'_>,
         speed_rpm: Option<f64>,
-        method: Option<&str>,
-        order: Option<&Bound<'_, PyAny>>,
-        coefficients: Option<&str>,
-        points: Option<i64>,
-        subharmonic: Option<i64>,
-        tolerance: Option<f64>,
-        max_order: Option<i64>,
         model: &str,
+        solver: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyResponse> {
-        let o = overrides(
-            method,
-            order,
-            coefficients,
-            points,
-            subharmonic,
-            tolerance,
-            max_order,
-        )?;
+        let o = overrides(solver)?;
         let kind = model_kind(model)?;
         let case = self.case.with_solver(&o).py()?;
         let rpm = case.speed(speed_rpm).py()?;
@@ -194,8 +175,7 @@ impl PyCase {
     /// task per core). Solver keywords as in `solve`.
     #[pyo3(signature = (
         speeds, *, harmonics = 8, stability = false, model = "sdof", threads = None,
-        method = None, order = None, coefficients = None, points = None,
-        subharmonic = None, tolerance = None, max_order = None
+        **solver
     ))]
     #[allow(clippy::too_many_arguments)]
     fn sweep(
@@ -206,23 +186,9 @@ impl PyCase {
         stability: bool,
         model: &str,
         threads: Option<i64>,
-        method: Option<&str>,
-        order: Option<&Bound<'_, PyAny>>,
-        coefficients: Option<&str>,
-        points: Option<i64>,
-        subharmonic: Option<i64>,
-        tolerance: Option<f64>,
-        max_order: Option<i64>,
+        solver: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PySweep> {
-        let o = overrides(
-            method,
-            order,
-            coefficients,
-            points,
-            subharmonic,
-            tolerance,
-            max_order,
-        )?;
+        let o = overrides(solver)?;
         let kind = model_kind(model)?;
         let harmonics = usize::try_from(harmonics)
             .map_err(|_| crate::error::argument("harmonics", "must be at least 1"))?;

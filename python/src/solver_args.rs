@@ -2,8 +2,9 @@
 //! same overrides of `[solver]` as the command line's flags, checked by the library.
 
 use gearhbm_case::{ModelKind, OrderValue, SolverOverrides, method_named, variant_named};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyFloat, PyInt, PyString};
+use pyo3::types::{PyDict, PyFloat, PyInt, PyString};
 
 use crate::error::{argument, case_error};
 
@@ -32,17 +33,20 @@ fn order_value(v: &Bound<'_, PyAny>) -> PyResult<OrderValue> {
     ))
 }
 
-/// The overrides the keywords give (`None` keeps the case's value).
-#[allow(clippy::too_many_arguments)]
-pub fn overrides(
-    method: Option<&str>,
-    order: Option<&Bound<'_, PyAny>>,
-    coefficients: Option<&str>,
-    points: Option<i64>,
-    subharmonic: Option<i64>,
-    tolerance: Option<f64>,
-    max_order: Option<i64>,
-) -> PyResult<SolverOverrides> {
+/// The keywords a solve or sweep takes to override `[solver]`.
+pub const SOLVER_KEYWORDS: &[&str] = &[
+    "method",
+    "order",
+    "coefficients",
+    "points",
+    "subharmonic",
+    "tolerance",
+    "max_order",
+];
+
+/// The overrides that the solver keywords of a call give (`None` keeps the case's
+/// value); another keyword is a `TypeError`, as for any Python function.
+pub fn overrides(keywords: Option<&Bound<'_, PyDict>>) -> PyResult<SolverOverrides> {
     let model_err = |e: gearhbm_core::error::Error| {
         let key = match &e {
             gearhbm_core::error::Error::Invalid { key, .. } => Some(key.as_str()),
@@ -50,18 +54,31 @@ pub fn overrides(
         };
         case_error(key, e.to_string())
     };
-    Ok(SolverOverrides {
-        order: order.map(order_value).transpose()?,
-        method: method.map(method_named).transpose().map_err(model_err)?,
-        coefficients: coefficients
-            .map(variant_named)
-            .transpose()
-            .map_err(model_err)?,
-        points,
-        subharmonic,
-        tolerance,
-        max_order,
-    })
+    let mut o = SolverOverrides::default();
+    for (k, v) in keywords.into_iter().flat_map(|d| d.iter()) {
+        let name: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        match name.as_str() {
+            "method" => o.method = Some(method_named(&v.extract::<String>()?).map_err(model_err)?),
+            "order" => o.order = Some(order_value(&v)?),
+            "coefficients" => {
+                o.coefficients = Some(variant_named(&v.extract::<String>()?).map_err(model_err)?)
+            }
+            "points" => o.points = Some(v.extract()?),
+            "subharmonic" => o.subharmonic = Some(v.extract()?),
+            "tolerance" => o.tolerance = Some(v.extract()?),
+            "max_order" => o.max_order = Some(v.extract()?),
+            other => {
+                return Err(PyTypeError::new_err(format!(
+                    "unexpected keyword argument '{other}' (solver keywords: {})",
+                    SOLVER_KEYWORDS.join(", ")
+                )));
+            }
+        }
+    }
+    Ok(o)
 }
 
 /// `model=`: `"sdof"` or `"6dof"`.

@@ -203,3 +203,11 @@ def test_python_types_stay_type_errors(nasa):
     """A speed that is not a number is a Python `TypeError`, as for any function."""
     with pytest.raises(TypeError):
         nasa.solve("fast")
+
+
+def test_unknown_keyword_is_a_type_error(nasa):
+    """A keyword the call does not take is a `TypeError`, as for any Python function."""
+    with pytest.raises(TypeError, match="ordr"):
+        nasa.solve(1000.0, ordr=5)
+    with pytest.raises(TypeError, match="ordr"):
+        nasa.sweep([1000.0], ordr=5)
