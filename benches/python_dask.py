@@ -59,13 +59,15 @@ def on_dask(workers, cases, speeds, harmonics):
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                       dashboard_address=None) as cluster, Client(cluster) as client:
         study.run_study(client, cases[: 2 * workers], speeds, harmonics)  # warm-up
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         _, _, seconds = study.run_study(client, cases, speeds, harmonics)
         wall = time.perf_counter() - t
+        # this process: the client, the scheduler and the nannies of the LocalCluster
+        here = time.process_time() - c
         t = time.perf_counter()
         client.gather(client.map(noop, range(len(cases)), pure=False))
         empty = (time.perf_counter() - t) / len(cases)
-    return wall, seconds, empty
+    return wall, seconds, empty, here
 
 
 def main():
@@ -85,20 +87,22 @@ def main():
     for r in range(a.rounds):
         one = serial(cases, speeds, a.harmonics)
         two = two_threads(cases, speeds, a.harmonics)
-        w1, s1, e1 = on_dask(1, cases, speeds, a.harmonics)
-        w2, s2, e2 = on_dask(2, cases, speeds, a.harmonics)
+        w1, s1, e1, h1 = on_dask(1, cases, speeds, a.harmonics)
+        w2, s2, e2, h2 = on_dask(2, cases, speeds, a.harmonics)
         print(f"round {r + 1} (load {os.getloadavg()[0]:.1f}):")
         print(f"  1 thread, no Dask  {one:7.2f} s  {v / one:6.2f} sweeps/s  "
               f"({one / v * 1e3:.1f} ms per sweep)")
         print(f"  2 threads          {two:7.2f} s  {v / two:6.2f} sweeps/s  "
               f"x{one / two:.2f} over 1 thread")
-        for w, wall, sec, empty in ((1, w1, s1, e1), (2, w2, s2, e2)):
-            over = wall * w / v - sec.mean()
+        for w, wall, sec, empty, here in ((1, w1, s1, e1, h1), (2, w2, s2, e2, h2)):
+            mean_wall, mean_cpu = sec.mean(axis=0)
+            over = wall * w / v - mean_wall
             print(f"  Dask {w} worker{'s' if w > 1 else ' '}     {wall:7.2f} s  "
                   f"{v / wall:6.2f} sweeps/s  x{w1 / wall:.2f} over 1 worker; "
-                  f"sweep in worker {sec.mean() * 1e3:.1f} ms, overhead per task "
-                  f"{over * 1e3:.1f} ms ({over / sec.mean() * 100:.1f} %), "
-                  f"empty task {empty * 1e3:.2f} ms")
+                  f"sweep in worker {mean_wall * 1e3:.1f} ms wall, {mean_cpu * 1e3:.1f} ms "
+                  f"CPU; overhead per task {over * 1e3:.1f} ms wall "
+                  f"({over / mean_wall * 100:.1f} %), client+scheduler CPU per task "
+                  f"{here / v * 1e3:.1f} ms; empty task {empty * 1e3:.2f} ms")
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@ Rust example `sweep_timing`, in alternating rounds so that the load of the machi
 both alike. Prints both medians and their ratio (Python / Rust).
 
     python benches/python_sweep.py [--speeds 400] [--rounds 5] [--repeats 3] [--case F]
+                                   [--method M --order N]
 
 Needs the package installed (pip install ./python) and cargo (it builds the example).
 """
@@ -31,7 +32,11 @@ def main():
     ap.add_argument("--to-rpm", type=float, default=20000.0)
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--repeats", type=int, default=3, help="timed sweeps per side per round")
+    ap.add_argument("--method", help="with --order: override [solver] on both sides")
+    ap.add_argument("--order", type=int)
     a = ap.parse_args()
+    solver = {"method": a.method, "order": a.order} if a.method else {}
+    extra = [a.method, str(a.order)] if a.method else []
 
     subprocess.run(["cargo", "build", "--release", "--quiet", "--example", "sweep_timing"],
                    cwd=REPO, check=True)
@@ -42,16 +47,16 @@ def main():
         f.write("".join(f"{float(s)!r}\n" for s in speeds))  # repr: the same f64 in Rust
         speeds_file = f.name
 
-    case.sweep(speeds)  # warm-up: the thread pool, the page cache
+    case.sweep(speeds, **solver)  # warm-up: the thread pool, the page cache
     rust, python = [], []
     for _ in range(a.rounds):
-        out = subprocess.run([str(exe), a.case, speeds_file, str(a.repeats)],
+        out = subprocess.run([str(exe), a.case, speeds_file, str(a.repeats), *extra],
                              capture_output=True, text=True, check=True)
         r = json.loads(out.stdout)
         rust += r["seconds"]
         for _ in range(a.repeats):
             t = time.perf_counter()
-            s = case.sweep(speeds)
+            s = case.sweep(speeds, **solver)
             python.append(time.perf_counter() - t)
     # the same work on both sides: the checksums of the results agree
     assert r["sum_order"] == int(s.order.sum()), (r["sum_order"], s.order.sum())
@@ -59,6 +64,7 @@ def main():
 
     mr, mp = statistics.median(rust), statistics.median(python)
     print(f"{a.speeds} speeds {a.from_rpm:.0f}-{a.to_rpm:.0f} rpm, {case.origin}, "
+          f"{solver or 'the case solver'}, "
           f"{a.rounds} rounds x {a.repeats} sweeps per side")
     print(f"Rust   Case::sweep   median {mr * 1e3:8.1f} ms  (min {min(rust) * 1e3:.1f})")
     print(f"Python case.sweep    median {mp * 1e3:8.1f} ms  (min {min(python) * 1e3:.1f})")

@@ -3,10 +3,11 @@
 //! speeds in the same run).
 //!
 //! ```text
-//! cargo run --release --example sweep_timing -- CASE SPEEDS_FILE REPEATS
+//! cargo run --release --example sweep_timing -- CASE SPEEDS_FILE REPEATS [METHOD ORDER]
 //! ```
 //!
-//! `SPEEDS_FILE` has one speed (rpm) per line. The sweep has the options Python's
+//! `SPEEDS_FILE` has one speed (rpm) per line; `METHOD ORDER` override `[solver]` (as
+//! `case.sweep(speeds, method=…, order=…)` does). The sweep has the options Python's
 //! `case.sweep(speeds)` uses: all outputs with bearings, the DTE alone without, no
 //! stability, the global thread pool. Prints one JSON object: the seconds of each
 //! repeat after one untimed warm-up, and a checksum of the results (`Σ |δ_1|` in m and
@@ -14,14 +15,25 @@
 
 use std::time::Instant;
 
-use gearhbm_case::{Case, Outputs, SweepOptions};
+use gearhbm_case::{Case, OrderValue, Outputs, SolverOverrides, SweepOptions, method_named};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [case, speeds, repeats] = args.as_slice() else {
-        return Err("usage: sweep_timing CASE SPEEDS_FILE REPEATS".into());
+    let (case, speeds, repeats, solver) = match args.as_slice() {
+        [c, s, r] => (c, s, r, SolverOverrides::default()),
+        [c, s, r, method, order] => (
+            c,
+            s,
+            r,
+            SolverOverrides {
+                method: Some(method_named(method)?),
+                order: Some(OrderValue::Number(order.parse()?)),
+                ..SolverOverrides::default()
+            },
+        ),
+        _ => return Err("usage: sweep_timing CASE SPEEDS_FILE REPEATS [METHOD ORDER]".into()),
     };
-    let case = Case::load(case)?;
+    let case = Case::load(case)?.with_solver(&solver)?;
     let speeds: Vec<f64> = std::fs::read_to_string(speeds)?
         .lines()
         .filter(|l| !l.trim().is_empty())

@@ -60,17 +60,17 @@ def variant(base, params, i):
 
 def sweep_task(case, speeds, harmonics):
     """One task on a worker: the sweep of one variant on one thread (the worker runs one
-    task per core), its DTE amplitudes `(speeds, harmonics)` in m, the orders and the
-    seconds it took inside the worker."""
-    t = time.perf_counter()
+    task per core), its DTE amplitudes `(speeds, harmonics)` in m, the orders, and the
+    wall and CPU seconds (of the worker process) the sweep took."""
+    t, c = time.perf_counter(), time.process_time()
     s = case.sweep(speeds, harmonics=harmonics, threads=1)
-    return s.dte_amplitude, s.order, time.perf_counter() - t
+    return s.dte_amplitude, s.order, time.perf_counter() - t, time.process_time() - c
 
 
 def run_study(client, cases, speeds, harmonics=4):
     """Sweeps every case on the cluster of `client`; returns the DTE amplitudes
-    `(variants, speeds, harmonics)`, the orders `(variants, speeds)` and the solve
-    seconds per task as measured in the workers."""
+    `(variants, speeds, harmonics)`, the orders `(variants, speeds)` and the wall and
+    CPU seconds of each sweep as measured in the workers `(variants, 2)`."""
     if __name__ != "__main__":
         # imported (a test, a notebook): the workers need not have this module, so its
         # functions travel by value, as a script's (__main__) do
@@ -89,7 +89,7 @@ def run_study(client, cases, speeds, harmonics=4):
     results = client.gather(futures)
     amp = np.stack([r[0] for r in results])
     order = np.stack([r[1] for r in results])
-    seconds = np.array([r[2] for r in results])
+    seconds = np.array([(r[2], r[3]) for r in results])
     return amp, order, seconds
 
 
@@ -126,8 +126,8 @@ def main(argv=None):
     np.savez(a.output, speed_rpm=speeds, dte_amplitude=amp, order=order,
              **{k.replace(".", "_"): v for k, v in params.items()})
     print(f"{a.variants} variants x {a.speeds} speeds in {wall:.1f} s "
-          f"({a.variants / wall:.1f} sweeps/s; {seconds.mean() * 1e3:.1f} ms per sweep "
-          f"in a worker) -> {a.output}")
+          f"({a.variants / wall:.1f} sweeps/s; {seconds[:, 0].mean() * 1e3:.1f} ms per "
+          f"sweep in a worker) -> {a.output}")
     peak = amp.max(axis=1) * 1e6  # µm, (variants, orders)
     for q in range(amp.shape[2]):
         lo, med, hi = np.percentile(peak[:, q], [5, 50, 95])

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gearhbm_case::{Case, CaseError, ModelKind, Outputs, SweepOptions, resolve_key};
+use gearhbm_case::{Case, CaseError, ModelKind, resolve_key};
 use gearhbm_core::contact::ContactModel;
 use gearhbm_core::hbm::Order;
 use pyo3::prelude::*;
@@ -203,11 +203,8 @@ impl PyCase {
         let req = SweepRequest {
             speeds: speeds.as_array().to_vec(),
             harmonics,
-            options: SweepOptions {
-                stability,
-                outputs: Outputs::Dte,
-                model: kind,
-            },
+            stability,
+            model: kind,
             threads,
         };
         sweep(py, &case, req)

@@ -3,7 +3,7 @@
 
 use std::sync::{Arc, Mutex};
 
-use gearhbm_case::{Case, Outputs, Response, SweepOptions};
+use gearhbm_case::{Case, ModelKind, Outputs, Response, SweepOptions};
 use gearhbm_core::hbm::Order;
 use gearhbm_core::series::Series;
 use numpy::ndarray::Array2;
@@ -233,8 +233,10 @@ pub struct SweepRequest {
     pub speeds: Vec<f64>,
     /// DTE harmonics per speed (before the explicit-order cap).
     pub harmonics: usize,
-    /// The library's options.
-    pub options: SweepOptions,
+    /// Floquet multipliers per speed.
+    pub stability: bool,
+    /// SDOF or 6DOF.
+    pub model: ModelKind,
     /// Rayon threads (None: the global pool).
     pub threads: Option<usize>,
 }
@@ -247,12 +249,10 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
     let h = columns(req.harmonics, case);
     let bearings = case.bearings().is_some();
     let options = SweepOptions {
-        outputs: if bearings {
-            Outputs::All
-        } else {
-            req.options.outputs
-        },
-        ..req.options
+        stability: req.stability,
+        // the loads only where the bearing motion needs them (as the CLI's CSV)
+        outputs: if bearings { Outputs::All } else { Outputs::Dte },
+        model: req.model,
     };
     let pool = req.threads.map(pool).transpose()?;
     let speeds = req.speeds;
@@ -316,7 +316,7 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         xg_amplitude: None,
         yg_amplitude: None,
         harmonics: h,
-        model: options_model(&req.options),
+        model: req.model.name(),
         method: options.method.name(),
         subharmonic: nu,
         len: n,
@@ -332,10 +332,6 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         out.yg = Some(cgrid(yg.width, yg.phasor)?);
     }
     Ok(out)
-}
-
-fn options_model(o: &SweepOptions) -> &'static str {
-    o.model.name()
 }
 
 #[pymethods]

@@ -41,7 +41,7 @@ def test_study_on_a_local_cluster(study, nasa):
     assert len(workers) == 2
     assert amp.shape == (4, 5, 3) and amp.dtype == np.float64
     assert order.shape == (4, 5) and order.dtype == np.int64
-    assert seconds.shape == (4,) and np.all(seconds > 0)
+    assert seconds.shape == (4, 2) and np.all(seconds > 0)
     for i, c in enumerate(cases):
         np.testing.assert_array_equal(amp[i], c.sweep(speeds, harmonics=3).dte_amplitude)
     # the variants differ, so the study computed four different cases
