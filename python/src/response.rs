@@ -91,13 +91,19 @@ pub struct PyResponse {
     yp_over_xp: Option<Vec<Option<f64>>>,
 }
 
+/// Mesh frequency `z_p n / 60` (Hz) at pinion speed `rpm`, computed from the speed as the
+/// command line does (not as `1/t_c`), so that both print the same number.
+pub fn mesh_hz(pinion_teeth: u32, rpm: f64) -> f64 {
+    f64::from(pinion_teeth) * rpm / 60.0
+}
+
 impl PyResponse {
     /// The Python object of `r`, solved for `case`.
     pub fn new(py: Python<'_>, case: &Case, r: Response) -> PyResult<PyResponse> {
         let model = case.model();
         let g = &model.geometry;
         let s = &r.solution;
-        let mesh = f64::from(g.input.pinion_teeth) * s.speed_rpm / 60.0;
+        let mesh = mesh_hz(g.input.pinion_teeth, s.speed_rpm);
         let nu = s.subharmonic.max(1);
         let stability = s.stability.as_ref();
         let (xp, yp, xg, yg, ratio) = match &r.bearings {

@@ -11,6 +11,7 @@ use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use crate::error::{OrRaise, argument};
+use crate::response::mesh_hz;
 use crate::series::phasors;
 
 /// DTE harmonics per speed (`H`), as the command line's `--harmonics`: no more than an
@@ -267,8 +268,8 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         .map(|()| rows)
     });
     let rows = rows.py()?;
-    let teeth = f64::from(case.input().pair.pinion_teeth);
-    let mesh: Vec<f64> = rows.speed_rpm.iter().map(|&s| teeth * s / 60.0).collect();
+    let teeth = case.input().pair.pinion_teeth;
+    let mesh: Vec<f64> = rows.speed_rpm.iter().map(|&s| mesh_hz(teeth, s)).collect();
     let fundamental: Vec<f64> = mesh
         .iter()
         .zip(&rows.subharmonic)
