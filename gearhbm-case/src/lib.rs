@@ -26,9 +26,11 @@
 //! The case file's keys are described in `docs/case-file.md`, the model in
 //! `docs/model.md`. Errors ([`CaseError`]) name the file and the key that is wrong.
 
+mod branch;
 mod build;
 mod case;
 mod contact_section;
+mod engine;
 mod error;
 mod file;
 mod geometry_keys;
@@ -40,6 +42,7 @@ mod stiffness;
 mod tables;
 mod text;
 
+pub use branch::{Branch, BranchPoint};
 pub use case::Case;
 pub use error::{CaseError, Result};
 pub use keys::{NUMERIC_KEYS, resolve as resolve_key};

@@ -1,6 +1,7 @@
 //! Solving a case: one speed, or a sweep over many (in parallel, in order, streamed),
 //! with every derived output (docs/model.md §8).
 
+use gearhbm_core::contact::ContactModel;
 use gearhbm_core::error::Error;
 use gearhbm_core::hbm::Order;
 use gearhbm_core::modes::{CriticalSpeed, Modes, critical_speeds, modes};
@@ -10,6 +11,7 @@ use gearhbm_core::solver::Solver;
 use rayon::prelude::*;
 
 use crate::case::Case;
+use crate::engine::Engine;
 use crate::error::{CaseError, Result};
 
 /// What a sweep computes per speed.
@@ -55,9 +57,22 @@ impl Case {
         }
     }
 
-    /// A solver for the case's model and options (prepared once, then solve per speed).
+    /// A solver of the linear model for the case's options (prepared once, then solve
+    /// per speed); refused for a case with `[contact] model = "backlash"`, whose solves go
+    /// through [`Case::solve`] and [`Case::sweep`].
     pub fn solver(&self) -> Result<Solver<'_>> {
+        if let ContactModel::Backlash(_) = self.contact() {
+            return Err(self.model_error(Error::invalid(
+                "contact.model",
+                "the linear solver (K_h, the 6DOF model) is not the backlash model; use solve or sweep, or model = \"linear\"",
+            )));
+        }
         Solver::new(self.model(), *self.options()).map_err(|e| self.model_error(e))
+    }
+
+    /// The solver of the case's contact law and options.
+    pub(crate) fn engine(&self) -> Result<Engine<'_>> {
+        Engine::new(self.model(), self.options(), self.contact()).map_err(|e| self.model_error(e))
     }
 
     /// The speed to solve at: `given`, else `[load] speed_rpm`, checked.
@@ -79,18 +94,18 @@ impl Case {
         Ok(rpm)
     }
 
-    /// The periodic response at pinion speed `rpm` with its stability, mesh loads,
-    /// friction forces and (with bearings) bearing motion.
+    /// The periodic response at pinion speed `rpm` with its stability, contact metrics,
+    /// mesh loads, friction forces and (with bearings) bearing motion; for
+    /// `[contact] model = "backlash"` the solution Newton reaches from the linear one
+    /// (method galerkin) or the shooting reference's orbit (method time).
     pub fn solve(&self, rpm: f64) -> Result<Response> {
-        let solver = self.solver()?;
-        let sol = solver
-            .solve_with_stability(rpm)
-            .map_err(|source| CaseError::Solve { rpm, source })?;
-        let r = Responder::new(self.model(), self.bearings(), sol.order)
+        let engine = self.engine()?;
+        let err = |source| CaseError::Solve { rpm, source };
+        let (sol, contact) = engine.solve(rpm, true).map_err(err)?;
+        let r = Responder::new(self.model(), self.bearings(), self.contact(), sol.order)
             .map_err(|e| self.model_error(e))?;
-        let r = r.respond(sol);
-        r.check_finite()
-            .map_err(|source| CaseError::Solve { rpm, source })?;
+        let r = r.respond(sol, contact).map_err(err)?;
+        r.check_finite().map_err(err)?;
         Ok(r)
     }
 
@@ -148,35 +163,46 @@ impl Case {
                 ))
             })?),
         };
-        let solver = self.solver()?;
+        if options.model == ModelKind::SixDof {
+            self.solver()?;
+        }
+        let engine = self.engine()?;
         let mut responder: Option<Responder<'_>> = None;
         for chunk in speeds.chunks(CHUNK) {
             let solved: Vec<Solved> = chunk
                 .par_iter()
-                .map(|&rpm| solve_one(&solver, bearings, rpm, options))
+                .map(|&rpm| solve_one(&engine, bearings, rpm, options))
                 .collect::<Result<_>>()?;
             let order = solved.iter().map(Solved::order).max().unwrap_or(1);
-            if options.outputs == Outputs::All
-                && responder.as_ref().is_none_or(|r| r.max_order() < order)
+            let loads = options.outputs == Outputs::All || options.model == ModelKind::SixDof;
+            if responder
+                .as_ref()
+                .is_none_or(|r| loads && r.max_order() < order)
             {
                 // grow by powers of two so a sweep whose order rises rebuilds rarely
-                let max = order.next_power_of_two().min(max_order(&solver).max(order));
+                let max = if loads {
+                    order.next_power_of_two().min(max_order(&engine).max(order))
+                } else {
+                    1
+                };
                 responder = Some(
-                    Responder::new(self.model(), bearings, max).map_err(|e| self.model_error(e))?,
+                    Responder::new(self.model(), bearings, self.contact(), max)
+                        .map_err(|e| self.model_error(e))?,
                 );
             }
+            let Some(responder) = &responder else {
+                continue;
+            };
             for s in solved {
-                let r = match (&responder, s) {
-                    (Some(r), Solved::Sdof(sol)) if options.outputs == Outputs::All => {
-                        r.respond(sol)
-                    }
-                    (_, Solved::Sdof(sol)) => Responder::dte_only(sol),
-                    (Some(r), Solved::SixDof(x)) => r.respond_sixdof(*x),
-                    (None, Solved::SixDof(x)) => Responder::dte_only(x.solution()),
-                };
-                let rpm = r.solution.speed_rpm;
-                r.check_finite()
-                    .map_err(|source| CaseError::Solve { rpm, source })?;
+                let rpm = s.speed_rpm();
+                let err = |source| CaseError::Solve { rpm, source };
+                let r = match s {
+                    Solved::Sdof(sol, contact) if loads => responder.respond(sol, contact),
+                    Solved::Sdof(sol, contact) => responder.dte_only(sol, contact),
+                    Solved::SixDof(x) => responder.respond_sixdof(*x),
+                }
+                .map_err(err)?;
+                r.check_finite().map_err(err)?;
                 sink(r).map_err(CaseError::Sink)?;
             }
         }
@@ -198,21 +224,28 @@ impl Case {
 
 /// One speed's solution before the derived outputs.
 enum Solved {
-    Sdof(Solution),
+    Sdof(Solution, Option<gearhbm_core::contact::ContactSummary>),
     SixDof(Box<gearhbm_core::sixdof::SixDofResponse>),
 }
 
 impl Solved {
     fn order(&self) -> usize {
         match self {
-            Solved::Sdof(s) => s.order,
+            Solved::Sdof(s, _) => s.order,
             Solved::SixDof(x) => x.order,
+        }
+    }
+
+    fn speed_rpm(&self) -> f64 {
+        match self {
+            Solved::Sdof(s, _) => s.speed_rpm,
+            Solved::SixDof(x) => x.speed_rpm,
         }
     }
 }
 
 fn solve_one(
-    solver: &Solver<'_>,
+    engine: &Engine<'_>,
     bearings: Option<&gearhbm_core::bearings::Bearings>,
     rpm: f64,
     options: &SweepOptions,
@@ -220,16 +253,27 @@ fn solve_one(
     let err = |source| CaseError::Solve { rpm, source };
     match (options.model, bearings) {
         (ModelKind::SixDof, Some(b)) => Ok(Solved::SixDof(Box::new(
-            solver.solve_sixdof(b, rpm).map_err(err)?,
+            engine
+                .linear()
+                .map_err(err)?
+                .solve_sixdof(b, rpm)
+                .map_err(err)?,
         ))),
-        _ if options.stability => Ok(Solved::Sdof(solver.solve_with_stability(rpm).map_err(err)?)),
-        _ => Ok(Solved::Sdof(solver.solve(rpm).map_err(err)?)),
+        _ => {
+            let (sol, contact) = engine.solve(rpm, options.stability).map_err(err)?;
+            Ok(Solved::Sdof(sol, contact))
+        }
     }
 }
 
-/// The largest order the solver can return.
-fn max_order(solver: &Solver<'_>) -> usize {
-    match solver.options().order {
+/// The largest order the engine can return.
+fn max_order(engine: &Engine<'_>) -> usize {
+    let order = match engine {
+        Engine::Linear(s) => s.options().order,
+        Engine::Backlash(s) => s.order(),
+        Engine::BacklashTime { order, .. } => Order::Given(*order),
+    };
+    match order {
         Order::Given(n) => n,
         Order::Auto { max_order, .. } => max_order,
     }

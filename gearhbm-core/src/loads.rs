@@ -6,6 +6,7 @@ use num_complex::Complex64;
 
 use crate::error::Result;
 use crate::model::GearModel;
+use crate::periodic::PeriodicFn;
 use crate::series::Series;
 use crate::solution::Solution;
 
@@ -152,5 +153,262 @@ impl LoadSeries {
                 )
             })
             .collect()
+    }
+}
+
+/// Mesh loads and friction forces of a solution of the backlash model (docs/model.md
+/// §11): on each stretch of one contact state the pair's force is a piecewise-smooth
+/// product, so its harmonics are the exact restricted Fourier integrals of the
+/// coefficient functions between the switching instants, modulated by `δ`:
+///
+/// ```text
+/// drive      N_i = k_i d + c_i ḋ            F_fi = μ s_i N_i
+/// separated  N_i = a c_i ḋ                  F_fi = 0          (a = 1 for damping "always", else 0)
+/// back       N_i = k_i (d + b_l) + c_i ḋ    F_fi = 0          (frictionless back flank)
+/// ```
+///
+/// with `d = δ − ε`, `ḋ = dd/dt`. Where the solution stays on the drive flank these are
+/// the loads of [`LoadSeries`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactLoads {
+    law: crate::contact::Backlash,
+    mu: f64,
+    pairs: Vec<ContactPairFunctions>,
+}
+
+/// The functions one pair's forces restrict: `k_i`, `c_i`, `s_i k_i`, `s_i c_i`, and with
+/// a static error `k_i ε`, `c_i ε′`, `s_i k_i ε`, `s_i c_i ε′`.
+#[derive(Clone, Debug, PartialEq)]
+struct ContactPairFunctions {
+    k: PeriodicFn,
+    c: PeriodicFn,
+    sk: PeriodicFn,
+    sc: PeriodicFn,
+    eps: Option<[PeriodicFn; 4]>,
+}
+
+impl ContactLoads {
+    /// The products each load needs, once per model and contact law.
+    pub fn new(model: &GearModel, law: crate::contact::Backlash) -> Result<Self> {
+        let mut pairs = Vec::with_capacity(model.pairs.len());
+        for p in &model.pairs {
+            let sk = p.s.mul(&p.k)?;
+            let sc = p.s.mul(&p.c)?;
+            let eps = match &model.static_error {
+                None => None,
+                Some((e, de)) => Some([p.k.mul(e)?, p.c.mul(de)?, sk.mul(e)?, sc.mul(de)?]),
+            };
+            pairs.push(ContactPairFunctions {
+                k: p.k.clone(),
+                c: p.c.clone(),
+                sk,
+                sc,
+                eps,
+            });
+        }
+        Ok(ContactLoads {
+            law,
+            mu: model.input.friction_coefficient,
+            pairs,
+        })
+    }
+
+    /// `N_i` (`2N` harmonics) and `F_fi` (`3N`) of every pair for the solution `sol` of
+    /// `model` (harmonics of its fundamental `1/(ν t_c)`), N.
+    pub fn forces(&self, model: &GearModel, sol: &Solution) -> (Vec<Series>, Vec<Series>) {
+        use crate::contact::ContactState;
+        use crate::contact::deflection::Deflection;
+        let nu = sol.subharmonic.max(1);
+        let n = sol.order;
+        let intervals =
+            Deflection::new(&sol.dte, nu, model.static_error.as_ref()).intervals(self.law.backlash);
+        let select = |keep: &dyn Fn(ContactState) -> bool| -> Vec<(f64, f64)> {
+            intervals
+                .iter()
+                .filter(|i| keep(i.state))
+                .map(|i| (i.start, i.end))
+                .collect()
+        };
+        let always = self.law.damping == crate::contact::ContactDamping::Always;
+        let drive = select(&|s| s == ContactState::Drive);
+        let touching = select(&|s| s != ContactState::Separated);
+        let damped = if always {
+            alloc::vec![(0.0, 1.0)]
+        } else {
+            touching.clone()
+        };
+        let back = select(&|s| s == ContactState::Back);
+        let w = core::f64::consts::TAU * sol.fundamental();
+        let d = &sol.dte;
+        let dd = d.derivative().scaled(w / core::f64::consts::TAU);
+        // a restricted function's series in ϑ-harmonics, to harmonic h + N so that its
+        // product with the N harmonics of δ is exact to harmonic h
+        let restricted =
+            |f: &PeriodicFn, set: &[(f64, f64)], h: usize| f.fourier_restricted(nu, set, h + n);
+        let force = |k: &PeriodicFn,
+                     c: &PeriodicFn,
+                     eps: Option<(&PeriodicFn, &PeriodicFn)>,
+                     k_set: &[(f64, f64)],
+                     c_set: &[(f64, f64)],
+                     h: usize| {
+            let mut out = modulate(&restricted(k, k_set, h), d, 1, h)
+                .add_scaled(1.0, &modulate(&restricted(c, c_set, h), &dd, 1, h));
+            if let Some((ke, cde)) = eps {
+                out = out
+                    .add_scaled(-1.0, &ke.fourier_restricted(nu, k_set, h))
+                    .add_scaled(
+                        -1.0 / sol.mesh_period,
+                        &cde.fourier_restricted(nu, c_set, h),
+                    );
+            }
+            out
+        };
+        let mut loads = Vec::with_capacity(self.pairs.len());
+        let mut friction = Vec::with_capacity(self.pairs.len());
+        for p in &self.pairs {
+            let e = p.eps.as_ref();
+            let mut load = force(
+                &p.k,
+                &p.c,
+                e.map(|e| (&e[0], &e[1])),
+                &touching,
+                &damped,
+                2 * n,
+            );
+            if self.law.backlash.is_finite() && !back.is_empty() {
+                load =
+                    load.add_scaled(self.law.backlash, &p.k.fourier_restricted(nu, &back, 2 * n));
+            }
+            loads.push(load);
+            friction.push(
+                force(
+                    &p.sk,
+                    &p.sc,
+                    e.map(|e| (&e[2], &e[3])),
+                    &drive,
+                    &drive,
+                    3 * n,
+                )
+                .scaled(self.mu),
+            );
+        }
+        (loads, friction)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{Backlash, BacklashSolver, ContactDamping, ContactState};
+    use crate::hbm::{Method, SolverOptions, Variant};
+
+    /// `N_i`, `F_fi` of a backlash solution against quadrature of the pointwise force
+    /// law, split at every coefficient knot and switching instant (so the integrand is
+    /// smooth on each piece and 32-point Gauss–Legendre on pieces of ≤ 1/512 of the
+    /// period is exact to round-off for the 96 harmonics compared).
+    fn check(rpm: f64, torque: f64, backlash: f64, damping: ContactDamping) -> (usize, usize) {
+        let mut input = crate::model::tests::nasa_input();
+        input.torque_pinion = torque;
+        let model = GearModel::new(&input).unwrap();
+        let law = Backlash::new(backlash, damping).unwrap();
+        let opts = SolverOptions::given(Method::Galerkin, 32, Variant::Exact);
+        let sol = BacklashSolver::new(&model, law, &opts)
+            .unwrap()
+            .solve(rpm)
+            .unwrap()
+            .solution;
+        let (loads, friction) = ContactLoads::new(&model, law).unwrap().forces(&model, &sol);
+        let t_c = sol.mesh_period;
+        let dd = sol.dte.derivative();
+        let intervals =
+            crate::contact::deflection::Deflection::new(&sol.dte, 1, None).intervals(backlash);
+        let mut cuts = model.knots();
+        cuts.extend(intervals.iter().map(|i| i.start));
+        cuts.sort_by(f64::total_cmp);
+        let (gx, gw) = crate::quadrature::gauss_legendre(32);
+        let mu = model.input.friction_coefficient;
+        let mut seen = (0, 0);
+        for (i, p) in model.pairs.iter().enumerate() {
+            let (h_n, h_f) = (loads[i].harmonics(), friction[i].harmonics());
+            let mut zn = alloc::vec![Complex64::new(0.0, 0.0); h_n + 1];
+            let mut zf = alloc::vec![Complex64::new(0.0, 0.0); h_f + 1];
+            for w in cuts.windows(2) {
+                let pieces = (((w[1] - w[0]) * 512.0).ceil() as usize).max(1);
+                let len = (w[1] - w[0]) / pieces as f64;
+                for j in 0..pieces {
+                    let a = w[0] + j as f64 * len;
+                    for (x, wt) in gx.iter().zip(&gw) {
+                        let tau = a + x * len;
+                        let d = sol.dte.eval(tau);
+                        let ddot = dd.eval(tau) / t_c;
+                        let state = law.state(d);
+                        let (k, c) = (p.k.eval(tau), p.c.eval(tau));
+                        let damp = law.damping_weight(state) * c * ddot;
+                        let n = damp + k * law.h(d);
+                        let f = if state == ContactState::Drive {
+                            mu * p.s.eval(tau) * n
+                        } else {
+                            0.0
+                        };
+                        if state != ContactState::Drive {
+                            seen.0 += 1;
+                        }
+                        if state == ContactState::Back {
+                            seen.1 += 1;
+                        }
+                        let e = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
+                        let mut z = Complex64::new(wt * len, 0.0);
+                        for q in 0..=h_f {
+                            if q <= h_n {
+                                zn[q] += z * n;
+                            }
+                            zf[q] += z * f;
+                            z *= e;
+                        }
+                    }
+                }
+            }
+            for (s, z) in [(&loads[i], zn), (&friction[i], zf)] {
+                let want = Series::from_complex(&z);
+                let scale = want.max_abs();
+                let err = s.add_scaled(-1.0, &want).max_abs();
+                assert!(err <= 1e-10 * scale, "pair {i}: error {err:e} of {scale:e}");
+            }
+        }
+        seen
+    }
+
+    #[test]
+    fn separated_orbit_loads_match_quadrature() {
+        // 15,500 rpm: the resonant branch separates (single-sided impacts)
+        let (sep, _) = check(15500.0, 62.14, 1.0e-4, ContactDamping::Contact);
+        assert!(sep > 0, "the test orbit must leave the drive flank");
+        check(15500.0, 62.14, 1.0e-4, ContactDamping::Always);
+        // a fifth of the torque and 2 µm of backlash: back-flank impacts (30 % of the
+        // period at 14,000 rpm)
+        let (_, back) = check(14000.0, 12.0, 2.0e-6, ContactDamping::Contact);
+        assert!(back > 0, "the test orbit must strike the back flank");
+    }
+
+    #[test]
+    fn drive_only_orbit_equals_linear_loads() {
+        let model = GearModel::new(&crate::model::tests::nasa_input()).unwrap();
+        let law = Backlash::new(1.0e-4, ContactDamping::Contact).unwrap();
+        let opts = SolverOptions::given(Method::Galerkin, 16, Variant::Exact);
+        let sol = BacklashSolver::new(&model, law, &opts)
+            .unwrap()
+            .solve(3000.0)
+            .unwrap()
+            .solution;
+        let (a, b) = ContactLoads::new(&model, law).unwrap().forces(&model, &sol);
+        let ls = LoadSeries::new(&model, 16).unwrap();
+        for (x, y) in a
+            .iter()
+            .zip(ls.mesh_loads(&sol))
+            .chain(b.iter().zip(ls.friction_forces(&sol)))
+        {
+            // the same integrals, summed per segment instead of by the knot sum
+            assert!(x.add_scaled(-1.0, &y).max_abs() <= 1e-12 * y.max_abs());
+        }
     }
 }

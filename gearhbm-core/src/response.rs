@@ -4,8 +4,9 @@
 use alloc::vec::Vec;
 
 use crate::bearings::{BearingMotion, Bearings};
+use crate::contact::{ContactModel, ContactSummary};
 use crate::error::Result;
-use crate::loads::LoadSeries;
+use crate::loads::{ContactLoads, LoadSeries};
 use crate::model::GearModel;
 use crate::series::Series;
 use crate::sixdof::SixDofResponse;
@@ -47,6 +48,10 @@ pub struct Response {
     pub bearings: Option<BearingMotion>,
     /// Which equations were solved.
     pub model: ModelKind,
+    /// Contact metrics of the solution (docs/model.md §11): the minimum mesh deflection,
+    /// the fractions of the period on each flank, and for the linear model whether it
+    /// loses contact (then the linear answer does not hold at this speed).
+    pub contact: ContactSummary,
 }
 
 impl Response {
@@ -84,27 +89,37 @@ impl Response {
     }
 }
 
-/// Derives loads, friction and bearing motion from solutions of one model: the exact
-/// coefficient series the products need are computed once, for orders up to
-/// `max_order`.
+/// Derives loads, friction, bearing motion and contact metrics from solutions of one
+/// model: the exact coefficient series the products need are computed once, for orders
+/// up to `max_order`.
 pub struct Responder<'a> {
     model: &'a GearModel,
     bearings: Option<&'a Bearings>,
+    contact: ContactModel,
     series: LoadSeries,
+    contact_loads: Option<ContactLoads>,
 }
 
 impl<'a> Responder<'a> {
     /// Prepares the exact series of `k_i`, `c_i`, `s_i k_i`, `s_i c_i` (and their
-    /// products with `ε`) for solutions of order up to `max_order`.
+    /// products with `ε`) for solutions of order up to `max_order` under the contact law
+    /// `contact`.
     pub fn new(
         model: &'a GearModel,
         bearings: Option<&'a Bearings>,
+        contact: &ContactModel,
         max_order: usize,
     ) -> Result<Self> {
+        let contact_loads = match contact {
+            ContactModel::Linear => None,
+            ContactModel::Backlash(law) => Some(ContactLoads::new(model, *law)?),
+        };
         Ok(Responder {
             model,
             bearings,
+            contact: *contact,
             series: LoadSeries::new(model, max_order.max(1))?,
+            contact_loads,
         })
     }
 
@@ -118,12 +133,33 @@ impl<'a> Responder<'a> {
         self.series.max_order()
     }
 
+    /// The contact metrics of `solution` under the responder's contact law.
+    pub fn contact_summary(&self, solution: &Solution) -> Result<ContactSummary> {
+        ContactSummary::of(
+            self.model,
+            &self.contact,
+            &solution.dte,
+            solution.subharmonic,
+        )
+    }
+
     /// Loads, friction and (with bearings) the one-way bearing motion of an SDOF
-    /// solution. A solution of an order above the prepared `max_order` gets exact
-    /// loads only up to the prepared harmonics (the caller sizes `max_order`).
-    pub fn respond(&self, solution: Solution) -> Response {
-        let loads = self.series.mesh_loads(&solution);
-        let friction = self.series.friction_forces(&solution);
+    /// solution, and its contact metrics (`contact`, or computed from the solution when
+    /// `None`). Under the backlash law the loads are the contact forces of each state
+    /// ([`ContactLoads`]). A solution of an order above the prepared `max_order` gets
+    /// exact loads only up to the prepared harmonics (the caller sizes `max_order`).
+    pub fn respond(&self, solution: Solution, contact: Option<ContactSummary>) -> Result<Response> {
+        let contact = match contact {
+            Some(c) => c,
+            None => self.contact_summary(&solution)?,
+        };
+        let (loads, friction) = match &self.contact_loads {
+            Some(cl) => cl.forces(self.model, &solution),
+            None => (
+                self.series.mesh_loads(&solution),
+                self.series.friction_forces(&solution),
+            ),
+        };
         let bearings = self.bearings.map(|b| {
             b.respond(
                 &loads,
@@ -131,36 +167,55 @@ impl<'a> Responder<'a> {
                 core::f64::consts::TAU * solution.fundamental(),
             )
         });
-        Response {
+        Ok(Response {
             solution,
             loads,
             friction,
             bearings,
             model: ModelKind::Sdof,
-        }
+            contact,
+        })
     }
 
-    /// The DTE alone, no derived outputs (what a CSV sweep without bearings prints).
-    pub fn dte_only(solution: Solution) -> Response {
-        Response {
+    /// The DTE and its contact metrics alone, no loads, friction or bearing motion (what
+    /// a CSV sweep without bearings prints).
+    pub fn dte_only(
+        &self,
+        solution: Solution,
+        contact: Option<ContactSummary>,
+    ) -> Result<Response> {
+        let contact = match contact {
+            Some(c) => c,
+            None => self.contact_summary(&solution)?,
+        };
+        Ok(Response {
             solution,
             loads: Vec::new(),
             friction: Vec::new(),
             bearings: None,
             model: ModelKind::Sdof,
-        }
+            contact,
+        })
     }
 
     /// A 6DOF response: the loads and friction are the exact products with the
-    /// composite `δ_c`, the bearing motion is the 6DOF model's own.
-    pub fn respond_sixdof(&self, r: SixDofResponse) -> Response {
+    /// composite `δ_c`, the bearing motion is the 6DOF model's own, the contact metrics
+    /// those of `δ_c` under the linear law (the 6DOF model is linear).
+    pub fn respond_sixdof(&self, r: SixDofResponse) -> Result<Response> {
         let solution = r.solution();
-        Response {
+        let contact = ContactSummary::of(
+            self.model,
+            &ContactModel::Linear,
+            &solution.dte,
+            solution.subharmonic,
+        )?;
+        Ok(Response {
             loads: self.series.mesh_loads(&solution),
             friction: self.series.friction_forces(&solution),
             solution,
             bearings: Some(r.motion),
             model: ModelKind::SixDof,
-        }
+            contact,
+        })
     }
 }

@@ -93,6 +93,10 @@ pub fn run(a: &SweepArgs) -> Result<String> {
         harmonics: super::args::csv_harmonics(a.harmonics, case.options()),
         bearings: case.bearings().is_some(),
         stability: a.stability,
+        backlash: matches!(
+            case.contact(),
+            gearhbm_core::contact::ContactModel::Backlash(_)
+        ),
     };
     let print = a.plot.is_none() || a.output.is_some();
     if print && a.output.is_none() {

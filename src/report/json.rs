@@ -1,5 +1,6 @@
 //! The JSON objects of `solve`, `kh` and `modes` (docs/cli.md).
 
+use gearhbm_core::contact::ContactSummary;
 use gearhbm_core::hbm::HarmonicSystem;
 use gearhbm_core::model::GearModel;
 use gearhbm_core::modes::{CriticalSpeed, Modes};
@@ -61,6 +62,7 @@ pub fn solve_json(model: &GearModel, r: &Response) -> Value {
         "dte": series_json(&s.dte),
         "mesh_load": pairs_json(&r.loads),
         "friction_force": pairs_json(&r.friction),
+        "contact": contact_json(&r.contact),
     });
     if let (Some(b), Value::Object(m)) = (&r.bearings, &mut o) {
         m.insert("xp".into(), series_json(&b.xp));
@@ -71,6 +73,20 @@ pub fn solve_json(model: &GearModel, r: &Response) -> Value {
         m.insert("yp_over_xp".into(), json!(b.yp_over_xp(s.order / nu, nu)));
     }
     o
+}
+
+/// The `contact` object: the contact law, `min_deflection` (m), whether the teeth
+/// separate, the fractions of the period on each flank and the impact class.
+pub fn contact_json(c: &ContactSummary) -> Value {
+    json!({
+        "model": c.model.name(),
+        "min_deflection": c.min_deflection,
+        "contact_loss": c.contact_loss,
+        "drive_fraction": c.drive_fraction,
+        "separated_fraction": c.separated_fraction,
+        "back_fraction": c.back_fraction,
+        "impact": c.impact.name(),
+    })
 }
 
 /// The `modes` JSON: frequencies in Hz, speeds in rpm.

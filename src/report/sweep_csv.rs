@@ -17,6 +17,8 @@ pub struct SweepColumns {
     pub bearings: bool,
     /// Add the largest Floquet multiplier.
     pub stability: bool,
+    /// The backlash model's contact columns (else the linear model's).
+    pub backlash: bool,
 }
 
 /// `|x_n|`, or zero beyond the harmonics the series has (a truncated order has no
@@ -48,6 +50,12 @@ impl SweepColumns {
             v.extend((1..=2 * h).map(|q| format!("xp_amp_{q}")));
             v.extend((1..=3 * h).map(|q| format!("yp_amp_{q}")));
         }
+        v.push("min_deflection".into());
+        if self.backlash {
+            v.extend(["drive_fraction", "separated_fraction", "back_fraction"].map(String::from));
+        } else {
+            v.push("contact_loss".into());
+        }
         if self.stability {
             v.push("max_floquet_multiplier".into());
         }
@@ -75,6 +83,13 @@ impl SweepColumns {
                 }
                 None => v.extend((0..5 * h).map(|_| String::new())),
             }
+        }
+        let c = &r.contact;
+        v.push(number(c.min_deflection));
+        if self.backlash {
+            v.extend([c.drive_fraction, c.separated_fraction, c.back_fraction].map(number));
+        } else {
+            v.push(u8::from(c.contact_loss).to_string());
         }
         if self.stability {
             v.push(optional(s.stability.as_ref().map(|x| x.max_multiplier)));

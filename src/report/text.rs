@@ -2,6 +2,7 @@
 
 use std::fmt::Write;
 
+use gearhbm_core::contact::ContactModel;
 use gearhbm_core::model::GearModel;
 use gearhbm_core::response::{ModelKind, Response};
 
@@ -64,6 +65,35 @@ pub fn solve_text(model: &GearModel, r: &Response) -> String {
                 "UNSTABLE: parametric instability, the periodic response is not observed"
             }
         );
+    }
+    let c = &r.contact;
+    match c.model {
+        ContactModel::Linear if c.contact_loss => {
+            let _ = writeln!(
+                t,
+                "CONTACT LOSS: the linear model does not hold at this speed: its mesh deflection falls to {:.6e} m (the teeth would pull on each other for {:.1} % of the period); use [contact] model = \"backlash\"",
+                c.min_deflection,
+                100.0 * c.separated_fraction
+            );
+        }
+        ContactModel::Linear => {
+            let _ = writeln!(
+                t,
+                "contact: kept (minimum mesh deflection {:.6e} m)",
+                c.min_deflection
+            );
+        }
+        ContactModel::Backlash(_) => {
+            let _ = writeln!(
+                t,
+                "contact (backlash model): minimum mesh deflection {:.6e} m, drive flank {:.1} %, separated {:.1} %, back flank {:.1} % of the period, impacts {}",
+                c.min_deflection,
+                100.0 * c.drive_fraction,
+                100.0 * c.separated_fraction,
+                100.0 * c.back_fraction,
+                c.impact.name()
+            );
+        }
     }
     let _ = writeln!(t, "DTE mean {:.6e} m", s.dte.mean);
     let _ = writeln!(t, "{:>4} {:>14} {:>10}", "n", "|delta_n| m", "phase rad");

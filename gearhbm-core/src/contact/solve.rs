@@ -89,6 +89,11 @@ impl<'a> BacklashSolver<'a> {
         &self.hbm
     }
 
+    /// The order: given, or automatic up to a maximum.
+    pub fn order(&self) -> Order {
+        self.order
+    }
+
     /// The periodic response at pinion speed `rpm`, without stability.
     pub fn solve(&self, rpm: f64) -> Result<BacklashSolution> {
         check_speed("speed_rpm", rpm)?;

@@ -1,0 +1,258 @@
+//! Continuation in speed of the backlash model (docs/contact.md): the branch of periodic
+//! solutions from the one at a start speed to an end speed, followed through its folds
+//! by pseudo-arclength, every point with its stability, by harmonic balance (method
+//! galerkin) or by shooting (method time, the reference branch).
+
+use gearhbm_core::contact::ContactModel;
+use gearhbm_core::contact::ContactSummary;
+use gearhbm_core::contact::branch::{
+    OrbitStability, SpeedBranch, SpeedBranchOptions, continue_speed, continue_speed_auto,
+};
+use gearhbm_core::contact::harmonic_balance::BacklashHbm;
+use gearhbm_core::contact::shooting::{OrbitGuess, ShootingContinuationOptions, SpecialPointKind};
+use gearhbm_core::error::Error;
+use gearhbm_core::hbm::{Method, Order};
+use gearhbm_core::series::Series;
+use gearhbm_core::solution::Stability;
+
+use crate::case::Case;
+use crate::engine::{orbit_solution, reference};
+use crate::error::{CaseError, Result};
+
+/// One point of a branch.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BranchPoint {
+    /// Pinion speed, rpm.
+    pub speed_rpm: f64,
+    /// Mesh period `t_c`, s.
+    pub mesh_period: f64,
+    /// The DTE `δ`, m, harmonics of `1/(ν t_c)`.
+    pub dte: Series,
+    /// Contact metrics of the point.
+    pub contact: ContactSummary,
+    /// Floquet stability of the periodic solution (absent where it could not be
+    /// computed).
+    pub stability: Option<Stability>,
+    /// A located fold: a turning point in speed, where the response jumps on run-up or
+    /// run-down.
+    pub fold: bool,
+}
+
+/// A branch of periodic solutions in speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Branch {
+    /// `Galerkin` (nonlinear harmonic balance) or `Time` (shooting).
+    pub method: Method,
+    /// Harmonics of every point.
+    pub order: usize,
+    /// Subharmonic index `ν`: the orbits have a period of `ν` mesh cycles.
+    pub subharmonic: usize,
+    /// Points in arclength order (the speed need not increase).
+    pub points: Vec<BranchPoint>,
+    /// Speeds of the folds, rpm, in branch order.
+    pub folds: Vec<f64>,
+    /// Speeds where a Floquet multiplier passes through −1 (period doubling: an orbit of
+    /// twice the period branches off), rpm.
+    pub period_doublings: Vec<f64>,
+    /// Where the branch met another one and the continuation stopped, rpm.
+    pub branch_point: Option<f64>,
+    /// Harmonic balance at the automatic order: the largest per-point error estimate
+    /// (relative to `|δ₁|`, against twice the order) and whether it met the tolerance.
+    pub error_estimate: Option<f64>,
+    /// See [`Branch::error_estimate`].
+    pub converged: Option<bool>,
+    /// Whether the branch reached the end speed (else it stopped at a bound of the
+    /// speeds it may visit, at the point limit, or where the corrector failed).
+    pub complete: bool,
+}
+
+impl Case {
+    /// The branch of periodic solutions of `[contact] model = "backlash"` from the one
+    /// at `from_rpm` (reached from the linear solution) until the speed reaches
+    /// `to_rpm`, through its folds. `progress` sees the fraction of the way from
+    /// `from_rpm` to `to_rpm` of every accepted point (return `false` to stop).
+    pub fn continue_branch(
+        &self,
+        from_rpm: f64,
+        to_rpm: f64,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<Branch> {
+        let model_err = |source| CaseError::Model {
+            origin: self.origin().to_string(),
+            source,
+        };
+        let ContactModel::Backlash(law) = *self.contact() else {
+            return Err(model_err(Error::invalid(
+                "contact.model",
+                "continue follows the branch of the backlash model: set [contact] model = \"backlash\" (the linear model has one solution per speed: use sweep)",
+            )));
+        };
+        for (key, rpm) in [("--from", from_rpm), ("--to", to_rpm)] {
+            self.model().check_speed(key, rpm).map_err(model_err)?;
+        }
+        if from_rpm == to_rpm {
+            return Err(model_err(Error::invalid(
+                "--to",
+                "the branch needs two different speeds",
+            )));
+        }
+        let err = |source| CaseError::Solve {
+            rpm: from_rpm,
+            source,
+        };
+        let o = self.options();
+        let nu = o.subharmonic;
+        let fraction = |rpm: f64| ((rpm - from_rpm) / (to_rpm - from_rpm)).clamp(0.0, 1.0);
+        match o.method {
+            Method::Galerkin => {
+                let mut step =
+                    |p: &gearhbm_core::contact::branch::SpeedPoint| progress(fraction(p.speed_rpm));
+                let oracle_hbm = BacklashHbm::new(self.model(), law, 1, nu).map_err(err)?;
+                let mut oracle = OrbitStability::new(&oracle_hbm);
+                let (branch, estimate) = match o.order {
+                    Order::Given(n) => {
+                        let hbm = BacklashHbm::new(self.model(), law, n, nu).map_err(err)?;
+                        let opts = SpeedBranchOptions {
+                            order: n,
+                            ..SpeedBranchOptions::default()
+                        };
+                        let b = continue_speed(
+                            &hbm,
+                            from_rpm,
+                            to_rpm,
+                            &opts,
+                            Some(&mut oracle),
+                            &mut step,
+                        )
+                        .map_err(err)?;
+                        (b, None)
+                    }
+                    Order::Auto {
+                        tolerance,
+                        max_order,
+                    } => {
+                        let a = continue_speed_auto(
+                            self.model(),
+                            law,
+                            nu,
+                            None,
+                            from_rpm,
+                            to_rpm,
+                            tolerance,
+                            max_order,
+                            &SpeedBranchOptions::default(),
+                            Some(&mut oracle),
+                            &mut step,
+                        )
+                        .map_err(err)?;
+                        let worst = a
+                            .estimates
+                            .iter()
+                            .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
+                            .fold(0.0, f64::max);
+                        (a.branch, Some((worst, a.converged)))
+                    }
+                };
+                Ok(hbm_branch(branch, to_rpm, estimate))
+            }
+            Method::Time => {
+                let Order::Given(n) = o.order else {
+                    return Err(model_err(Error::invalid(
+                        "solver.order",
+                        "method \"time\" needs an explicit order (the harmonics to report)",
+                    )));
+                };
+                let r = reference(self.model(), law, n).map_err(err)?;
+                let opts = ShootingContinuationOptions {
+                    periods: nu,
+                    ..ShootingContinuationOptions::default()
+                };
+                let b = r
+                    .continuation(from_rpm, to_rpm, &OrbitGuess::Linear, &opts, &mut |rpm| {
+                        progress(fraction(rpm))
+                    })
+                    .map_err(err)?;
+                let points: Vec<BranchPoint> = b
+                    .points
+                    .iter()
+                    .map(|p| {
+                        let (s, c) = orbit_solution(&p.orbit, law, n);
+                        BranchPoint {
+                            speed_rpm: s.speed_rpm,
+                            mesh_period: s.mesh_period,
+                            dte: s.dte,
+                            contact: c,
+                            stability: s.stability,
+                            fold: p.fold,
+                        }
+                    })
+                    .collect();
+                let of = |k: SpecialPointKind| -> Vec<f64> {
+                    b.special
+                        .iter()
+                        .filter(|s| s.kind == k)
+                        .map(|s| s.speed_rpm)
+                        .collect()
+                };
+                Ok(Branch {
+                    method: Method::Time,
+                    order: n,
+                    subharmonic: nu,
+                    complete: reached(&points, to_rpm),
+                    points,
+                    folds: of(SpecialPointKind::Fold),
+                    period_doublings: of(SpecialPointKind::PeriodDoubling),
+                    branch_point: of(SpecialPointKind::BranchPoint).first().copied(),
+                    error_estimate: None,
+                    converged: None,
+                })
+            }
+            other => Err(model_err(Error::invalid(
+                "solver.method",
+                format!(
+                    "continue solves the backlash model by harmonic balance (\"galerkin\") or shooting (\"time\"), not \"{}\"",
+                    other.name()
+                ),
+            ))),
+        }
+    }
+}
+
+/// Whether the last point is at the end speed (to the continuation's round-off).
+fn reached(points: &[BranchPoint], to_rpm: f64) -> bool {
+    points
+        .last()
+        .is_some_and(|p| (p.speed_rpm - to_rpm).abs() <= 1e-6 * to_rpm)
+}
+
+fn hbm_branch(b: SpeedBranch, to_rpm: f64, estimate: Option<(f64, bool)>) -> Branch {
+    let points: Vec<BranchPoint> = b
+        .points
+        .iter()
+        .map(|p| BranchPoint {
+            speed_rpm: p.speed_rpm,
+            mesh_period: p.mesh_period,
+            dte: p.dte.clone(),
+            contact: p.contact,
+            stability: p.stability.clone(),
+            fold: p.fold,
+        })
+        .collect();
+    let folds = points
+        .iter()
+        .filter(|p| p.fold)
+        .map(|p| p.speed_rpm)
+        .collect();
+    Branch {
+        method: Method::Galerkin,
+        order: b.order,
+        subharmonic: b.subharmonic,
+        complete: reached(&points, to_rpm),
+        points,
+        folds,
+        period_doublings: b.period_doublings.iter().map(|p| p.speed_rpm).collect(),
+        branch_point: b.branch_point,
+        error_estimate: estimate.map(|e| e.0),
+        converged: estimate.map(|e| e.1),
+    }
+}

@@ -1,0 +1,152 @@
+//! The solver a case needs at one speed: linear harmonic balance or shooting, or for the
+//! backlash model the nonlinear harmonic balance or the event-located shooting
+//! reference (docs/contact.md).
+
+use gearhbm_core::contact::shooting::{BacklashReference, ContactOrbit, OrbitGuess};
+use gearhbm_core::contact::{Backlash, BacklashSolver, ContactModel, ContactSummary, Impact};
+use gearhbm_core::error::{Error, Result};
+use gearhbm_core::hbm::{Method, Order, SolverOptions};
+use gearhbm_core::model::GearModel;
+use gearhbm_core::solution::Solution;
+use gearhbm_core::solver::Solver;
+use gearhbm_core::time::ShootingOptions;
+use gearhbm_core::time::switched::OrbitOptions;
+
+/// One prepared solver.
+pub(crate) enum Engine<'a> {
+    /// The linear model (every method).
+    Linear(Box<Solver<'a>>),
+    /// The backlash model by nonlinear harmonic balance.
+    Backlash(Box<BacklashSolver<'a>>),
+    /// The backlash model by shooting with events, `order` harmonics of `1/(ν t_c)`.
+    BacklashTime {
+        reference: Box<BacklashReference<'a>>,
+        order: usize,
+        subharmonic: usize,
+    },
+}
+
+impl<'a> Engine<'a> {
+    /// The engine of `contact` and `options`.
+    pub fn new(
+        model: &'a GearModel,
+        options: &SolverOptions,
+        contact: &ContactModel,
+    ) -> Result<Self> {
+        match contact {
+            ContactModel::Linear => Ok(Engine::Linear(Box::new(Solver::new(model, *options)?))),
+            ContactModel::Backlash(law) if options.method == Method::Time => {
+                options.validate()?;
+                let Order::Given(order) = options.order else {
+                    return Err(Error::invalid(
+                        "solver.order",
+                        "method \"time\" needs an explicit order (the harmonics to report)",
+                    ));
+                };
+                Ok(Engine::BacklashTime {
+                    reference: Box::new(reference(model, *law, order)?),
+                    order,
+                    subharmonic: options.subharmonic,
+                })
+            }
+            ContactModel::Backlash(law) => Ok(Engine::Backlash(Box::new(BacklashSolver::new(
+                model, *law, options,
+            )?))),
+        }
+    }
+
+    /// The linear solver, for what only the linear model has (`K_h`, the 6DOF model).
+    pub fn linear(&self) -> Result<&Solver<'a>> {
+        match self {
+            Engine::Linear(s) => Ok(s),
+            _ => Err(Error::invalid(
+                "contact.model",
+                "this needs the linear model (the backlash model has no harmonic matrix K_h and no 6DOF form)",
+            )),
+        }
+    }
+
+    /// The periodic response at `rpm` and, for the backlash model, its contact metrics
+    /// (the linear ones are derived by the caller from the solution). With `stability`
+    /// the Floquet multipliers are added where the method did not compute them.
+    pub fn solve(&self, rpm: f64, stability: bool) -> Result<(Solution, Option<ContactSummary>)> {
+        match self {
+            Engine::Linear(s) if stability => Ok((s.solve_with_stability(rpm)?, None)),
+            Engine::Linear(s) => Ok((s.solve(rpm)?, None)),
+            Engine::Backlash(s) => {
+                let b = if stability {
+                    s.solve_with_stability(rpm)?
+                } else {
+                    s.solve(rpm)?
+                };
+                Ok((b.solution, Some(b.contact)))
+            }
+            Engine::BacklashTime {
+                reference,
+                order,
+                subharmonic,
+            } => {
+                let orbit = reference.orbit(rpm, &OrbitGuess::Linear, *subharmonic)?;
+                let (s, c) = orbit_solution(&orbit, reference.law(), *order);
+                Ok((s, Some(c)))
+            }
+        }
+    }
+}
+
+/// The shooting reference of the backlash model reporting `order` harmonics.
+pub(crate) fn reference(
+    model: &GearModel,
+    law: Backlash,
+    order: usize,
+) -> Result<BacklashReference<'_>> {
+    let shooting = ShootingOptions {
+        harmonics: order,
+        ..ShootingOptions::default()
+    };
+    BacklashReference::new(model, law, shooting, OrbitOptions::default())
+}
+
+/// An orbit of the shooting reference as a solution of method `time` (`order`
+/// harmonics of `1/(ν t_c)`) with its contact metrics, which the orbit knows exactly
+/// (its switching instants were located as events).
+pub(crate) fn orbit_solution(
+    orbit: &ContactOrbit,
+    law: Backlash,
+    order: usize,
+) -> (Solution, ContactSummary) {
+    let dte = if orbit.dte.harmonics() > order {
+        orbit.dte.truncated(order)
+    } else {
+        orbit.dte.clone()
+    };
+    let solution = Solution {
+        speed_rpm: orbit.speed_rpm,
+        mesh_period: orbit.mesh_period,
+        method: Method::Time,
+        variant: None,
+        order,
+        subharmonic: orbit.subharmonic,
+        dte,
+        error_estimate: None,
+        converged: None,
+        stability: Some(orbit.stability.clone()),
+    };
+    let impact = if orbit.back_fraction > 0.0 {
+        Impact::DoubleSided
+    } else if orbit.separated_fraction > 0.0 {
+        Impact::SingleSided
+    } else {
+        Impact::None
+    };
+    let contact = ContactSummary {
+        model: ContactModel::Backlash(law),
+        min_deflection: orbit.min_deflection,
+        contact_loss: orbit.min_deflection < 0.0,
+        drive_fraction: orbit.drive_fraction,
+        separated_fraction: orbit.separated_fraction,
+        back_fraction: orbit.back_fraction,
+        impact,
+    };
+    (solution, contact)
+}

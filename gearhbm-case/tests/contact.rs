@@ -1,0 +1,159 @@
+//! The contact-loss model through the case API: the linear model's contact flag, the
+//! backlash model by harmonic balance and by shooting, continuation through the folds.
+
+use gearhbm_case::{Case, OrderValue, SolverOverrides};
+use gearhbm_core::contact::Impact;
+use gearhbm_core::hbm::Method;
+
+fn nasa() -> Case {
+    Case::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../examples/cases/nasa-like.toml"
+    ))
+    .unwrap()
+}
+
+fn backlash(c: &Case, b: f64) -> Case {
+    c.with_all([
+        ("contact.model", toml::Value::String("backlash".into())),
+        ("contact.backlash", toml::Value::Float(b)),
+    ])
+    .unwrap()
+}
+
+fn with_order(c: &Case, method: Method, n: i64) -> Case {
+    c.with_solver(&SolverOverrides {
+        method: Some(method),
+        order: Some(OrderValue::Number(n)),
+        ..Default::default()
+    })
+    .unwrap()
+}
+
+/// The linear model says where it does not hold: nasa-like loses contact over about
+/// 13,700–17,600 rpm at its design torque (min d < 0 there), on both sides it keeps it.
+#[test]
+fn linear_model_flags_contact_loss() {
+    let c = with_order(&nasa(), Method::Galerkin, 32);
+    for (rpm, lost) in [
+        (12_500.0, false),
+        (14_500.0, true),
+        (15_500.0, true),
+        (17_000.0, true),
+        (18_500.0, false),
+    ] {
+        let r = c.solve(rpm).unwrap();
+        let k = &r.contact;
+        assert_eq!(k.contact_loss, lost, "{rpm} rpm: {k:?}");
+        assert_eq!(k.min_deflection < 0.0, lost);
+        assert_eq!(k.impact == Impact::None, !lost);
+        // the deflection's extremes bound its mean
+        assert!(k.min_deflection < r.solution.dte.mean);
+        let total = k.drive_fraction + k.separated_fraction + k.back_fraction;
+        assert!((total - 1.0).abs() < 1e-12);
+    }
+}
+
+/// Where the linear solution keeps contact the backlash model returns it (to the
+/// round-off of Newton's first residual, which is zero), with the same loads.
+#[test]
+fn backlash_without_separation_is_linear() {
+    let lin = with_order(&nasa(), Method::Galerkin, 24);
+    let nl = backlash(&lin, 1.0e-4);
+    for rpm in [2000.0, 9000.0] {
+        let (a, b) = (lin.solve(rpm).unwrap(), nl.solve(rpm).unwrap());
+        let scale = a.solution.dte.max_abs();
+        assert!(
+            a.solution.dte.add_scaled(-1.0, &b.solution.dte).max_abs() <= 1e-12 * scale,
+            "{rpm} rpm"
+        );
+        for (x, y) in a.loads.iter().zip(&b.loads) {
+            assert!(x.add_scaled(-1.0, y).max_abs() <= 1e-9 * x.max_abs());
+        }
+        assert_eq!(b.contact.impact, Impact::None);
+        assert_eq!(b.contact.model.name(), "backlash");
+    }
+}
+
+/// At 15,500 rpm the teeth separate: harmonic balance and the event-located shooting
+/// reference agree on mesh orders 1–4 to 1e-4 of |δ₁| and on the contact fractions.
+#[test]
+fn backlash_harmonic_balance_against_shooting() {
+    let c = backlash(&nasa(), 1.0e-4);
+    let hbm = c.solve(15_500.0).unwrap();
+    let time = with_order(&c, Method::Time, 16).solve(15_500.0).unwrap();
+    assert_eq!(time.solution.method, Method::Time);
+    let (a, b) = (&hbm.solution.dte, &time.solution.dte);
+    let d1 = b.amplitude(1);
+    for n in 1..=4 {
+        let (x, y) = (a.coef(n), b.coef(n));
+        let e = (x.0 - y.0).hypot(x.1 - y.1) / d1;
+        assert!(e < 1e-4, "order {n}: {e:e}");
+    }
+    assert!(hbm.contact.separated_fraction > 0.05);
+    assert!((hbm.contact.separated_fraction - time.contact.separated_fraction).abs() < 1e-3);
+    assert_eq!(
+        hbm.solution.stability.as_ref().map(|s| s.stable),
+        time.solution.stability.as_ref().map(|s| s.stable)
+    );
+    // loads vanish while separated: the pair loads' means fall below the linear ones
+    let lin = with_order(&nasa(), Method::Galerkin, 32)
+        .solve(15_500.0)
+        .unwrap();
+    let mean = |r: &gearhbm_case::Response| r.loads.iter().map(|l| l.mean).sum::<f64>();
+    assert!(mean(&hbm) > 0.0 && (mean(&hbm) - mean(&lin)).abs() > 1e-3 * mean(&lin));
+}
+
+/// Continuation by harmonic balance at a fixed order turns at two folds on nasa-like
+/// with 0.1 mm of backlash (the resonance leans to lower speeds), stability changing at
+/// each.
+#[test]
+fn continuation_through_two_folds() {
+    let c = with_order(&backlash(&nasa(), 1.0e-4), Method::Galerkin, 16);
+    let b = c
+        .continue_branch(12_000.0, 19_000.0, &mut |_| true)
+        .unwrap();
+    assert!(b.complete, "{} points", b.points.len());
+    assert_eq!(b.folds.len(), 2, "{:?}", b.folds);
+    let (hi, lo) = (b.folds[0], b.folds[1]);
+    assert!(
+        (13_000.0..14_500.0).contains(&hi) && (9_000.0..10_000.0).contains(&lo),
+        "{hi} {lo}"
+    );
+    let stable: Vec<bool> = b
+        .points
+        .iter()
+        .map(|p| p.stability.as_ref().is_some_and(|s| s.stable))
+        .collect();
+    let changes = stable.windows(2).filter(|w| w[0] != w[1]).count();
+    assert!(changes >= 2, "stability changes {changes}");
+}
+
+/// The linear model has one solution per speed: `continue` is refused, naming the key.
+#[test]
+fn continuation_needs_the_backlash_model() {
+    let e = nasa()
+        .continue_branch(1000.0, 2000.0, &mut |_| true)
+        .unwrap_err();
+    assert_eq!(e.key(), Some("contact.model"), "{e}");
+}
+
+/// The fold speeds of harmonic balance (automatic order) and of the shooting
+/// continuation agree to 1e-3 relative.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "two whole branches: release only")]
+fn fold_speeds_of_both_methods_agree() {
+    let c = backlash(&nasa(), 1.0e-4);
+    let hbm = c
+        .continue_branch(12_000.0, 19_000.0, &mut |_| true)
+        .unwrap();
+    let time = with_order(&c, Method::Time, 8)
+        .continue_branch(12_000.0, 19_000.0, &mut |_| true)
+        .unwrap();
+    assert_eq!(hbm.folds.len(), 2);
+    assert_eq!(time.folds.len(), 2);
+    for (a, b) in hbm.folds.iter().zip(&time.folds) {
+        assert!((a - b).abs() <= 1e-3 * b, "{a} vs {b}");
+    }
+    assert_eq!(hbm.converged, Some(true));
+}
