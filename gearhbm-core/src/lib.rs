@@ -53,6 +53,8 @@ pub mod solution;
 #[cfg(feature = "alloc")]
 pub mod solver;
 #[cfg(feature = "alloc")]
+pub mod stability;
+#[cfg(feature = "alloc")]
 pub mod stiffness;
 #[cfg(feature = "alloc")]
 pub mod time;

@@ -11,7 +11,7 @@ use crate::model::{GearModel, check_speed};
 use crate::reference::SdofSystem;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
-use crate::time::{Output, ShootingOptions, monodromy, periodic_steady_state};
+use crate::time::{Output, ShootingOptions, periodic_steady_state};
 
 /// What is prepared once per case.
 enum Prepared {
@@ -150,20 +150,10 @@ impl<'a> Solver<'a> {
         Ok(sol)
     }
 
-    /// Floquet multipliers of the SDOF equation at `rpm` (monodromy over one mesh period).
+    /// Floquet multipliers of the SDOF equation at `rpm` (monodromy over one mesh period,
+    /// [`crate::stability::multipliers`] with [`Solver::shooting`]).
     pub fn stability(&self, rpm: f64) -> Result<Stability> {
-        check_speed("speed_rpm", rpm)?;
-        let t_c = self.model.mesh_period_rpm(rpm);
-        let sys = SdofSystem::new(self.model, t_c);
-        let mut opts = self.shooting.clone();
-        opts.harmonics = 0;
-        let mono = monodromy(&sys, &opts)?;
-        let f = crate::time::Floquet::of(&mono.phi)?;
-        Ok(Stability {
-            max_multiplier: f.max_modulus,
-            stable: f.stable,
-            multipliers: f.multipliers,
-        })
+        crate::stability::multipliers(self.model, rpm, &self.shooting)
     }
 
     /// The 6DOF model's periodic steady state at `rpm` (MODEL.md section 9) by shooting:
