@@ -83,13 +83,7 @@ pub fn resolve(key: &str) -> Result<String, Error> {
     if NUMERIC_KEYS.contains(&key) {
         return Ok(key.to_string());
     }
-    let suffix = format!(".{key}");
-    let hits: Vec<&str> = NUMERIC_KEYS
-        .iter()
-        .copied()
-        .filter(|k| k.ends_with(&suffix))
-        .collect();
-    match hits.as_slice() {
+    match candidates(key).as_slice() {
         [one] => Ok((*one).to_string()),
         [] if key.contains('.') => Ok(key.to_string()),
         [] => Err(Error::invalid(
@@ -101,6 +95,16 @@ pub fn resolve(key: &str) -> Result<String, Error> {
             format!("ambiguous: give one of {}", many.join(", ")),
         )),
     }
+}
+
+/// The known keys whose dotted name ends with `.key` (or is `key`).
+pub(crate) fn candidates(key: &str) -> Vec<&'static str> {
+    let suffix = format!(".{key}");
+    NUMERIC_KEYS
+        .iter()
+        .copied()
+        .filter(|k| *k == key || k.ends_with(&suffix))
+        .collect()
 }
 
 /// `value` as the TOML type the key takes: an integral float for an integer key becomes

@@ -36,6 +36,7 @@ mod keys;
 mod numbers;
 mod run;
 mod solver_section;
+mod stability_map;
 mod stiffness;
 mod tables;
 
@@ -44,5 +45,6 @@ pub use error::{CaseError, Result};
 pub use keys::{NUMERIC_KEYS, resolve as resolve_key};
 pub use run::{Outputs, SweepOptions};
 pub use solver_section::{OrderValue, SolverOverrides, SolverSection, method_named, variant_named};
+pub use stability_map::{MAX_RESONANCE_ORDER, StabilityMap, Tongue};
 
 pub use gearhbm_core::response::{ModelKind, Response};

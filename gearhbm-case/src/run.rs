@@ -49,7 +49,7 @@ impl Default for SweepOptions {
 const CHUNK: usize = 256;
 
 impl Case {
-    fn model_error(&self, source: Error) -> CaseError {
+    pub(crate) fn model_error(&self, source: Error) -> CaseError {
         CaseError::Model {
             origin: self.origin().to_string(),
             source,
