@@ -54,6 +54,7 @@ pub fn render(
     panels: &[Panel],
 ) -> Result<String, String> {
     let mut svg = String::new();
+    let mut fragments = Vec::new();
     {
         let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         root.fill(&WHITE)
@@ -63,12 +64,12 @@ pub fn render(
             .map_err(|e| format!("drawing failed: {e:?}"))?;
         let areas = body.split_evenly((rows, cols));
         for (a, p) in areas.iter().zip(panels) {
-            style::draw(a, p)?;
+            fragments.extend(style::draw(a, p)?);
         }
         root.present()
             .map_err(|e| format!("drawing failed: {e:?}"))?;
     }
-    Ok(style::dash(&svg, panels))
+    Ok(style::dash(&style::place(&svg, &fragments), panels))
 }
 
 /// The CSV of `panels`, one row per point:

@@ -87,6 +87,9 @@ pub struct Curve {
     pub listed: bool,
     /// Written to the CSV (false for a line that only joins another curve's markers).
     pub in_csv: bool,
+    /// For a line: a marker drawn on its legend entry too (one entry for a line and the
+    /// markers of the same series).
+    pub legend_marker: Option<Marker>,
 }
 
 impl Curve {
@@ -99,6 +102,7 @@ impl Curve {
             width: 2,
             listed: true,
             in_csv: true,
+            legend_marker: None,
         }
     }
 
@@ -121,6 +125,7 @@ impl Curve {
             width: 2,
             listed: true,
             in_csv: true,
+            legend_marker: None,
         }
     }
 
@@ -133,6 +138,12 @@ impl Curve {
     pub fn joining(mut self) -> Self {
         self.listed = false;
         self.in_csv = false;
+        self
+    }
+
+    /// Shows `m` on the legend entry of this line as well.
+    pub fn with_legend_marker(mut self, m: Marker) -> Self {
+        self.legend_marker = Some(m);
         self
     }
 
@@ -202,6 +213,32 @@ pub struct Panel {
     /// Free space above the data (linear y from the data), as a fraction of the data's
     /// span: room for the legend and the mark labels so they cover no curve.
     pub headroom: f64,
+    /// Free space below the data, as a fraction of the data's span (of its decades on a
+    /// log axis): room for a lower legend.
+    pub footroom: f64,
+    /// A colour map under the curves.
+    pub heat: Option<HeatMap>,
+    /// Texts at data positions (SI), drawn over everything.
+    pub notes: Vec<Note>,
+}
+
+/// Cells coloured by value: cell `(i, j)` is centred at `(x[j], y[i])` (SI, ascending)
+/// and spans half-way to its neighbours; `z[i · x.len() + j]` is its value, `colour`
+/// maps a value to a colour.
+#[derive(Clone, Debug)]
+pub struct HeatMap {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub z: Vec<f64>,
+    pub colour: fn(f64) -> RGBColor,
+}
+
+/// A text at a data position (SI units), centred there.
+#[derive(Clone, Debug)]
+pub struct Note {
+    pub x: f64,
+    pub y: f64,
+    pub text: String,
 }
 
 impl Panel {
@@ -224,6 +261,9 @@ impl Panel {
             top_axis: None,
             legend: LegendAt::UpperRight,
             headroom: 0.0,
+            footroom: 0.0,
+            heat: None,
+            notes: Vec::new(),
         }
     }
 
@@ -255,6 +295,26 @@ impl Panel {
             .collect()
     }
 
+    /// Displayed points of a line, split into pieces at non-finite points (a curve
+    /// that is several lines, like a contour, separates them with NaN).
+    fn broken(&self, c: &Curve) -> Vec<Vec<(f64, f64)>> {
+        let mut out = vec![Vec::new()];
+        for &(x, y) in &c.points {
+            let (x, y) = (x * self.x_unit, y * self.y_unit);
+            let ok = x.is_finite()
+                && y.is_finite()
+                && (self.x_scale == Scale::Linear || x > 0.0)
+                && (self.y_scale == Scale::Linear || y > 0.0);
+            match out.last_mut() {
+                Some(last) if ok => last.push((x, y)),
+                Some(last) if !last.is_empty() => out.push(Vec::new()),
+                _ => {}
+            }
+        }
+        out.retain(|l| l.len() > 1);
+        out
+    }
+
     fn range(&self, axis: usize) -> (f64, f64) {
         let (given, scale) = if axis == 0 {
             (self.x_range, self.x_scale)
@@ -264,12 +324,21 @@ impl Panel {
         if let Some(r) = given {
             return r;
         }
-        let vals: Vec<f64> = self
+        let mut vals: Vec<f64> = self
             .curves
             .iter()
             .flat_map(|c| self.shown(c))
             .map(|p| if axis == 0 { p.0 } else { p.1 })
             .collect();
+        if let Some(h) = &self.heat {
+            let (c, unit) = if axis == 0 {
+                (&h.x, self.x_unit)
+            } else {
+                (&h.y, self.y_unit)
+            };
+            let (lo, hi) = cell_edges(c);
+            vals.extend([lo * unit, hi * unit]);
+        }
         let lo = vals.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = vals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if !(lo.is_finite() && hi.is_finite()) {
@@ -278,7 +347,9 @@ impl Panel {
         match scale {
             Scale::Log => {
                 // whole decades, at most 7 of them below the largest value
-                let hi = hi * 10f64.powf(self.headroom * (hi / lo).log10().min(7.0));
+                let decades = (hi / lo).log10().min(7.0);
+                let hi = hi * 10f64.powf(self.headroom * decades);
+                let lo = lo / 10f64.powf(self.footroom * decades);
                 let top = 10f64.powf((hi.log10() - 1e-9).ceil());
                 let bottom = 10f64.powf(lo.log10().floor()).max(top * 1e-7);
                 if top > bottom {
@@ -296,10 +367,10 @@ impl Panel {
                     }
                 } else {
                     let pad = 0.06 * (hi - lo).max(hi.abs() * 1e-3).max(1e-300);
-                    let lo = if lo >= 0.0 && lo < 0.25 * hi {
+                    let lo = if lo >= 0.0 && lo < 0.25 * hi && self.footroom == 0.0 {
                         0.0
                     } else {
-                        lo - pad
+                        lo - pad - self.footroom * (hi - lo)
                     };
                     (lo, hi + pad + self.headroom * (hi - lo))
                 }
@@ -362,7 +433,14 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
 }
 
 /// Draws `p` into `area`.
-pub fn draw<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), String> {
+///
+/// Returns the SVG fragments drawn in floating-point coordinates (the curves' lines and
+/// the heat map: plotters rounds every coordinate to a whole pixel, which shows as steps
+/// in shallow lines), each with the placeholder text it replaces ([`place`]).
+pub fn draw<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+) -> Result<Vec<(String, String)>, String> {
     let (x0, x1) = p.range(0);
     let (y0, y1) = p.range(1);
     match (p.x_scale, p.y_scale) {
@@ -385,7 +463,7 @@ fn draw_in<'d, DB, X, Y>(
     x: X,
     y: Y,
     (ylo, yhi): (f64, f64),
-) -> Result<(), String>
+) -> Result<Vec<(String, String)>, String>
 where
     DB: DrawingBackend + 'd,
     X: AsRangedCoord<Value = f64>,
@@ -417,6 +495,10 @@ where
     if p.top_axis.is_some() {
         b.margin_top(96);
     }
+    if p.heat.is_some() {
+        // room for the colour bar
+        b.margin_right(120);
+    }
     let mut chart = b.build_cartesian_2d(x, y).map_err(err)?;
     let fmt_x = |v: &f64| match p.x_scale {
         Scale::Log => log_tick(*v),
@@ -438,6 +520,29 @@ where
         .light_line_style(RGBColor(246, 246, 246))
         .draw()
         .map_err(err)?;
+
+    let (ax, ay) = chart.backend_coord(&(xr0, ylo));
+    let (bx, by) = chart.backend_coord(&(xr1, yhi));
+    let frame = Frame {
+        x: (xr0, xr1, p.x_scale),
+        y: (ylo, yhi, p.y_scale),
+        px: (f64::from(ax), f64::from(bx)),
+        py: (f64::from(ay), f64::from(by)),
+        clip: format!("clip-{}", p.id),
+    };
+    let mut fragments = Vec::new();
+    let mut placeholder = |what: &str, svg: String| -> Result<(), String> {
+        let key = format!("@@{}:{what}:{}@@", p.id, fragments.len());
+        area.draw(&Text::new(key.clone(), (0, 0), (FONT, TICKS)))
+            .map_err(err)?;
+        fragments.push((key, svg));
+        Ok(())
+    };
+    let mut first = frame.clip_def();
+    if let Some(h) = &p.heat {
+        first.push_str(&frame.heat(h, p.x_unit, p.y_unit));
+    }
+    placeholder("frame", first)?;
 
     // marks first, under the data
     let span = (ylo, yhi);
@@ -478,12 +583,22 @@ where
         let w = c.width;
         match c.kind {
             Kind::Line(_) => {
+                placeholder("line", frame.polylines(&p.broken(c), color, w))?;
                 let a = chart
-                    .draw_series(LineSeries::new(pts, color.stroke_width(w)))
+                    .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
                     .map_err(err)?;
                 if c.listed {
+                    let lm = c.legend_marker;
                     a.label(c.label.as_str()).legend(move |(lx, ly)| {
-                        PathElement::new(vec![(lx, ly), (lx + 28, ly)], color.stroke_width(w))
+                        let st = color.stroke_width(w);
+                        let line = EmptyElement::at((lx, ly))
+                            + PathElement::new(vec![(0, 0), (28, 0)], st);
+                        // the marker of the series' points (circles only), or none
+                        let (r, ms) = match lm {
+                            Some(_) => (6, st),
+                            None => (0, WHITE.mix(0.0).stroke_width(0)),
+                        };
+                        line + Circle::new((14, 0), r, ms)
                     });
                 }
             }
@@ -514,6 +629,9 @@ where
         }
     }
 
+    if !p.notes.is_empty() {
+        placeholder("notes", frame.notes(&p.notes, p.x_unit, p.y_unit))?;
+    }
     legend(&mut chart, p)?;
     if let Some(t) = &p.top_axis {
         // drawn by hand: a plotters secondary axis repeats the primary labels on top
@@ -564,7 +682,7 @@ where
         ))
         .map_err(err)?;
     }
-    Ok(())
+    Ok(fragments)
 }
 
 fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
@@ -646,4 +764,160 @@ pub fn shade(c: RGBColor, k: usize) -> RGBColor {
     let f = 0.6f64.powi(k as i32);
     let s = |v: u8| (f64::from(v) * f) as u8;
     RGBColor(s(c.0), s(c.1), s(c.2))
+}
+
+/// The outer edges of cells centred at ascending `c` (half a spacing beyond the ends).
+fn cell_edges(c: &[f64]) -> (f64, f64) {
+    match c {
+        [] => (0.0, 1.0),
+        [one] => (one - 0.5, one + 0.5),
+        [a, b, ..] => {
+            let n = c.len();
+            (a - 0.5 * (b - a), c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]))
+        }
+    }
+}
+
+/// Edges between cells centred at ascending `c`: `c.len() + 1` values.
+fn edges(c: &[f64]) -> Vec<f64> {
+    let (lo, hi) = cell_edges(c);
+    let mut e = vec![lo];
+    e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(hi);
+    e
+}
+
+/// The plotting area of one panel in backend pixels, for drawing in floating point.
+struct Frame {
+    x: (f64, f64, Scale),
+    y: (f64, f64, Scale),
+    px: (f64, f64),
+    py: (f64, f64),
+    clip: String,
+}
+
+fn hex(c: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
+}
+
+impl Frame {
+    fn logic(v: f64, (lo, hi, scale): (f64, f64, Scale)) -> f64 {
+        match scale {
+            Scale::Linear => (v - lo) / (hi - lo),
+            Scale::Log => (v.ln() - lo.ln()) / (hi.ln() - lo.ln()),
+        }
+    }
+
+    /// Backend pixel of a displayed point (the same affine map plotters uses, unrounded).
+    fn pixel(&self, x: f64, y: f64) -> (f64, f64) {
+        (
+            self.px.0 + (self.px.1 - self.px.0) * Self::logic(x, self.x),
+            self.py.0 + (self.py.1 - self.py.0) * Self::logic(y, self.y),
+        )
+    }
+
+    fn clip_def(&self) -> String {
+        let (x0, x1) = (self.px.0.min(self.px.1), self.px.0.max(self.px.1));
+        let (y0, y1) = (self.py.0.min(self.py.1), self.py.0.max(self.py.1));
+        format!(
+            "<defs><clipPath id=\"{}\"><rect x=\"{x0}\" y=\"{y0}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+            self.clip,
+            x1 - x0 + 1.0,
+            y1 - y0 + 1.0
+        )
+    }
+
+    /// One `<polyline>` line per piece.
+    fn polylines(&self, pieces: &[Vec<(f64, f64)>], color: RGBColor, width: u32) -> String {
+        let mut out = String::new();
+        for piece in pieces {
+            let pts: Vec<String> = piece
+                .iter()
+                .map(|&(x, y)| {
+                    let (a, b) = self.pixel(x, y);
+                    format!("{a:.2},{b:.2}")
+                })
+                .collect();
+            out.push_str(&format!(
+                "<polyline fill=\"none\" opacity=\"1\" stroke=\"{}\" stroke-width=\"{width}\" stroke-linejoin=\"round\" clip-path=\"url(#{})\" points=\"{}\"/>\n",
+                hex(color),
+                self.clip,
+                pts.join(" ")
+            ));
+        }
+        out
+    }
+
+    /// The cells of `h` (runs of one colour along x merged) and its colour bar to the
+    /// right of the plotting area.
+    fn heat(&self, h: &HeatMap, xu: f64, yu: f64) -> String {
+        let xe: Vec<f64> = edges(&h.x).iter().map(|v| v * xu).collect();
+        let ye: Vec<f64> = edges(&h.y).iter().map(|v| v * yu).collect();
+        let nx = h.x.len();
+        let mut out = String::from("<g shape-rendering=\"crispEdges\">\n");
+        for i in 0..h.y.len() {
+            let mut j = 0;
+            while j < nx {
+                let c = (h.colour)(h.z[i * nx + j]);
+                let mut k = j + 1;
+                while k < nx && (h.colour)(h.z[i * nx + k]) == c {
+                    k += 1;
+                }
+                let (x0, y0) = self.pixel(xe[j], ye[i]);
+                let (x1, y1) = self.pixel(xe[k], ye[i + 1]);
+                out.push_str(&format!(
+                    "<rect x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{}\" clip-path=\"url(#{})\"/>\n",
+                    x0.min(x1),
+                    y0.min(y1),
+                    (x1 - x0).abs(),
+                    (y1 - y0).abs(),
+                    hex(c),
+                    self.clip
+                ));
+                j = k;
+            }
+        }
+        out.push_str("</g>\n");
+        out
+    }
+
+    fn notes(&self, notes: &[Note], xu: f64, yu: f64) -> String {
+        let mut out = String::new();
+        for n in notes {
+            let (x, y) = self.pixel(n.x * xu, n.y * yu);
+            out.push_str(&format!(
+                "<text x=\"{x:.2}\" y=\"{y:.2}\" dy=\"0.35em\" text-anchor=\"middle\" font-family=\"{FONT}\" font-size=\"{LEGEND}\" fill=\"#000000\" stroke=\"#FFFFFF\" stroke-width=\"3\" paint-order=\"stroke\">{}</text>\n",
+                escape(&n.text)
+            ));
+        }
+        out
+    }
+}
+
+/// `s` with the characters XML gives a meaning escaped.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// Replaces each placeholder text element of `svg` by its fragment.
+pub fn place(svg: &str, fragments: &[(String, String)]) -> String {
+    let mut out = svg.to_string();
+    for (key, frag) in fragments {
+        let Some(at) = out.find(key.as_str()) else {
+            continue;
+        };
+        let start = out[..at].rfind("<text").unwrap_or(at);
+        let end = out[at..]
+            .find("</text>")
+            .map_or(at + key.len(), |e| at + e + "</text>".len());
+        let end = if out[end..].starts_with('\n') {
+            end + 1
+        } else {
+            end
+        };
+        out.replace_range(start..end, frag);
+    }
+    out
 }
