@@ -45,6 +45,6 @@ pub use error::{CaseError, Result};
 pub use keys::{NUMERIC_KEYS, resolve as resolve_key};
 pub use run::{Outputs, SweepOptions};
 pub use solver_section::{OrderValue, SolverOverrides, SolverSection, method_named, variant_named};
-pub use stability_map::{MAX_RESONANCE_ORDER, StabilityMap, Tongue};
+pub use stability_map::{MAX_RESONANCE_ORDER, NEUTRAL, StabilityMap, Tongue};
 
 pub use gearhbm_core::response::{ModelKind, Response};

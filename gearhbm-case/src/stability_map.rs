@@ -13,6 +13,11 @@ use crate::case::Case;
 use crate::error::{CaseError, Result};
 use crate::keys;
 
+/// How far outside the unit circle a multiplier must lie to count as unstable: an
+/// undamped, stable equation has its multipliers on the unit circle (`det Φ = 1`), where
+/// round-off puts `max |μ|` a few 1e-15 on either side of 1.
+pub const NEUTRAL: f64 = 1e-9;
+
 /// Highest order `p` of the resonances `2 f_n / p` a tongue is labelled with.
 pub const MAX_RESONANCE_ORDER: u32 = 8;
 
@@ -38,7 +43,7 @@ pub struct StabilityMap {
     pub pinion_teeth: Vec<u32>,
 }
 
-/// One instability tongue: a connected set of grid points with `max |μ| ≥ 1`.
+/// One instability tongue: a connected set of grid points with `max |μ| > 1 + NEUTRAL`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tongue {
     /// Grid points `(value index, speed index)`.
@@ -74,13 +79,13 @@ impl StabilityMap {
     }
 
     /// The instability tongues: connected sets (through the four neighbours on the
-    /// grid) of points with `max |μ| ≥ 1`, each labelled by its resonance.
+    /// grid) of points with `max |μ| > 1 + NEUTRAL`, each labelled by its resonance.
     pub fn tongues(&self) -> Vec<Tongue> {
         let (nv, ns) = (self.values.len(), self.speeds_rpm.len());
         let mut seen = vec![false; nv * ns];
         let mut out = Vec::new();
         for start in 0..nv * ns {
-            if seen[start] || self.max_multiplier[start] < 1.0 {
+            if seen[start] || self.max_multiplier[start] <= 1.0 + NEUTRAL {
                 continue;
             }
             seen[start] = true;
@@ -91,7 +96,7 @@ impl StabilityMap {
                 points.push((i, j));
                 let mut push = |i2: usize, j2: usize| {
                     let k2 = i2 * ns + j2;
-                    if !seen[k2] && self.max_multiplier[k2] >= 1.0 {
+                    if !seen[k2] && self.max_multiplier[k2] > 1.0 + NEUTRAL {
                         seen[k2] = true;
                         stack.push(k2);
                     }

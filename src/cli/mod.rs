@@ -18,6 +18,7 @@ pub mod modes;
 pub mod output;
 pub mod progress;
 pub mod solve;
+pub mod stability_map;
 pub mod sweep;
 pub mod torque_sweep;
 
@@ -61,6 +62,10 @@ enum Command {
     /// from the gear geometry at one torque; CSV.
     #[command(after_help = EXIT_CODES)]
     MeshTable(mesh_table::MeshTableArgs),
+    /// The largest Floquet multiplier over speed × one case key (parametric stability
+    /// chart), as CSV and optionally as a figure.
+    #[command(after_help = EXIT_CODES)]
+    StabilityMap(stability_map::StabilityMapArgs),
     /// The paper's figures for a case (SVG, PNG with --png), each with its data as CSV.
     #[command(after_help = EXIT_CODES)]
     Figures(figures::FiguresArgs),
@@ -75,6 +80,7 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Modes(a) => modes::run(a),
         Command::TorqueSweep(a) => torque_sweep::run(a),
         Command::MeshTable(a) => mesh_table::run(a),
+        Command::StabilityMap(a) => stability_map::run(a),
         Command::Figures(a) => figures::run(a),
     }
 }

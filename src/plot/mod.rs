@@ -8,6 +8,7 @@
 //! conversion with a bundled font.
 
 pub mod accuracy;
+pub mod contour;
 pub mod critical;
 pub mod fig1;
 pub mod fig11;
@@ -18,6 +19,7 @@ pub mod fig6;
 pub mod fig7_10;
 pub mod png;
 pub mod section4;
+pub mod stability_map;
 pub mod style;
 pub mod sweep;
 

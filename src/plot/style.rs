@@ -231,6 +231,8 @@ pub struct HeatMap {
     pub y: Vec<f64>,
     pub z: Vec<f64>,
     pub colour: fn(f64) -> RGBColor,
+    /// The colour bar right of the plotting area: the value range it shows and its label.
+    pub bar: Option<(f64, f64, String)>,
 }
 
 /// A text at a data position (SI units), centred there.
@@ -877,7 +879,47 @@ impl Frame {
                 j = k;
             }
         }
-        out.push_str("</g>\n");
+        if let Some((lo, hi, label)) = &h.bar {
+            let x = self.px.0.max(self.px.1) + 22.0;
+            let (top, bottom) = (self.py.0.min(self.py.1), self.py.0.max(self.py.1));
+            let n = 96;
+            for k in 0..n {
+                let (a, b) = (k as f64 / n as f64, (k + 1) as f64 / n as f64);
+                let v = lo + (hi - lo) * (a + b) / 2.0;
+                let y1 = bottom - (bottom - top) * a;
+                let y0 = bottom - (bottom - top) * b;
+                out.push_str(&format!(
+                    "<rect x=\"{x:.2}\" y=\"{y0:.2}\" width=\"18\" height=\"{:.2}\" fill=\"{}\"/>\n",
+                    y1 - y0,
+                    hex((h.colour)(v))
+                ));
+            }
+            out.push_str("</g>\n");
+            out.push_str(&format!(
+                "<rect x=\"{x:.2}\" y=\"{top:.2}\" width=\"18\" height=\"{:.2}\" fill=\"none\" stroke=\"#000000\" stroke-width=\"1\"/>\n",
+                bottom - top
+            ));
+            let step = nice_step((hi - lo) / 6.0);
+            let mut v = (lo / step).ceil() * step;
+            while v <= hi + 1e-9 * step {
+                let y = bottom - (bottom - top) * (v - lo) / (hi - lo);
+                out.push_str(&format!(
+                    "<line x1=\"{:.2}\" y1=\"{y:.2}\" x2=\"{:.2}\" y2=\"{y:.2}\" stroke=\"#000000\" stroke-width=\"1\"/>\n<text x=\"{:.2}\" y=\"{y:.2}\" dy=\"0.35em\" font-family=\"{FONT}\" font-size=\"{TICKS}\" fill=\"#000000\">{}</text>\n",
+                    x + 18.0,
+                    x + 23.0,
+                    x + 26.0,
+                    tick(v)
+                ));
+                v += step;
+            }
+            let (cx, cy) = (x + 80.0, 0.5 * (top + bottom));
+            out.push_str(&format!(
+                "<text x=\"{cx:.2}\" y=\"{cy:.2}\" text-anchor=\"middle\" font-family=\"{FONT}\" font-size=\"{AXIS_LABEL}\" fill=\"#000000\" transform=\"rotate(-90 {cx:.2} {cy:.2})\">{}</text>\n",
+                escape(label)
+            ));
+        } else {
+            out.push_str("</g>\n");
+        }
         out
     }
 
