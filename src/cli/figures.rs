@@ -27,8 +27,9 @@ pub const BEARING_FIGURES: [&str; 6] = [
     "Fig. 10 (y_p per mesh order, K_B/k_m = 0.37)",
 ];
 
-/// Torques of Fig. 11 (`--fig11`).
-pub const FIG11_TORQUES: usize = 12;
+/// Torques of Fig. 11 (`--fig11`): a quarter to twice the design torque in steps of an
+/// eighth, so the design torque itself is one of them.
+pub const FIG11_TORQUES: usize = 15;
 
 /// Arguments of `figures`.
 #[derive(Args, Debug)]

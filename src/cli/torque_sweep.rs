@@ -50,6 +50,8 @@ pub struct TorqueRow {
     pub amp: Vec<f64>,
     /// With `[bearings]`: `|y_p,n| / |x_p,n|`, `n = 1..N` (absent where `x_p,n = 0`).
     pub ratio: Option<Vec<Option<f64>>>,
+    /// With `[bearings]`: `|x_p,n|`, m, `n = 1..N`.
+    pub xp: Option<Vec<f64>>,
 }
 
 fn check_torque(flag: &'static str, t: f64) -> Result<()> {
@@ -90,6 +92,18 @@ pub fn torque_rows(case: &Case, torques: &[f64], rpm: f64) -> Result<Vec<TorqueR
                 mean: s.dte.mean,
                 amp: (1..=n).map(|q| s.dte.amplitude(q)).collect(),
                 ratio: r.bearings.as_ref().map(|b| b.yp_over_xp(n / nu, nu)),
+                xp: r.bearings.as_ref().map(|b| {
+                    (1..=n / nu)
+                        .map(|q| {
+                            let h = q * nu;
+                            if h <= b.xp.harmonics() {
+                                b.xp.amplitude(h)
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect()
+                }),
             })
         })
         .collect()
@@ -123,19 +137,21 @@ pub fn torque_csv(rows: &[TorqueRow], harmonics: usize, bearings: bool) -> Resul
     String::from_utf8(bytes).map_err(|e| CliError::Plot(e.to_string()))
 }
 
-/// `(torque, |y_p,n|/|x_p,n|)` per torque, for Fig. 11 (refused without `[bearings]`).
+/// `(torque, |x_p,n|, |y_p,n|/|x_p,n|)` per torque, for Fig. 11 (refused without
+/// `[bearings]`).
 pub fn ratio_curves(label: &str, rows: &[TorqueRow]) -> Result<crate::plot::fig11::TorqueCurves> {
+    let refused =
+        || CliError::Refused("--plot draws |y_p,n|/|x_p,n|: the case needs [bearings]".into());
     let points = rows
         .iter()
         .map(|r| {
-            r.ratio
-                .as_ref()
-                .map(|v| (r.torque, v.clone()))
-                .ok_or_else(|| {
-                    CliError::Refused(
-                        "--plot draws |y_p,n|/|x_p,n|: the case needs [bearings]".into(),
-                    )
-                })
+            let ratio = r.ratio.clone().ok_or_else(refused)?;
+            let xp = r.xp.clone().ok_or_else(refused)?;
+            Ok(crate::plot::fig11::TorquePoint {
+                torque: r.torque,
+                xp,
+                ratio,
+            })
         })
         .collect::<Result<_>>()?;
     Ok(crate::plot::fig11::TorqueCurves {
@@ -175,9 +191,9 @@ fn plot_files(
         .map(|s| s.to_string_lossy().into_owned())
         .ok_or_else(|| CliError::flag("--plot", format!("{}: not a file name", path.display())))?;
     let name = crate::plot::case_name(case_path);
-    let title =
-        format!("{name}: Fig. 11, |y_p|/|x_p| per mesh order against torque at {rpm:.0} rpm");
-    let fig = crate::plot::fig11::figure11(&stem, &title, &[ratio_curves("", rows)?])?;
+    let title = format!("{name}: Fig. 11, |x_p| and |y_p|/|x_p| against torque at {rpm:.0} rpm");
+    let design = case_design_torque(case_path)?;
+    let fig = crate::plot::fig11::figure11(&stem, &title, &[ratio_curves("", rows)?], design)?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let png = path
         .extension()
@@ -189,9 +205,15 @@ fn plot_files(
         .collect())
 }
 
+/// `[load] torque_pinion` of the case file at `path` (the design torque marked in Fig. 11).
+fn case_design_torque(path: &Path) -> Result<f64> {
+    Ok(Case::load(path)?.input().torque_pinion)
+}
+
 /// Fig. 11 of `figures --fig11 A B`: case `A` (e.g. the perfect involute) and case `B`
 /// (e.g. with tip relief) overlaid, over `steps` torques from a quarter to twice the
-/// first case's `[load] torque_pinion`, each at its own `[load]` speed.
+/// first case's `[load] torque_pinion` (the design torque, marked), each at its own
+/// `[load]` speed.
 pub fn figure11_pair(
     cases: &[PathBuf],
     steps: usize,
@@ -208,10 +230,12 @@ pub fn figure11_pair(
         let rows = torque_rows(&c, &torques, rpm)?;
         curves.push(ratio_curves(&crate::plot::case_name(path), &rows)?);
     }
-    let title = format!("Fig. 11, |y_p|/|x_p| per mesh order against torque at {rpm:.0} rpm");
+    let title =
+        format!("Fig. 11, |x_p| and |y_p|/|x_p| per mesh order against torque at {rpm:.0} rpm");
     Ok(crate::plot::fig11::figure11(
         "fig11_yp_over_xp_torque",
         &title,
         &curves,
+        t0.unwrap_or(0.0),
     )?)
 }

@@ -1,21 +1,38 @@
-//! Fig. 11: the ratio `|y_p,n| / |x_p,n|` of the pinion's bearing displacements off and
-//! along the line of action, mesh orders 1–4, against pinion torque (stiffness from the
-//! gear geometry at each torque); several cases (perfect involute, tip relief) overlaid.
+//! Fig. 11: the pinion's line-of-action bearing displacement `|x_p,n|` (panel a) and the
+//! ratio `|y_p,n| / |x_p,n|` of its displacements off and along the line of action
+//! (panel b), mesh orders 1–4, against pinion torque (stiffness from the gear geometry at
+//! each torque); several cases (perfect involute, tip relief) overlaid, the design torque
+//! marked.
 
-use super::style::{self, Curve, LegendAt, Marker, PALETTE, Panel, Stroke};
+use super::style::{self, Curve, LegendAt, Mark, Marker, PALETTE, Panel, Scale, Stroke};
 use super::{Figure, figure};
 
 /// Mesh orders drawn.
 pub const ORDERS: usize = 4;
 
-/// One case: its label and `(torque, [|y_p,n|/|x_p,n|, n = 1..])` per torque; a ratio
-/// of zero amplitudes is `None` and not drawn.
-pub struct TorqueCurves {
-    pub label: String,
-    pub points: Vec<(f64, Vec<Option<f64>>)>,
+/// One torque of one case.
+pub struct TorquePoint {
+    /// Pinion torque, N m.
+    pub torque: f64,
+    /// `|x_p,n|`, m, `n = 1..`.
+    pub xp: Vec<f64>,
+    /// `|y_p,n| / |x_p,n|`, `n = 1..`; a ratio of zero amplitudes is `None`.
+    pub ratio: Vec<Option<f64>>,
 }
 
-pub fn figure11(stem: &str, title: &str, cases: &[TorqueCurves]) -> Result<Figure, String> {
+/// One case: its label and its points, one per torque.
+pub struct TorqueCurves {
+    pub label: String,
+    pub points: Vec<TorquePoint>,
+}
+
+/// Fig. 11 of `cases`, the design torque `design` (N m) marked.
+pub fn figure11(
+    stem: &str,
+    title: &str,
+    cases: &[TorqueCurves],
+    design: f64,
+) -> Result<Figure, String> {
     let strokes = [
         Stroke::Solid,
         Stroke::Dashed,
@@ -28,30 +45,33 @@ pub fn figure11(stem: &str, title: &str, cases: &[TorqueCurves]) -> Result<Figur
         Marker::Square,
         Marker::Cross,
     ];
-    let mut p = Panel::new(
-        "a",
-        "bearing displacement ratio off / along the line of action",
-    )
-    .x("pinion torque (N m)", "torque_nm", 1.0)
-    .y("|y_p,n| / |x_p,n| (–)", "yp_over_xp", 1.0);
-    p.legend = LegendAt::UpperRight;
-    // the legend (two cases × four orders) above the data, covering none of it
-    p.headroom = 1.6;
-    let mut curves = Vec::new();
+    let mut a = Panel::new("a", "(a) line-of-action bearing displacement")
+        .x("pinion torque (N m)", "torque_nm", 1.0)
+        .y("|x_p,n| (µm)", "xp_amplitude_m", 1e6);
+    let mut b = Panel::new("b", "(b) ratio off / along the line of action")
+        .x("pinion torque (N m)", "torque_nm", 1.0)
+        .y("|y_p,n| / |x_p,n| (–)", "yp_over_xp", 1.0);
+    for p in [&mut a, &mut b] {
+        p.y_scale = Scale::Log;
+        p.legend = LegendAt::LowerRight;
+        // the legend (cases × four orders) below the data, covering none of it
+        p.footroom = 0.7;
+        if design > 0.0 {
+            p.marks = vec![Mark {
+                x: design,
+                label: format!("design load {design} N m"),
+            }];
+        }
+    }
     for (k, c) in cases.iter().enumerate() {
         let orders = c
             .points
             .iter()
-            .map(|(_, v)| v.len())
+            .map(|q| q.ratio.len().min(q.xp.len()))
             .min()
             .unwrap_or(0)
             .min(ORDERS);
         for n in 1..=orders {
-            let pts: Vec<(f64, f64)> = c
-                .points
-                .iter()
-                .filter_map(|(t, v)| v[n - 1].map(|r| (*t, r)))
-                .collect();
             let label = if c.label.is_empty() {
                 format!("n = {n}")
             } else {
@@ -60,10 +80,22 @@ pub fn figure11(stem: &str, title: &str, cases: &[TorqueCurves]) -> Result<Figur
             // dashed curves need a colour unique to their stroke: darken per case
             let base = PALETTE[(n - 1) % PALETTE.len()];
             let color = if k == 0 { base } else { style::shade(base, k) };
-            curves.push(Curve::line(label.clone(), pts.clone(), color).stroked(strokes[k % 4]));
-            curves.push(Curve::markers(label, pts, color, markers[k % 4]).joining());
+            let ratio: Vec<(f64, f64)> = c
+                .points
+                .iter()
+                .filter_map(|q| q.ratio[n - 1].map(|r| (q.torque, r)))
+                .collect();
+            let xp: Vec<(f64, f64)> = c.points.iter().map(|q| (q.torque, q.xp[n - 1])).collect();
+            for (p, pts) in [(&mut a, xp), (&mut b, ratio)] {
+                p.curves.push(
+                    Curve::line(label.clone(), pts.clone(), color)
+                        .stroked(strokes[k % 4])
+                        .joining(),
+                );
+                p.curves
+                    .push(Curve::markers(label.clone(), pts, color, markers[k % 4]));
+            }
         }
     }
-    p.curves = curves;
-    figure(stem, title, style::SIZE, (1, 1), &[p])
+    figure(stem, title, style::SIZE_GRID, (2, 1), &[a, b])
 }
