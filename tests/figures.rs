@@ -520,7 +520,8 @@ fn torque_sweep_plot_draws_the_ratio_per_order() {
     );
     let svg = std::fs::read_to_string(&svg_path).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
-    // order 1 (blue): curve + legend line
+    // order 1 (blue): its line in panel (a) |x_p| and panel (b) the ratio (the legend
+    // shows its markers)
     assert_eq!(polylines(&doc, "#1F5FB4").len(), 2);
     let rows = parse_rows(&std::fs::read_to_string(dir.join("t.csv")).unwrap());
     let mut sweep = csv::Reader::from_path(&csv_out).unwrap();
@@ -528,7 +529,7 @@ fn torque_sweep_plot_draws_the_ratio_per_order() {
     let recs: Vec<csv::StringRecord> = sweep.records().map(|r| r.unwrap()).collect();
     assert_eq!(recs.len(), 3);
     for n in 1..=4 {
-        let s = series(&rows, "a", &format!("n = {n}"));
+        let s = series(&rows, "b", &format!("n = {n}"));
         assert_eq!(s.len(), 3);
         let col = h
             .iter()

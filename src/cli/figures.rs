@@ -27,6 +27,9 @@ pub const BEARING_FIGURES: [&str; 6] = [
     "Fig. 10 (y_p per mesh order, K_B/k_m = 0.37)",
 ];
 
+/// Bearing stiffness ratios of Fig. 5b.
+pub const FIG5B_STEPS: usize = 120;
+
 /// Torques of Fig. 11 (`--fig11`): a quarter to twice the design torque in steps of an
 /// eighth, so the design torque itself is one of them.
 pub const FIG11_TORQUES: usize = 15;
@@ -126,7 +129,7 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     let mut skipped = Vec::new();
     match case.bearings() {
         Some(b) => {
-            figs.push(fig5b::figure5b(&name, model, b, fig5b::RANGE, 120)?);
+            figs.push(fig5b::figure5b(&name, model, b, fig5b::RANGE, FIG5B_STEPS)?);
             pb.set_message("Figs. 6-10: 6DOF shooting");
             let d = section4::compute(
                 model,

@@ -86,7 +86,8 @@ pub fn figure1(case: &str, model: &GearModel) -> Result<Figure, String> {
         .x("τ = t / t_c (mesh cycle)", "tau", 1.0)
         .y("value (dimensionless)", "value", 1.0);
     b.x_range = Some((0.0, 1.0));
-    b.y_range = Some((-1.35, 1.35));
+    // room above the functions for the legend
+    b.y_range = Some((-1.35, 2.3));
     b.legend = LegendAt::UpperLeft;
     let f0 = PeriodicFn::sawtooth();
     b.curves
@@ -108,28 +109,32 @@ pub fn figure1(case: &str, model: &GearModel) -> Result<Figure, String> {
         b.curves
             .push(Curve::line(n2, samples(&model.pairs[i].f0s), c2).width(3));
     }
-    // five-term series of the same functions, thin dashed black
+    // five-term series of each function, dashed in a darker shade of its colour
     b.curves.push(
         Curve::line(
-            format!("{TERMS}-term series"),
+            format!("f0, {TERMS} terms"),
             truncated(&f0, TERMS),
-            style::BLACK,
+            style::shade(style::BLUE, 1),
         )
         .stroked(Stroke::Dashed)
-        .width(1),
+        .width(2),
     );
-    // the legend lists the five-term style once; the other truncated series share it
-    for &i in &switching {
-        for (name, f) in [("s", &model.pairs[i].s), ("f0·s", &model.pairs[i].f0s)] {
+    for (j, &i) in switching.iter().enumerate() {
+        let (c1, c2) = colors[j % colors.len()];
+        let (n1, n2) = if s == 1 && i == 1 {
+            ("f1".to_string(), "f2".to_string())
+        } else {
+            (format!("s{i}"), format!("f0·s{i}"))
+        };
+        for (name, f, c) in [(n1, &model.pairs[i].s, c1), (n2, &model.pairs[i].f0s, c2)] {
             b.curves.push(
                 Curve::line(
-                    format!("{name}{i}, {TERMS} terms"),
+                    format!("{name}, {TERMS} terms"),
                     truncated(f, TERMS),
-                    style::BLACK,
+                    style::shade(c, 1),
                 )
                 .stroked(Stroke::Dashed)
-                .width(1)
-                .unlisted(),
+                .width(2),
             );
         }
     }

@@ -48,14 +48,17 @@ pub fn figure11(
     let mut a = Panel::new("a", "(a) line-of-action bearing displacement")
         .x("pinion torque (N m)", "torque_nm", 1.0)
         .y("|x_p,n| (µm)", "xp_amplitude_m", 1e6);
-    let mut b = Panel::new("b", "(b) ratio off / along the line of action")
-        .x("pinion torque (N m)", "torque_nm", 1.0)
-        .y("|y_p,n| / |x_p,n| (–)", "yp_over_xp", 1.0);
+    let mut b = Panel::new(
+        "b",
+        "(b) ratio off / along the line of action (legend in a)",
+    )
+    .x("pinion torque (N m)", "torque_nm", 1.0)
+    .y("|y_p,n| / |x_p,n| (–)", "yp_over_xp", 1.0);
     for p in [&mut a, &mut b] {
         p.y_scale = Scale::Log;
         p.legend = LegendAt::LowerRight;
-        // the legend (cases × four orders) below the data, covering none of it
-        p.footroom = 0.7;
+        // panel (a): the legend (cases × four orders) below the data, covering none of it
+        p.footroom = if p.id == "a" { 0.7 } else { 0.0 };
         if design > 0.0 {
             p.marks = vec![Mark {
                 x: design,
@@ -92,8 +95,9 @@ pub fn figure11(
                         .stroked(strokes[k % 4])
                         .joining(),
                 );
-                p.curves
-                    .push(Curve::markers(label.clone(), pts, color, markers[k % 4]));
+                let m = Curve::markers(label.clone(), pts, color, markers[k % 4]);
+                // one legend, in panel (a): the same styles in (b)
+                p.curves.push(if p.id == "b" { m.unlisted() } else { m });
             }
         }
     }

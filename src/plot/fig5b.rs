@@ -1,6 +1,8 @@
 //! Fig. 5b: the natural frequencies of the line-of-action modes against the bearing
 //! stiffness ratio `K_B/k_m` (all bearing stiffnesses equal), with the SDOF frequency
-//! `f_NS` for comparison and the case's own ratio marked.
+//! `f_NS` for comparison and the case's own ratio marked. As in the paper, the
+//! frequencies are drawn in rpm: the pinion speed `60 f/z_p` at which the mesh frequency
+//! equals them (the CSV keeps them in Hz).
 
 use gearhbm_core::bearings::Bearings;
 use gearhbm_core::model::GearModel;
@@ -47,12 +49,18 @@ pub fn figure5b(
         .collect::<Result<_, _>>()?;
     let f_ns = (model.mean_mesh_stiffness() / model.m_e).sqrt() / std::f64::consts::TAU;
     let own = b.stiffness_x_pinion / model.mean_mesh_stiffness();
+    // mesh frequency z_p n/60 = f at pinion speed n = 60 f/z_p
+    let rpm_per_hz = 60.0 / f64::from(model.input.pair.pinion_teeth);
     let mut p = Panel::new(
         "a",
         format!("LOA modes, all bearing stiffnesses K_B (case: K_B/k_m = {own:.2})"),
     )
     .x("bearing stiffness ratio K_B/k_m (–)", "kb_over_km", 1.0)
-    .y("natural frequency (Hz)", "natural_frequency_hz", 1.0);
+    .y(
+        "natural frequency as pinion speed 60 f/z_p (rpm)",
+        "natural_frequency_hz",
+        rpm_per_hz,
+    );
     p.x_scale = Scale::Log;
     p.y_scale = Scale::Log;
     p.x_range = Some(range);
@@ -64,7 +72,7 @@ pub fn figure5b(
     }
     p.curves.push(
         Curve::line(
-            format!("SDOF f_NS = {f_ns:.0} Hz"),
+            format!("SDOF f_NS = {f_ns:.0} Hz ({:.0} rpm)", f_ns * rpm_per_hz),
             vec![(rs[0], f_ns), (rs[rs.len() - 1], f_ns)],
             style::BLACK,
         )
@@ -76,7 +84,8 @@ pub fn figure5b(
             label: format!("case {own:.2}"),
         });
     }
-    let title = format!("{case}: Fig. 5b, natural frequencies against K_B/k_m");
+    let title =
+        format!("{case}: Fig. 5b, natural frequencies (as pinion speeds, rpm) against K_B/k_m");
     figure(
         "fig5b_natural_frequencies",
         &title,

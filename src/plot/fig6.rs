@@ -40,6 +40,8 @@ pub fn figure6(case: &str, model: &GearModel, data: &[RatioData]) -> Result<Figu
                 .y("DTE amplitude |δₙ| (µm)", "dte_amplitude_m", 1e6);
             p.y_scale = Scale::Log;
             p.legend = LegendAt::LowerLeft;
+            // room below the data for the legend
+            p.footroom = 0.45;
             for n in 1..=ORDERS {
                 let c = PALETTE[(n - 1) % PALETTE.len()];
                 let line = d
@@ -47,19 +49,22 @@ pub fn figure6(case: &str, model: &GearModel, data: &[RatioData]) -> Result<Figu
                     .iter()
                     .map(|(s, _)| (s.speed_rpm, s.dte.amplitude(n)))
                     .collect();
-                p.curves
-                    .push(Curve::line(format!("SDOF δ{}", subscript(n)), line, c));
+                // one legend entry per order: its line (SDOF) and its circles (6DOF)
+                p.curves.push(
+                    Curve::line(format!("SDOF δ{}", subscript(n)), line, c).with_legend(
+                        Marker::Circle,
+                        format!("δ{}: SDOF (line), 6DOF (circles)", subscript(n)),
+                    ),
+                );
                 let pts = d
                     .sixdof
                     .iter()
                     .map(|r| (r.speed_rpm, r.dte_composite.amplitude(n)))
                     .collect();
-                let mut m =
-                    Curve::markers(format!("6DOF δ{}", subscript(n)), pts, c, Marker::Circle);
-                if n > 1 {
-                    m = m.unlisted();
-                }
-                p.curves.push(m);
+                p.curves.push(
+                    Curve::markers(format!("6DOF δ{}", subscript(n)), pts, c, Marker::Circle)
+                        .unlisted(),
+                );
             }
             p.marks = marks(model, d, ORDERS);
             p

@@ -79,6 +79,8 @@ pub fn figure_bearing(
             if hi > 10.0 * lo {
                 p.y_scale = Scale::Log;
                 p.legend = LegendAt::LowerLeft;
+                // room below the data for the legend
+                p.footroom = 0.35;
             } else {
                 // less than a decade: a log axis would show one tick label at most
                 p.y_range = Some((0.0, 1.7 * hi * 1e6));

@@ -90,6 +90,8 @@ pub struct Curve {
     /// For a line: a marker drawn on its legend entry too (one entry for a line and the
     /// markers of the same series).
     pub legend_marker: Option<Marker>,
+    /// Legend text instead of `label` (which names the series in the CSV).
+    pub legend_text: Option<String>,
 }
 
 impl Curve {
@@ -103,6 +105,7 @@ impl Curve {
             listed: true,
             in_csv: true,
             legend_marker: None,
+            legend_text: None,
         }
     }
 
@@ -126,6 +129,7 @@ impl Curve {
             listed: true,
             in_csv: true,
             legend_marker: None,
+            legend_text: None,
         }
     }
 
@@ -141,9 +145,11 @@ impl Curve {
         self
     }
 
-    /// Shows `m` on the legend entry of this line as well.
-    pub fn with_legend_marker(mut self, m: Marker) -> Self {
+    /// Shows `m` on the legend entry of this line as well, with the legend text `text`
+    /// (the CSV keeps the label).
+    pub fn with_legend(mut self, m: Marker, text: impl Into<String>) -> Self {
         self.legend_marker = Some(m);
+        self.legend_text = Some(text.into());
         self
     }
 
@@ -591,17 +597,18 @@ where
                     .map_err(err)?;
                 if c.listed {
                     let lm = c.legend_marker;
-                    a.label(c.label.as_str()).legend(move |(lx, ly)| {
-                        let st = color.stroke_width(w);
-                        let line = EmptyElement::at((lx, ly))
-                            + PathElement::new(vec![(0, 0), (28, 0)], st);
-                        // the marker of the series' points (circles only), or none
-                        let (r, ms) = match lm {
-                            Some(_) => (6, st),
-                            None => (0, WHITE.mix(0.0).stroke_width(0)),
-                        };
-                        line + Circle::new((14, 0), r, ms)
-                    });
+                    a.label(c.legend_text.as_deref().unwrap_or(&c.label))
+                        .legend(move |(lx, ly)| {
+                            let st = color.stroke_width(w);
+                            let line = EmptyElement::at((lx, ly))
+                                + PathElement::new(vec![(0, 0), (28, 0)], st);
+                            // the marker of the series' points (circles only), or none
+                            let (r, ms) = match lm {
+                                Some(_) => (6, st),
+                                None => (0, WHITE.mix(0.0).stroke_width(0)),
+                            };
+                            line + Circle::new((14, 0), r, ms)
+                        });
                 }
             }
             Kind::Markers(m) => {

@@ -1,0 +1,70 @@
+//! The committed figures in docs/figures/ are current: regenerating them (with
+//! docs/figures/regenerate.sh's settings) gives the committed CSVs exactly. Figs. 1 and 5b
+//! are checked in every build (no solves); Fig. 11 and the stability map, which solve
+//! hundreds of cases, in release builds only. A failure means: run
+//! `sh docs/figures/regenerate.sh` and commit the result.
+
+use std::path::Path;
+
+use gearhbm::case::Case;
+use gearhbm::plot;
+
+const NASA: &str = "examples/cases/nasa-like.toml";
+
+fn committed(name: &str) -> String {
+    std::fs::read_to_string(Path::new("docs/figures").join(name)).unwrap()
+}
+
+#[track_caller]
+fn assert_current(name: &str, csv: &str) {
+    assert!(
+        csv == committed(name),
+        "docs/figures/{name} is not what the code draws now: run sh docs/figures/regenerate.sh"
+    );
+}
+
+#[test]
+fn figures_1_and_5b_are_current() {
+    let c = Case::load(NASA).unwrap();
+    let f1 = plot::fig1::figure1("nasa-like", c.model()).unwrap();
+    assert_current("fig1_stiffness_friction.csv", &f1.csv);
+    let f5 = plot::fig5b::figure5b(
+        "nasa-like",
+        c.model(),
+        c.bearings().unwrap(),
+        plot::fig5b::RANGE,
+        gearhbm::cli::figures::FIG5B_STEPS,
+    )
+    .unwrap();
+    assert_current("fig5b_natural_frequencies.csv", &f5.csv);
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "30 mesh geometries and solves: run with --release"
+)]
+fn figure_11_is_current() {
+    let cases = [
+        "examples/cases/fig11-involute.toml".into(),
+        "examples/cases/fig11-long-relief.toml".into(),
+    ];
+    let f = gearhbm::cli::torque_sweep::figure11_pair(
+        &cases,
+        gearhbm::cli::figures::FIG11_TORQUES,
+        &Default::default(),
+    )
+    .unwrap();
+    assert_current("fig11_yp_over_xp_torque.csv", &f.csv);
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "6150 monodromies: run with --release")]
+fn stability_map_is_current() {
+    let c = Case::load(NASA).unwrap();
+    let speeds = gearhbm::core::solver::speed_grid(3000.0, 40_000.0, 150);
+    let values = gearhbm::core::solver::speed_grid(0.0, 0.1, 41);
+    let map = c.stability_map(&speeds, "damping_ratio", &values).unwrap();
+    let csv = gearhbm::cli::stability_map::map_csv(&map).unwrap();
+    assert_current("stability_nasa_like.csv", &csv);
+}
