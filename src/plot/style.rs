@@ -698,6 +698,10 @@ fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     p: &Panel,
 ) -> Result<(), String> {
+    if !p.curves.iter().any(|c| c.listed) {
+        // nothing to list: no empty box
+        return Ok(());
+    }
     let at = match p.legend {
         LegendAt::UpperRight => SeriesLabelPosition::UpperRight,
         LegendAt::UpperLeft => SeriesLabelPosition::UpperLeft,
