@@ -19,7 +19,11 @@ pub fn contour(xs: &[f64], ys: &[f64], z: &[f64], level: f64) -> Vec<Vec<(f64, f
     let point = |e: usize| -> (f64, f64) {
         let k = e / 2;
         let (i, j) = (k / nx, k % nx);
-        let (i2, j2) = if e.is_multiple_of(2) { (i, j + 1) } else { (i + 1, j) };
+        let (i2, j2) = if e.is_multiple_of(2) {
+            (i, j + 1)
+        } else {
+            (i + 1, j)
+        };
         let (z0, z1) = (at(i, j), at(i2, j2));
         let t = if z1 == z0 {
             0.5
