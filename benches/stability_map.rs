@@ -42,6 +42,24 @@ fn bench(c: &mut Criterion) {
     c.bench_function("max_multiplier nasa-like 20000 rpm", |b| {
         b.iter(|| case.max_multiplier(20_000.0).unwrap())
     });
+    // the monodromy by the general 2s-unknown stepper against the reduced s-unknown one
+    // (what the map uses), side by side at two speeds
+    let model = case.model();
+    let opts = gearhbm::core::time::ShootingOptions {
+        harmonics: 0,
+        ..Default::default()
+    };
+    let mut g = c.benchmark_group("monodromy");
+    for rpm in [2_000.0, 20_000.0] {
+        let sys = gearhbm::core::reference::SdofSystem::new(model, model.mesh_period_rpm(rpm));
+        g.bench_function(format!("general {rpm} rpm"), |b| {
+            b.iter(|| gearhbm::core::time::monodromy(&sys, &opts).unwrap())
+        });
+        g.bench_function(format!("second_order {rpm} rpm"), |b| {
+            b.iter(|| gearhbm::core::time::monodromy_second_order(&sys, &opts).unwrap())
+        });
+    }
+    g.finish();
 }
 
 criterion_group!(benches, bench);

@@ -73,7 +73,11 @@ pub fn figure_map(stem: &str, case: &str, map: &StabilityMap) -> Result<Figure, 
         map.speeds_rpm.last().copied().unwrap_or(1.0),
     );
     // the axes end where the grid does (one speed: a band of ±0.5 rpm around it)
-    p.x_range = Some(if x1 > x0 { (x0, x1) } else { (x0 - 0.5, x0 + 0.5) });
+    p.x_range = Some(if x1 > x0 {
+        (x0, x1)
+    } else {
+        (x0 - 0.5, x0 + 0.5)
+    });
     let (y0, y1) = (
         map.values.first().copied().unwrap_or(0.0),
         map.values.last().copied().unwrap_or(1.0),

@@ -17,7 +17,7 @@ use crate::error::Result;
 use crate::model::{GearModel, check_speed};
 use crate::reference::SdofSystem;
 use crate::solution::Stability;
-use crate::time::{Floquet, ShootingOptions, monodromy};
+use crate::time::{Floquet, ShootingOptions, monodromy_second_order};
 
 /// Floquet multipliers of the SDOF equation of `model` at pinion speed `rpm`: the
 /// eigenvalues of the monodromy matrix `Φ` over one mesh period, `x(1) = Φ x(0)` for
@@ -28,7 +28,7 @@ pub fn multipliers(model: &GearModel, rpm: f64, opts: &ShootingOptions) -> Resul
     let sys = SdofSystem::new(model, model.mesh_period_rpm(rpm));
     let mut o = opts.clone();
     o.harmonics = 0;
-    let mono = monodromy(&sys, &o)?;
+    let mono = monodromy_second_order(&sys, &o)?;
     let f = Floquet::of(&mono.phi)?;
     Ok(Stability {
         max_multiplier: f.max_modulus,

@@ -22,6 +22,7 @@ mod grid;
 mod integrate;
 mod lu;
 mod options;
+mod second_order;
 mod shooting;
 mod system;
 mod transient;
@@ -33,6 +34,7 @@ pub use error::TimeError;
 pub use floquet::Floquet;
 pub use gauss::{GaussLegendre, MAX_STAGES};
 pub use options::ShootingOptions;
+pub use second_order::monodromy_second_order;
 pub use shooting::{
     Harmonics, Monodromy, PeriodicSolution, monodromy, periodic_steady_state, sample,
 };

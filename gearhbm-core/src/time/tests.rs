@@ -555,3 +555,49 @@ fn timing() {
         t_pss * 1e3
     );
 }
+
+/// The reduced stepper of second-order equations equals the general one to round-off,
+/// on smooth (Mathieu), piecewise-constant (Meissner) and square-root-end coefficients.
+#[test]
+fn second_order_stepper_equals_the_general_one() {
+    let bounds = [0.0, 0.3, 0.65, 1.0];
+    let (k, p) = ([30.0, 80.0, 10.0], [1.0, -2.0, 0.5]);
+    let meissner = |t: f64, a: &mut DMatrix<f64>, f: &mut DVector<f64>| {
+        meissner_eval(&bounds, &k, &p, 0.4, t, a, f)
+    };
+    let mathieu_sys = mathieu(60.0, 0.05, 0.3);
+    let root = |t: f64, a: &mut DMatrix<f64>, f: &mut DVector<f64>| {
+        let r = if t < 0.3 {
+            (0.3 - t) / 0.3
+        } else {
+            (t - 0.3) / 0.7
+        };
+        oscillator(a, 144.0, 7.2 * libm::sqrt(r));
+        f[0] = 0.0;
+        f[1] = 1.0;
+    };
+    let mut with_root = Sys::new(2, vec![0.3], &root);
+    with_root.sqrt = vec![(false, true), (true, false)];
+    let systems = [
+        Sys::new(2, vec![0.3, 0.65], &meissner),
+        Sys::new(2, vec![], &mathieu_sys),
+        with_root,
+    ];
+    for (i, sys) in systems.iter().enumerate() {
+        for opts in [ShootingOptions::default(), fixed_steps(5)] {
+            let a = monodromy(sys, &opts).unwrap();
+            let b = monodromy_second_order(sys, &opts).unwrap();
+            assert_eq!(a.steps, b.steps);
+            // both at round-off of the same method: 1e-12 of O(1) entries
+            let (ep, es) = (rel_err(&b.phi, &a.phi), vrel_err(&b.psi, &a.psi));
+            assert!(ep < 1e-12 && es < 1e-12, "system {i}: {ep:e} {es:e}");
+        }
+    }
+    // a system of another form is refused
+    let coupled = |_t: f64, a: &mut DMatrix<f64>, f: &mut DVector<f64>| {
+        a.fill(0.5);
+        f.fill(0.0);
+    };
+    let sys = Sys::new(2, vec![], &coupled);
+    assert!(monodromy_second_order(&sys, &ShootingOptions::default()).is_err());
+}
