@@ -39,6 +39,7 @@ mod solver_section;
 mod stability_map;
 mod stiffness;
 mod tables;
+mod text;
 
 pub use case::Case;
 pub use error::{CaseError, Result};

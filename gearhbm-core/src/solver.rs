@@ -1,13 +1,14 @@
 //! One entry point for every method: prepare once per case, solve per speed.
 
 use alloc::format;
+use alloc::string::String;
 use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
 use crate::hbm::auto::solve_auto;
 use crate::hbm::galerkin::galerkin_operator;
 use crate::hbm::{HarmonicOperator, HarmonicSystem, Method, Order, SolverOptions, Variant};
-use crate::model::{GearModel, check_speed};
+use crate::model::GearModel;
 use crate::reference::SdofSystem;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
@@ -120,7 +121,7 @@ impl<'a> Solver<'a> {
 
     /// The periodic response at pinion speed `rpm`, without the stability check.
     pub fn solve(&self, rpm: f64) -> Result<Solution> {
-        check_speed("speed_rpm", rpm)?;
+        self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         let o = &self.options;
         let variant = match o.method {
@@ -163,6 +164,7 @@ impl<'a> Solver<'a> {
             }
             (_, Order::Auto { .. }) => unreachable!("refused in Solver::new"),
         }
+        sol.check_finite()?;
         Ok(sol)
     }
 
@@ -173,6 +175,7 @@ impl<'a> Solver<'a> {
         if sol.stability.is_none() {
             sol.stability = Some(self.stability(rpm)?);
         }
+        sol.check_finite()?;
         Ok(sol)
     }
 
@@ -180,6 +183,7 @@ impl<'a> Solver<'a> {
     /// [`crate::stability::multipliers`] with [`Solver::shooting`]).
     pub fn stability(&self, rpm: f64) -> Result<Stability> {
         crate::stability::multipliers(self.model, rpm, &self.shooting)
+            .map_err(|e| self.named_time_error(e))
     }
 
     /// The 6DOF model's periodic steady state at `rpm` (MODEL.md section 9) by shooting:
@@ -217,7 +221,7 @@ impl<'a> Solver<'a> {
     /// `K_h` and its right-hand side at `rpm` (Galerkin: at the order the automatic
     /// choice settles on; fixed: the generated formulas; collocation: Eq. 16a).
     pub fn harmonic_system(&self, rpm: f64) -> Result<HarmonicSystem> {
-        check_speed("speed_rpm", rpm)?;
+        self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         match (&self.prepared, self.options.order) {
             (Prepared::Operator(op), Order::Auto { tolerance, .. }) => {
@@ -231,6 +235,34 @@ impl<'a> Solver<'a> {
                 "the time-domain reference has no harmonic matrix K_h; choose fixed, galerkin or collocation",
             )),
         }
+    }
+
+    /// A step count the time-domain machinery refuses, blamed on what causes it: the
+    /// coefficient tables' nodes (every segment takes at least two steps) or the speed.
+    fn named_time_error(&self, e: Error) -> Error {
+        let Error::Time(crate::time::TimeError::TooManySteps { needed, max }) = e else {
+            return e;
+        };
+        let knots = self.model.knots().len();
+        let (key, cause) = if 2 * knots > max / 2 {
+            (
+                "mesh.stiffness",
+                format!("the coefficient tables have {knots} nodes in a mesh cycle; resample them"),
+            )
+        } else {
+            (
+                "speed_rpm",
+                String::from(
+                    "the speed is low against the natural frequency; raise it or use method = \"galerkin\"",
+                ),
+            )
+        };
+        Error::invalid(
+            key,
+            format!(
+                "the time-domain reference (also the Floquet stability check) would need {needed} steps per mesh period, more than its limit {max}: {cause}"
+            ),
+        )
     }
 
     fn fixed(
@@ -248,7 +280,8 @@ impl<'a> Solver<'a> {
         let sys = SdofSystem::new(self.model, t_c);
         let mut opts = self.shooting.clone();
         opts.harmonics = n / nu;
-        let sol = periodic_steady_state(&sys, &opts, &[Output::State(0)])?;
+        let sol = periodic_steady_state(&sys, &opts, &[Output::State(0)])
+            .map_err(|e| self.named_time_error(e.into()))?;
         let h = &sol.harmonics[0];
         let mut dte = Series::zeros(n);
         dte.mean = h.mean();

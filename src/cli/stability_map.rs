@@ -115,7 +115,7 @@ pub fn map_csv(map: &StabilityMap) -> Result<String> {
 /// Runs `stability-map`.
 pub fn run(a: &StabilityMapArgs) -> Result<String> {
     let case = Case::load(&a.case)?;
-    let speeds = a.range.speeds()?;
+    let speeds = a.range.speeds(case.model())?;
     let values = a.values.values()?;
     if speeds.len().saturating_mul(values.len()) > MAX_POINTS {
         return Err(CliError::flag(

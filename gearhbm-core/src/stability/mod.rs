@@ -14,7 +14,7 @@ pub mod meissner;
 pub mod resonances;
 
 use crate::error::Result;
-use crate::model::{GearModel, check_speed};
+use crate::model::GearModel;
 use crate::reference::SdofSystem;
 use crate::solution::Stability;
 use crate::time::{Floquet, ShootingOptions, monodromy_second_order};
@@ -24,7 +24,7 @@ use crate::time::{Floquet, ShootingOptions, monodromy_second_order};
 /// the state `x = (δ, δ′)` of the homogeneous equation, integrated by the Gauss–Legendre
 /// shooting of docs/model.md §7 with `opts` (its `harmonics` are not used).
 pub fn multipliers(model: &GearModel, rpm: f64, opts: &ShootingOptions) -> Result<Stability> {
-    check_speed("speed_rpm", rpm)?;
+    model.check_speed("speed_rpm", rpm)?;
     let sys = SdofSystem::new(model, model.mesh_period_rpm(rpm));
     let mut o = opts.clone();
     o.harmonics = 0;

@@ -43,11 +43,16 @@ pub(crate) struct Stepper<'a, S: ?Sized> {
 
 impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
     pub(crate) fn new(sys: &'a S, stages: usize) -> Result<Self, TimeError> {
-        let gl = GaussLegendre::new(stages)?;
+        Ok(Self::with_method(sys, GaussLegendre::new(stages)?))
+    }
+
+    /// A stepper with a method already built (several systems share one tableau).
+    pub(crate) fn with_method(sys: &'a S, gl: GaussLegendre) -> Self {
+        let stages = gl.stages();
         let n = sys.dim();
         let s = stages;
         let m = s * n;
-        Ok(Stepper {
+        Stepper {
             sys,
             gl,
             n,
@@ -60,7 +65,7 @@ impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
             taus: vec![0.0; s],
             ds: vec![0.0; s],
             scratch: vec![0.0; s * (n + 1)],
-        })
+        }
     }
 
     pub(crate) fn stages(&self) -> usize {
@@ -137,6 +142,27 @@ impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
         }
     }
 
+    /// The scaled stage derivatives `K̃_j = K̃x_j x_0 + K̃f_j` of the last solved step for
+    /// the start state `x0`: `out[j·n + p]` (length s·n). With them the collocation
+    /// polynomial is `u(θ) = x_0 + Σ_j K̃_j L_j(θ)`, `L_j` the dense weights of
+    /// [`GaussLegendre::dense_weights`], and the stage states are `θ = c_j`.
+    pub(crate) fn stage_increments(&self, x0: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        let m = self.s * n;
+        for r in 0..m {
+            let mut acc = self.k[n * m + r];
+            for q in 0..n {
+                acc += self.k[q * m + r] * x0[q];
+            }
+            out[r] = acc;
+        }
+    }
+
+    /// The Gauss–Legendre method of the stepper.
+    pub(crate) fn method(&self) -> &GaussLegendre {
+        &self.gl
+    }
+
     /// For the output `v = wᵀx`, the stage values as affine functions of `x_0`:
     /// `v(X_j) = Σ_q out[j(n+1) + q] x_0q + out[j(n+1) + n]`.
     pub(crate) fn stage_output(&mut self, wt: &[f64], out: &mut [f64]) {
@@ -177,4 +203,18 @@ pub(crate) fn apply(smat: &[f64], g: &[f64], x: &mut [f64], tmp: &mut [f64]) {
         tmp[p] = acc;
     }
     x.copy_from_slice(tmp);
+}
+
+/// `m ← a m` for row-major `n×n` matrices (`tmp` has length n²).
+pub(crate) fn mat_mul_left(a: &[f64], m: &mut [f64], tmp: &mut [f64], n: usize) {
+    for p in 0..n {
+        for q in 0..n {
+            let mut acc = 0.0;
+            for r in 0..n {
+                acc += a[p * n + r] * m[r * n + q];
+            }
+            tmp[p * n + q] = acc;
+        }
+    }
+    m.copy_from_slice(tmp);
 }

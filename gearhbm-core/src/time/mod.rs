@@ -24,6 +24,7 @@ mod lu;
 mod options;
 mod second_order;
 mod shooting;
+pub mod switched;
 mod system;
 mod transient;
 
