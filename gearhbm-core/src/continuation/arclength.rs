@@ -103,6 +103,9 @@ struct Corrected {
     x: DVector<f64>,
     lin: Linearization,
     iterations: usize,
+    /// `[R_u R_λ; borderᵀ]⁻¹ e_{n+1}` from the last iterate's factorisation: the
+    /// (unnormalised) tangent for the same border, at no extra factorisation.
+    tangent: Option<DVector<f64>>,
 }
 
 /// Newton on `R(x) = 0`, `border · (x − x_p) = 0` from `x_p`. `None` when it fails,
@@ -126,20 +129,59 @@ fn correct_on_plane<P: ContinuationProblem + ?Sized>(
         let mut f = DVector::zeros(n + 1);
         f.rows_mut(0, n).copy_from(&lin.residual);
         f[n] = border.dot(&(&x - x_p));
-        let dx = lu_solve(bordered(&lin, border), &(-f))?;
+        let lu = bordered(&lin, border).lu();
+        let dx = lu
+            .solve(&(-f))
+            .filter(|v| v.iter().all(|e| e.is_finite()))?;
         x += &dx;
         if (&x - x_p).norm() > reach {
             return None;
         }
         if inf_norm(&dx) <= opts.tolerance * (1.0 + inf_norm(&x)) {
+            let mut e = DVector::zeros(n + 1);
+            e[n] = 1.0;
+            let tangent = lu.solve(&e).filter(|v| v.iter().all(|e| e.is_finite()));
             return Some(Corrected {
                 x,
                 lin,
                 iterations: it,
+                tangent,
             });
         }
     }
     None
+}
+
+/// Newton on `R(u, λ) = 0` with the constraint `border · ((u, λ) − x_p) = 0` from
+/// `x_p = (u_p, λ_p)`: the point of the branch on a hyperplane (for example the point of
+/// a nearby branch normal to a known tangent). Returns `(u, λ)` and the iterations, or an
+/// [`Error::Convergence`].
+pub fn correct_on_hyperplane<P: ContinuationProblem + ?Sized>(
+    problem: &mut P,
+    u_p: &DVector<f64>,
+    lambda_p: f64,
+    border: &DVector<f64>,
+    opts: &ContinuationOptions,
+) -> Result<(DVector<f64>, f64, usize)> {
+    let x_p = stack(u_p, lambda_p);
+    if border.len() != x_p.len() {
+        return Err(Error::invalid(
+            "continuation",
+            format!(
+                "the border has {} entries, (u, λ) {}",
+                border.len(),
+                x_p.len()
+            ),
+        ));
+    }
+    let c = correct_on_plane(problem, &x_p, border, f64::INFINITY, opts).ok_or_else(|| {
+        Error::convergence(
+            "continuation corrector",
+            format!("Newton on the hyperplane through λ = {lambda_p} did not converge"),
+        )
+    })?;
+    let (u, lambda) = split(&c.x);
+    Ok((u, lambda, c.iterations))
 }
 
 /// The unit tangent at a point, oriented like `previous`.
@@ -147,7 +189,11 @@ fn tangent(lin: &Linearization, previous: &DVector<f64>) -> Option<DVector<f64>>
     let n = lin.residual.len();
     let mut rhs = DVector::zeros(n + 1);
     rhs[n] = 1.0;
-    let t = lu_solve(bordered(lin, previous), &rhs)?;
+    orient(&lu_solve(bordered(lin, previous), &rhs)?, previous)
+}
+
+/// `t/|t|` with the orientation of `previous`.
+fn orient(t: &DVector<f64>, previous: &DVector<f64>) -> Option<DVector<f64>> {
     let norm = t.norm();
     if !(norm.is_finite() && norm > 0.0) {
         return None;
@@ -311,7 +357,13 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         let t_k = &last.tangent;
         let x_p = &x_k + t_k * ds;
         let accepted = correct_on_plane(problem, &x_p, t_k, ds, opts)
-            .and_then(|c| tangent(&c.lin, t_k).map(|t| (c, t)))
+            .and_then(|c| {
+                let t = match &c.tangent {
+                    Some(t) => orient(t, t_k),
+                    None => tangent(&c.lin, t_k),
+                };
+                t.map(|t| (c, t))
+            })
             .filter(|(_, t)| {
                 ds <= opts.min_step || libm::acos(t.dot(t_k).clamp(-1.0, 1.0)) <= opts.max_turn
             });
