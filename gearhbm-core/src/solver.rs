@@ -4,9 +4,10 @@ use alloc::format;
 use alloc::vec::Vec;
 
 use crate::error::{Error, Result};
-use crate::hbm::auto::solve_auto;
+use crate::hbm::auto::{AutoOrder, natural_harmonic, orders, solve_auto_with};
+use crate::hbm::exact::ExactSeries;
 use crate::hbm::galerkin::galerkin_operator;
-use crate::hbm::{HarmonicOperator, HarmonicSystem, Method, Order, SolverOptions, Variant};
+use crate::hbm::{HarmonicOperator, HarmonicSystem, Method, Order, SolverOptions};
 use crate::model::{GearModel, check_speed};
 use crate::reference::SdofSystem;
 use crate::series::Series;
@@ -14,10 +15,12 @@ use crate::solution::{Solution, Stability};
 use crate::time::{Output, ShootingOptions, monodromy, periodic_steady_state};
 
 /// What is prepared once per case.
-enum Prepared {
-    /// Galerkin or collocation at a given order, and the automatic order (at its
-    /// maximum; lower orders are leading blocks).
+enum Prepared<'a> {
+    /// Galerkin or collocation at a given order.
     Operator(HarmonicOperator),
+    /// The automatic order: the exact series, grown to what the orders tried need, and
+    /// the mean mesh stiffness `k_m` (N/m), whose natural frequency sets the first order.
+    Auto(ExactSeries<'a>, f64),
     /// Fixed-order generated formulas (inputs depend on the order only).
     Fixed(alloc::boxed::Box<crate::fixed::GearInputs>),
     /// Time-domain reference: nothing to prepare.
@@ -28,7 +31,7 @@ enum Prepared {
 pub struct Solver<'a> {
     model: &'a GearModel,
     options: SolverOptions,
-    prepared: Prepared,
+    prepared: Prepared<'a>,
     /// Integrator settings of the time reference and of the stability check.
     pub shooting: ShootingOptions,
 }
@@ -43,8 +46,8 @@ impl<'a> Solver<'a> {
             (Method::Galerkin, Order::Given(n)) => {
                 Prepared::Operator(galerkin_operator(model, options.variant, n, nu)?)
             }
-            (Method::Galerkin, Order::Auto { max_order, .. }) => {
-                Prepared::Operator(galerkin_operator(model, Variant::Exact, max_order, nu)?)
+            (Method::Galerkin, Order::Auto { .. }) => {
+                Prepared::Auto(ExactSeries::new(model)?, model.mean_mesh_stiffness())
             }
             (Method::Collocation, Order::Given(n)) => {
                 #[cfg(feature = "std")]
@@ -114,8 +117,8 @@ impl<'a> Solver<'a> {
             stability: None,
         };
         match (&self.prepared, o.order) {
-            (Prepared::Operator(op), Order::Auto { tolerance, .. }) => {
-                let a = solve_auto(op, t_c, tolerance)?;
+            (Prepared::Auto(series, k_m), Order::Auto { .. }) => {
+                let a = self.auto(series, *k_m, t_c)?;
                 sol.order = a.order;
                 sol.dte = a.dte;
                 sol.error_estimate = Some(a.error_estimate);
@@ -135,7 +138,9 @@ impl<'a> Solver<'a> {
                 sol.dte = dte;
                 sol.stability = Some(stab);
             }
-            (_, Order::Auto { .. }) => unreachable!("refused in Solver::new"),
+            (_, Order::Auto { .. }) | (Prepared::Auto(..), Order::Given(_)) => {
+                unreachable!("Solver::new prepares the automatic order exactly for Order::Auto")
+            }
         }
         Ok(sol)
     }
@@ -204,9 +209,9 @@ impl<'a> Solver<'a> {
         check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         match (&self.prepared, self.options.order) {
-            (Prepared::Operator(op), Order::Auto { tolerance, .. }) => {
-                let a = solve_auto(op, t_c, tolerance)?;
-                Ok(op.at_order(a.order, t_c))
+            (Prepared::Auto(series, k_m), Order::Auto { .. }) => {
+                let a = self.auto(series, *k_m, t_c)?;
+                series.system(a.order, self.options.subharmonic, t_c)
             }
             (Prepared::Operator(op), _) => Ok(op.at(t_c)),
             (Prepared::Fixed(inputs), Order::Given(n)) => Ok(self.fixed(inputs, n, t_c)?.0),
@@ -215,6 +220,23 @@ impl<'a> Solver<'a> {
                 "the time-domain reference has no harmonic matrix K_h; choose fixed, galerkin or collocation",
             )),
         }
+    }
+
+    /// The automatic order at mesh period `t_c`, from the first order that the natural
+    /// frequency of the mean mesh stiffness `k_m` sets (docs/performance.md "Automatic
+    /// order").
+    fn auto(&self, series: &ExactSeries<'_>, k_m: f64, t_c: f64) -> Result<AutoOrder> {
+        let Order::Auto {
+            tolerance,
+            max_order,
+        } = self.options.order
+        else {
+            return Err(Error::invalid("solver.order", "not the automatic order"));
+        };
+        let nu = self.options.subharmonic;
+        let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
+        let list = orders(h, nu, max_order);
+        solve_auto_with(&list, nu, tolerance, |n| series.system(n, nu, t_c)?.solve())
     }
 
     fn fixed(

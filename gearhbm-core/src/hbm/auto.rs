@@ -1,33 +1,80 @@
-//! Automatic choice of the harmonic order (MODEL.md section 5).
+//! Automatic choice of the harmonic order (docs/performance.md "Automatic order").
+//!
+//! Orders double from a start that the natural frequency sets. With the changes
+//! `c_N = max_{n=0..4} |Δ_N(A_n − iB_n) − Δ_{N/2}(A_n − iB_n)| / |δ_1|` of two
+//! successive steps, the observed ratio `r = c_{N/2} / c_N` says how fast the solution
+//! converges; the error of `Δ_N` is estimated as
+//!
+//! ```text
+//! e_N = c_N / (min(r, R_MAX) − 1)   if r > 2 (the asymptotic regime),   e_N = c_N otherwise,
+//! ```
+//!
+//! and the order stops at the first `N` with `e_N` below the tolerance. With convergence
+//! `N^{−p}` the error of `Δ_N` is `c_N / (2^p − 1)`; variant E converges as `N^{−3}`
+//! (`r → 8`) once `N` is past the harmonic of the natural frequency, and `R_MAX = 4`
+//! (that is, `p ≥ 2` credited at most) keeps `e_N` above the error where `r` is still
+//! settling. Before the asymptotic regime (`r ≤ 2`) the change itself is the estimate.
+//!
+//! When the ratio is stable over three steps (`|log₂ r − log₂ r_prev| < 1/2`), the
+//! result is Richardson-extrapolated, `Δ_N + (Δ_N − Δ_{N/2})/(r̂ − 1)` with
+//! `r̂ = min(r, r_prev, 8)`, on harmonics `0..=N/2`; `e_N` (an estimate for `Δ_N`)
+//! stays the reported estimate, an upper bound for the extrapolated value wherever the
+//! extrapolation helps, as it did on every case measured.
 
 use alloc::vec::Vec;
 
-use super::operator::HarmonicOperator;
 use crate::error::Result;
 use crate::series::Series;
 
 /// Mesh orders compared by the error estimate: 0..=4.
 pub const COMPARED_ORDERS: usize = 4;
-/// First order tried.
-pub const FIRST_ORDER: usize = 8;
+/// The smallest first order.
+pub const MIN_FIRST_ORDER: usize = 4;
+/// Largest convergence ratio credited to the error estimate (`p = 2`).
+pub const R_MAX: f64 = 4.0;
+/// Largest ratio used by the Richardson extrapolation (`p = 3`, variant E's rate).
+pub const R_EXTRAPOLATION_MAX: f64 = 8.0;
+/// Largest difference of `log₂ r` between two steps for the ratio to count as stable.
+pub const STABLE_LOG2_RATIO: f64 = 0.5;
 
 /// The result of the automatic order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AutoOrder {
-    /// `δ` at the order used.
+    /// `δ` at the order used (Richardson-extrapolated when `extrapolated`).
     pub dte: Series,
-    /// The order used (the higher of the last two compared).
+    /// The order used (the highest tried).
     pub order: usize,
-    /// `max_{n=0..4} |Δ(A_n − iB_n)| / |δ_1|` between the last two orders.
+    /// The estimate `e_N` of the relative error of mesh orders 0..4 (module docs).
     pub error_estimate: f64,
+    /// The observed ratio `r = c_{N/2}/c_N` at the order used, when three orders were
+    /// compared.
+    pub observed_ratio: Option<f64>,
+    /// Whether `dte` is the Richardson extrapolation.
+    pub extrapolated: bool,
     /// Whether the estimate fell below the tolerance before the maximum order.
     pub converged: bool,
 }
 
-/// Orders tried: 8, 16, 32, … ≤ `max_order`, then `max_order` if not a power of two.
-pub fn orders(max_order: usize) -> Vec<usize> {
+/// Harmonic `t_c f_n` of the natural frequency `f_n = sqrt(k_m/m_e)/(2π)` (Hz) in mesh
+/// harmonics at mesh period `t_c` (s).
+pub fn natural_harmonic(k_m: f64, m_e: f64, t_c: f64) -> f64 {
+    libm::sqrt(k_m / m_e) / core::f64::consts::TAU * t_c
+}
+
+/// The orders tried for ϑ-harmonic `h = ν t_c f_n` of the natural frequency: powers of
+/// two from the first `≥ max(4ν, h/2)`, then `max_order` if not a power of two; the first
+/// is lowered so that at least two orders are compared.
+pub fn orders(natural_theta_harmonic: f64, nu: usize, max_order: usize) -> Vec<usize> {
+    let want = (0.5 * natural_theta_harmonic).max((MIN_FIRST_ORDER * nu.max(1)) as f64);
+    let mut first = MIN_FIRST_ORDER;
+    while (first as f64) < want && first <= max_order / 4 {
+        first *= 2;
+    }
+    while first > 1 && first * 2 > max_order {
+        first /= 2;
+    }
     let mut v = Vec::new();
-    let mut n = FIRST_ORDER;
+    let mut n = first.max(1);
     while n <= max_order {
         v.push(n);
         n *= 2;
@@ -53,32 +100,114 @@ pub fn change_estimate(prev: &Series, next: &Series, nu: usize) -> f64 {
     if scale > 0.0 { change / scale } else { change }
 }
 
-/// Solves at increasing orders with the leading blocks of `op` (variant E Galerkin at
-/// `max_order`) until the change estimate is below `tolerance`.
-pub fn solve_auto(op: &HarmonicOperator, t_c: f64, tolerance: f64) -> Result<AutoOrder> {
-    let list = orders(op.order);
+/// `Δ_N + (Δ_N − Δ_{N/2})/(r − 1)` on harmonics `0..=` those of `prev`.
+fn extrapolate(prev: &Series, next: &Series, r: f64) -> Series {
+    let f = 1.0 / (r - 1.0);
+    let mut out = next.clone();
+    out.mean += f * (next.mean - prev.mean);
+    for q in 0..prev.harmonics().min(next.harmonics()) {
+        out.cos[q] += f * (next.cos[q] - prev.cos[q]);
+        out.sin[q] += f * (next.sin[q] - prev.sin[q]);
+    }
+    out
+}
+
+/// Runs the rule over `orders` with `solve(n)` giving `δ` at order `n`, for subharmonic
+/// index `nu`, until the estimate is below `tolerance`.
+pub fn solve_auto_with(
+    orders: &[usize],
+    nu: usize,
+    tolerance: f64,
+    mut solve: impl FnMut(usize) -> Result<Series>,
+) -> Result<AutoOrder> {
     let mut prev: Option<Series> = None;
-    let mut last = AutoOrder {
-        dte: Series::zeros(0),
-        order: 0,
-        error_estimate: f64::INFINITY,
-        converged: false,
-    };
-    for n in list {
-        let dte = op.at_order(n, t_c).solve()?;
+    let mut change_prev: Option<f64> = None;
+    let mut ratio_prev: Option<f64> = None;
+    for &n in orders {
+        let dte = solve(n)?;
         if let Some(p) = &prev {
-            let est = change_estimate(p, &dte, op.subharmonic);
-            last = AutoOrder {
-                dte: dte.clone(),
-                order: n,
-                error_estimate: est,
-                converged: est < tolerance,
+            let c = change_estimate(p, &dte, nu);
+            let ratio = change_prev.map(|cp| if c > 0.0 { cp / c } else { f64::INFINITY });
+            let est = match ratio {
+                Some(r) if r > 2.0 => c / (r.min(R_MAX) - 1.0),
+                _ => c,
             };
-            if last.converged {
-                return Ok(last);
+            let stable = match (ratio, ratio_prev) {
+                (Some(r), Some(rp)) if r > 2.0 && rp > 2.0 && r.is_finite() && rp.is_finite() => {
+                    (libm::log2(r) - libm::log2(rp)).abs() < STABLE_LOG2_RATIO
+                }
+                _ => false,
+            };
+            let converged = est < tolerance;
+            if converged || n == *orders.last().unwrap_or(&n) {
+                let (dte, extrapolated) = if stable {
+                    let r = ratio.unwrap_or(R_EXTRAPOLATION_MAX);
+                    let rp = ratio_prev.unwrap_or(R_EXTRAPOLATION_MAX);
+                    (
+                        extrapolate(p, &dte, r.min(rp).min(R_EXTRAPOLATION_MAX)),
+                        true,
+                    )
+                } else {
+                    (dte, false)
+                };
+                return Ok(AutoOrder {
+                    dte,
+                    order: n,
+                    error_estimate: est,
+                    observed_ratio: ratio,
+                    extrapolated,
+                    converged,
+                });
             }
+            ratio_prev = ratio;
+            change_prev = Some(c);
         }
         prev = Some(dte);
     }
-    Ok(last)
+    // fewer than two orders: nothing compared
+    let dte = prev.unwrap_or_else(|| Series::zeros(0));
+    Ok(AutoOrder {
+        order: dte.harmonics(),
+        dte,
+        error_estimate: f64::INFINITY,
+        observed_ratio: None,
+        extrapolated: false,
+        converged: false,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn orders_start_at_the_natural_harmonic() {
+        assert_eq!(orders(0.5, 1, 256), [4, 8, 16, 32, 64, 128, 256]);
+        assert_eq!(orders(31.6, 1, 256), [16, 32, 64, 128, 256]);
+        assert_eq!(orders(31.6, 1, 100), [16, 32, 64, 100]);
+        // a start beyond the maximum still compares two orders
+        assert_eq!(orders(1000.0, 1, 16), [8, 16]);
+        assert_eq!(orders(0.5, 3, 256), [16, 32, 64, 128, 256]);
+    }
+
+    /// A sequence converging exactly as `N^{-3}` is extrapolated to its limit, and the
+    /// estimate bounds the error of `Δ_N`.
+    #[test]
+    fn estimate_and_extrapolation_on_a_model_sequence() {
+        let limit = 1.0;
+        let at = |n: usize| {
+            let mut s = Series::zeros(n);
+            s.cos[0] = 1.0;
+            s.cos[1] = limit + 0.5 / (n as f64).powi(3);
+            s
+        };
+        let a = solve_auto_with(&[4, 8, 16, 32, 64], 1, 1e-5, |n| Ok(at(n))).unwrap();
+        let err = (at(a.order).cos[1] - limit).abs();
+        assert!(a.converged && a.error_estimate >= err, "{a:?} err {err}");
+        assert!((a.observed_ratio.unwrap() - 8.0).abs() < 1e-9, "{a:?}");
+        assert!(
+            a.extrapolated && (a.dte.cos[1] - limit).abs() < 1e-12,
+            "{a:?}"
+        );
+    }
 }

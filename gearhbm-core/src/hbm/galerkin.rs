@@ -77,13 +77,7 @@ impl CoefficientSeries {
     pub fn operator(&self, model: &GearModel, order: usize, nu: usize) -> HarmonicOperator {
         let sub = |s: &Series| {
             let s = s.clone();
-            move |q: usize| {
-                if q.is_multiple_of(nu) {
-                    s.coef(q / nu)
-                } else {
-                    (0.0, 0.0)
-                }
-            }
+            move |q: usize| theta_coef(&s, q, nu)
         };
         HarmonicOperator::new(
             order,
@@ -97,6 +91,16 @@ impl CoefficientSeries {
                 c_deps: &sub(&self.c_deps),
             },
         )
+    }
+}
+
+/// ϑ-harmonic `q` of a series given in mesh harmonics, for subharmonic index `nu`: its
+/// mesh harmonic `q/ν` when `ν | q`, else zero.
+pub fn theta_coef(s: &Series, q: usize, nu: usize) -> (f64, f64) {
+    if q.is_multiple_of(nu) {
+        s.coef(q / nu)
+    } else {
+        (0.0, 0.0)
     }
 }
 

@@ -5,6 +5,7 @@
 pub mod auto;
 #[cfg(feature = "std")]
 pub mod collocation;
+pub mod exact;
 pub mod galerkin;
 pub mod linsolve;
 pub mod operator;

@@ -82,7 +82,7 @@ impl HarmonicOperator {
     /// `K_h` and rhs of order `n ≤ N` at mesh period `t_c`, built straight from the
     /// leading `(2n+1)` blocks. Valid when the coefficients do not depend on the order
     /// (variant E, Galerkin), since each entry of `P[X]` depends only on its row and
-    /// column: the automatic order uses it to solve at 8, 16, 32, … from one operator.
+    /// column.
     pub fn at_order(&self, n: usize, t_c: f64) -> HarmonicSystem {
         let n = n.min(self.order);
         let d = 2 * n + 1;
@@ -102,22 +102,6 @@ impl HarmonicOperator {
             subharmonic: self.subharmonic,
             matrix,
             rhs,
-        }
-    }
-
-    /// The operator of a lower order `n ≤ N`: the leading `(2n+1)` block. Valid when
-    /// the coefficients do not depend on the order (variant E, Galerkin), since each
-    /// entry of `P[X]` depends only on its row and column.
-    pub fn leading(&self, n: usize) -> HarmonicOperator {
-        let d = 2 * n.min(self.order) + 1;
-        HarmonicOperator {
-            order: n.min(self.order),
-            subharmonic: self.subharmonic,
-            m_e: self.m_e,
-            stiffness: self.stiffness.view((0, 0), (d, d)).into_owned(),
-            damping: self.damping.view((0, 0), (d, d)).into_owned(),
-            rhs_static: self.rhs_static.rows(0, d).into_owned(),
-            rhs_rate: self.rhs_rate.rows(0, d).into_owned(),
         }
     }
 }

@@ -1,0 +1,80 @@
+//! The automatic order's error estimate does not lie: on every example case with a
+//! profile stiffness (nasa-like, unequal, high-contact) and at speeds from 300 to
+//! 30,000 rpm, the estimate is at least the actual error against the time-domain
+//! reference, and the actual error is within the tolerance.
+//!
+//! Error measure: `max_{n=0..4} |δ_n − δ_n^ref| / |δ_1^ref|` with `δ_n = A_n − iB_n`, the
+//! scale of the estimate itself. The reference (shooting at default settings, 16th
+//! order Gauss–Legendre) agrees with an independent implementation to ≤ 4e-10, four
+//! orders below the errors compared here.
+
+use std::path::Path;
+
+use gearhbm::case::Case;
+use gearhbm::core::hbm::{Method, Order, SolverOptions, Variant};
+use gearhbm::core::series::Series;
+use gearhbm::core::solver::Solver;
+
+const CASES: [&str; 3] = ["nasa-like", "unequal", "high-contact"];
+const SPEEDS: [f64; 12] = [
+    300.0, 500.0, 700.0, 1000.0, 1500.0, 2000.0, 3000.0, 5000.0, 8000.0, 12000.0, 20000.0, 30000.0,
+];
+const TOLERANCE: f64 = 1e-4;
+
+fn error(x: &Series, reference: &Series) -> f64 {
+    (0..=4)
+        .map(|n| {
+            let (a, b) = x.coef(n);
+            let (ra, rb) = reference.coef(n);
+            (a - ra).hypot(b - rb)
+        })
+        .fold(0.0, f64::max)
+        / reference.amplitude(1)
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "36 time-domain references and automatic orders up to N = 128: run with --release"
+)]
+fn estimate_bounds_the_error_at_every_speed() {
+    let mut failures = Vec::new();
+    for case in CASES {
+        let file = format!("{}/examples/cases/{case}.toml", env!("CARGO_MANIFEST_DIR"));
+        let c = Case::load(Path::new(&file)).unwrap();
+        let reference = Solver::new(
+            &c.model,
+            SolverOptions::given(Method::Time, 8, Variant::Exact),
+        )
+        .unwrap();
+        let auto = Solver::new(
+            &c.model,
+            SolverOptions {
+                order: Order::Auto {
+                    tolerance: TOLERANCE,
+                    max_order: 256,
+                },
+                ..SolverOptions::default()
+            },
+        )
+        .unwrap();
+        for rpm in SPEEDS {
+            let r = reference.solve(rpm).unwrap().dte;
+            let a = auto.solve(rpm).unwrap();
+            let est = a.error_estimate.unwrap();
+            let err = error(&a.dte, &r);
+            println!(
+                "{case:>12} {rpm:>6} rpm: N = {:>3}, estimate {est:.2e}, error {err:.2e}, estimate/error {:.2}",
+                a.order,
+                est / err
+            );
+            if !(a.converged == Some(true) && est >= err && err <= TOLERANCE) {
+                failures.push(format!(
+                    "{case} {rpm} rpm: N {} est {est:e} err {err:e}",
+                    a.order
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
