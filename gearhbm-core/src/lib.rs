@@ -52,6 +52,8 @@ pub mod solution;
 pub mod solver;
 #[cfg(feature = "alloc")]
 pub mod stiffness;
+#[cfg(feature = "std")]
+pub mod sweep;
 #[cfg(feature = "alloc")]
 pub mod time;
 pub mod variant;

@@ -17,7 +17,7 @@
 //!
 //! When the ratio is stable over three steps (`|log₂ r − log₂ r_prev| < 1/2`), the
 //! result is Richardson-extrapolated, `Δ_N + (Δ_N − Δ_{N/2})/(r̂ − 1)` with
-//! `r̂ = min(r, r_prev, 8)`, on harmonics `0..=N/2`; `e_N` (an estimate for `Δ_N`)
+//! `r̂ = min(r, r_prev, 8)` (`Δ_{N/2}` zero-padded); `e_N` (an estimate for `Δ_N`)
 //! stays the reported estimate, an upper bound for the extrapolated value wherever the
 //! extrapolation helps, as it did on every case measured.
 
@@ -40,7 +40,7 @@ pub const STABLE_LOG2_RATIO: f64 = 0.5;
 /// The result of the automatic order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AutoOrder {
-    /// `δ` at the order used (Richardson-extrapolated when `extrapolated`).
+    /// `δ` at the order used (Richardson-extrapolated when `extrapolation` is given).
     pub dte: Series,
     /// The order used (the highest tried).
     pub order: usize,
@@ -49,8 +49,9 @@ pub struct AutoOrder {
     /// The observed ratio `r = c_{N/2}/c_N` at the order used, when three orders were
     /// compared.
     pub observed_ratio: Option<f64>,
-    /// Whether `dte` is the Richardson extrapolation.
-    pub extrapolated: bool,
+    /// When `dte` is the Richardson extrapolation `(1 + f) Δ_N − f Δ_prev`: the previous
+    /// order and `f`.
+    pub extrapolation: Option<(usize, f64)>,
     /// Whether the estimate fell below the tolerance before the maximum order.
     pub converged: bool,
 }
@@ -100,16 +101,11 @@ pub fn change_estimate(prev: &Series, next: &Series, nu: usize) -> f64 {
     if scale > 0.0 { change / scale } else { change }
 }
 
-/// `Δ_N + (Δ_N − Δ_{N/2})/(r − 1)` on harmonics `0..=` those of `prev`.
-fn extrapolate(prev: &Series, next: &Series, r: f64) -> Series {
-    let f = 1.0 / (r - 1.0);
-    let mut out = next.clone();
-    out.mean += f * (next.mean - prev.mean);
-    for q in 0..prev.harmonics().min(next.harmonics()) {
-        out.cos[q] += f * (next.cos[q] - prev.cos[q]);
-        out.sin[q] += f * (next.sin[q] - prev.sin[q]);
-    }
-    out
+/// `(1 + f) Δ_N − f Δ_prev` with `Δ_prev` zero-padded to the harmonics of `Δ_N`: one
+/// linear combination of the two solutions, so that every output linear in `Δ` (loads,
+/// friction) is the same combination of its values at the two orders.
+fn extrapolate(prev: &Series, next: &Series, f: f64) -> Series {
+    next.scaled(1.0 + f).add_scaled(-f, prev)
 }
 
 /// Runs the rule over `orders` with `solve(n)` giving `δ` at order `n`, for subharmonic
@@ -123,6 +119,7 @@ pub fn solve_auto_with(
     let mut prev: Option<Series> = None;
     let mut change_prev: Option<f64> = None;
     let mut ratio_prev: Option<f64> = None;
+    let mut prev_order = 0;
     for &n in orders {
         let dte = solve(n)?;
         if let Some(p) = &prev {
@@ -140,22 +137,20 @@ pub fn solve_auto_with(
             };
             let converged = est < tolerance;
             if converged || n == *orders.last().unwrap_or(&n) {
-                let (dte, extrapolated) = if stable {
+                let (dte, extrapolation) = if stable {
                     let r = ratio.unwrap_or(R_EXTRAPOLATION_MAX);
                     let rp = ratio_prev.unwrap_or(R_EXTRAPOLATION_MAX);
-                    (
-                        extrapolate(p, &dte, r.min(rp).min(R_EXTRAPOLATION_MAX)),
-                        true,
-                    )
+                    let f = 1.0 / (r.min(rp).min(R_EXTRAPOLATION_MAX) - 1.0);
+                    (extrapolate(p, &dte, f), Some((prev_order, f)))
                 } else {
-                    (dte, false)
+                    (dte, None)
                 };
                 return Ok(AutoOrder {
                     dte,
                     order: n,
                     error_estimate: est,
                     observed_ratio: ratio,
-                    extrapolated,
+                    extrapolation,
                     converged,
                 });
             }
@@ -163,6 +158,7 @@ pub fn solve_auto_with(
             change_prev = Some(c);
         }
         prev = Some(dte);
+        prev_order = n;
     }
     // fewer than two orders: nothing compared
     let dte = prev.unwrap_or_else(|| Series::zeros(0));
@@ -171,7 +167,7 @@ pub fn solve_auto_with(
         dte,
         error_estimate: f64::INFINITY,
         observed_ratio: None,
-        extrapolated: false,
+        extrapolation: None,
         converged: false,
     })
 }
@@ -206,7 +202,7 @@ mod tests {
         assert!(a.converged && a.error_estimate >= err, "{a:?} err {err}");
         assert!((a.observed_ratio.unwrap() - 8.0).abs() < 1e-9, "{a:?}");
         assert!(
-            a.extrapolated && (a.dte.cos[1] - limit).abs() < 1e-12,
+            a.extrapolation.is_some() && (a.dte.cos[1] - limit).abs() < 1e-12,
             "{a:?}"
         );
     }

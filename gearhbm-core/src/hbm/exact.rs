@@ -5,9 +5,11 @@
 //! coefficients of `X`), so the system of a larger order extends that of a smaller one:
 //! what has to be kept is the coefficient series, `O(N)` numbers, never the `(2N+1)²`
 //! matrices of the largest order allowed. The automatic order assembles `K_h` straight
-//! from these series at each order it tries.
+//! from these series at each order it tries; the doubling sequence of orders computes
+//! series that add up to at most twice the last.
 
 use alloc::sync::Arc;
+use alloc::vec::Vec;
 
 use super::galerkin::{CoefficientSeries, theta_coef};
 use super::operator::{HarmonicOperator, HarmonicSystem};
@@ -21,20 +23,27 @@ type Cell<T> = std::sync::RwLock<T>;
 #[cfg(not(feature = "std"))]
 type Cell<T> = core::cell::RefCell<T>;
 
-/// The exact series of `K`, `C` (to `2h` mesh harmonics) and `K ε`, `C ε′` (to `h`),
-/// grown by doubling when an order needs more. Thread-safe with feature `std`.
+/// The exact series of `K`, `C` (to `2h` mesh harmonics) and `K ε`, `C ε′` (to `h`), for
+/// `h` the powers of two that the orders asked for need, each computed once. Thread-safe
+/// with feature `std`.
+///
+/// Each request is served from the series of the smallest power of two `h ≥` the
+/// harmonics it needs, never from a larger one that happens to be cached: the quadrature
+/// of the damping's coefficients depends (at round-off) on the highest harmonic computed,
+/// and this keeps every result independent of what was solved before it (a sweep in
+/// parallel is bit-identical to the serial one, and to single solves).
 pub struct ExactSeries<'a> {
     model: &'a GearModel,
-    cell: Cell<Arc<CoefficientSeries>>,
+    cell: Cell<Vec<(usize, Arc<CoefficientSeries>)>>,
 }
 
 impl<'a> ExactSeries<'a> {
-    /// Nothing computed yet beyond the mean.
+    /// Nothing computed yet; refuses a model whose products cannot be formed.
     pub fn new(model: &'a GearModel) -> Result<Self> {
-        let s = CoefficientSeries::new(model, Variant::Exact, 0)?;
+        let s = CoefficientSeries::new(model, Variant::Exact, 1)?;
         Ok(ExactSeries {
             model,
-            cell: Cell::new(Arc::new(s)),
+            cell: Cell::new(alloc::vec![(1, Arc::new(s))]),
         })
     }
 
@@ -43,42 +52,33 @@ impl<'a> ExactSeries<'a> {
         self.model
     }
 
-    /// Mesh harmonics `h` that the cached series cover (`K`, `C` to `2h`).
-    fn cached(&self) -> Arc<CoefficientSeries> {
+    fn find(&self, h: usize) -> Option<Arc<CoefficientSeries>> {
         #[cfg(feature = "std")]
-        let s = self
+        let v = self
             .cell
             .read()
-            .unwrap_or_else(|poisoned| poisoned.into_inner())
-            .clone();
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         #[cfg(not(feature = "std"))]
-        let s = self.cell.borrow().clone();
-        s
+        let v = self.cell.borrow();
+        v.iter().find(|(k, _)| *k == h).map(|(_, s)| s.clone())
     }
 
-    /// The series to at least mesh harmonic `h` (`K`, `C` to `2h`). A larger request
-    /// recomputes them to `max(h, 2 h_cached)`, so a doubling sequence of orders costs at
-    /// most twice its last step.
+    /// The series to mesh harmonic `h.next_power_of_two()` (`K`, `C` to twice that).
     pub fn to_harmonic(&self, h: usize) -> Result<Arc<CoefficientSeries>> {
-        let s = self.cached();
-        if s.k_eps.harmonics() >= h {
+        let h = h.max(1).next_power_of_two();
+        if let Some(s) = self.find(h) {
             return Ok(s);
         }
-        let grown = h.max(2 * s.k_eps.harmonics());
-        let new = Arc::new(CoefficientSeries::new(self.model, Variant::Exact, grown)?);
+        let new = Arc::new(CoefficientSeries::new(self.model, Variant::Exact, h)?);
         #[cfg(feature = "std")]
-        {
-            let mut w = self
-                .cell
-                .write()
-                .unwrap_or_else(|poisoned| poisoned.into_inner());
-            if w.k_eps.harmonics() < grown {
-                *w = new.clone();
-            }
-        }
+        let mut v = self
+            .cell
+            .write()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
         #[cfg(not(feature = "std"))]
-        {
-            *self.cell.borrow_mut() = new.clone();
+        let mut v = self.cell.borrow_mut();
+        if !v.iter().any(|(k, _)| *k == h) {
+            v.push((h, new.clone()));
         }
         Ok(new)
     }

@@ -233,4 +233,4 @@ pub fn check_speed(key: &str, rpm: f64) -> Result<()> {
 }
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

@@ -1,0 +1,530 @@
+//! Whole speed sweeps from one eigendecomposition per harmonic order
+//! (docs/performance.md "Sweeps").
+//!
+//! `K_h` is quadratic in the fundamental `w = 2π/(ν t_c)` and the right-hand side is
+//! affine in it, so after one eigendecomposition of the linearised pencil
+//! ([`pencil::Pencil`]) every speed's `Δ`, and every output linear in `Δ`
+//! ([`outputs`]: DTE harmonics, mesh loads, friction forces), is a pole–residue sum:
+//! `O(poles × outputs)` per speed instead of a dense LU. The automatic order runs its
+//! rule ([`crate::hbm::auto`]) per speed exactly as [`crate::solver::Solver`] does, each
+//! order's solve replaced by the pole–residue sum of that order, so speeds that need
+//! different orders (low speeds need more) take them from the same set of
+//! decompositions, and the result equals the per-speed solve to round-off.
+//!
+//! Each order's decomposition is checked against direct solves at the lowest, middle and
+//! highest speed of the sweep; where the sums disagree by more than [`CHECK_TOLERANCE`]
+//! (defective or ill-conditioned eigenvectors) or the decomposition fails, that order
+//! falls back to a dense LU per speed. Speeds run in parallel (rayon) with
+//! deterministic per-speed work, so the result is bit-identical to the serial run.
+
+pub mod outputs;
+pub mod pencil;
+pub mod resonance;
+
+use alloc::boxed::Box;
+use alloc::string::{String, ToString};
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+use std::sync::OnceLock;
+
+use nalgebra::DVector;
+use num_complex::Complex64;
+use rayon::prelude::*;
+
+use crate::error::{Error, Result};
+use crate::hbm::auto::{AutoOrder, natural_harmonic, orders, solve_auto_with};
+use crate::hbm::exact::ExactSeries;
+use crate::hbm::galerkin::galerkin_operator;
+use crate::hbm::{HarmonicOperator, Method, Order, SolverOptions};
+use crate::loads::LoadSeries;
+use crate::model::{GearModel, check_speed};
+use crate::series::Series;
+use crate::solution::Solution;
+use crate::solver::Solver;
+use outputs::{Layout, OutputSpec, estimate_functional, functional};
+use pencil::{Functional, Pencil, Residues};
+
+/// Largest disagreement, relative to the largest value of each output series, between a
+/// pole–residue sum and the direct solve at a check speed before the order falls back to
+/// direct solves: four orders of magnitude below the automatic order's default tolerance,
+/// and far above the round-off of a well-conditioned decomposition (about 1e-13).
+pub const CHECK_TOLERANCE: f64 = 1e-8;
+
+/// What a sweep returns besides `δ`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SweepOptions {
+    /// ϑ-harmonics `H` of `δ`, the loads and the friction forces returned (harmonics of
+    /// the fundamental `1/(ν t_c)`; with `ν = 1` mesh orders).
+    pub harmonics: usize,
+    /// Whether the per-pair mesh loads and friction forces are returned.
+    pub loads: bool,
+    /// Speeds on all cores (rayon); the result is bit-identical either way.
+    pub parallel: bool,
+}
+
+impl Default for SweepOptions {
+    fn default() -> Self {
+        SweepOptions {
+            harmonics: 8,
+            loads: true,
+            parallel: true,
+        }
+    }
+}
+
+/// One speed of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepPoint {
+    /// The solution; its `dte` holds harmonics `0..=H` of the order-`N` solution
+    /// (`order` is `N`).
+    pub solution: Solution,
+    /// Mesh load `N_i` of each pair, N, harmonics `0..=H` (empty without `loads`).
+    pub loads: Vec<Series>,
+    /// Friction force `F_fi` of each pair, N, harmonics `0..=H` (empty without `loads`).
+    pub friction: Vec<Series>,
+}
+
+/// How one harmonic order was evaluated over the sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrderReport {
+    /// Order `N`.
+    pub order: usize,
+    /// `true`: pole–residue sums; `false`: a dense LU per speed (the decomposition failed
+    /// or its check did).
+    pub poles: bool,
+    /// Largest relative disagreement with the direct solves at the check speeds (`None`
+    /// when the decomposition failed).
+    pub check_error: Option<f64>,
+}
+
+/// The result of [`sweep`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// One point per speed, in the order given.
+    pub points: Vec<SweepPoint>,
+    /// The orders used, ascending.
+    pub orders: Vec<OrderReport>,
+}
+
+/// How one order is evaluated.
+enum Evaluation {
+    /// Pole–residue sums.
+    Poles(Box<Poles>),
+    /// Dense LU per speed.
+    Direct,
+}
+
+/// The decomposition of one order and the residues of its outputs.
+struct Poles {
+    pencil: Pencil,
+    estimate: Residues,
+    outputs: Residues,
+}
+
+/// One order, built on first use (or the reason it could not be).
+type Slot = OnceLock<core::result::Result<Arc<Level>, String>>;
+
+/// One order, prepared.
+struct Level {
+    op: HarmonicOperator,
+    estimate: Functional,
+    outputs: Functional,
+    evaluation: Evaluation,
+    report: OrderReport,
+}
+
+/// An order's values at one speed: `Δ`'s compared harmonics and the outputs, computed
+/// on demand.
+struct AtSpeed {
+    level: Arc<Level>,
+    /// Pole weights, or the solved `Δ` of the direct route.
+    state: State,
+}
+
+enum State {
+    Poles(Vec<Complex64>),
+    Direct(DVector<f64>),
+}
+
+/// Everything a sweep shares between speeds.
+struct Context<'a> {
+    model: &'a GearModel,
+    options: SolverOptions,
+    layout: Layout,
+    exact: Option<ExactSeries<'a>>,
+    /// Check speeds, rpm.
+    checks: Vec<f64>,
+    /// One slot per possible order (ascending).
+    levels: Vec<(usize, Slot)>,
+}
+
+/// Solves `model` at every speed of `speeds` (rpm) with `options` (any method; Galerkin
+/// and collocation by pole–residue sums, the automatic order included; fixed and time per
+/// speed), returning `δ` and, with [`SweepOptions::loads`], the loads and friction forces
+/// to harmonic `H`.
+pub fn sweep(
+    model: &GearModel,
+    options: &SolverOptions,
+    speeds: &[f64],
+    sweep: &SweepOptions,
+) -> Result<Sweep> {
+    options.validate()?;
+    for &rpm in speeds {
+        check_speed("speed_rpm", rpm)?;
+    }
+    let layout = Layout {
+        spec: OutputSpec {
+            harmonics: sweep.harmonics,
+            loads: sweep.loads,
+        },
+        pairs: model.pairs.len(),
+    };
+    match options.method {
+        Method::Galerkin | Method::Collocation => {}
+        Method::Fixed | Method::Time => return per_speed(model, options, speeds, sweep, &layout),
+    }
+    let exact = match options.order {
+        Order::Auto { .. } => Some(ExactSeries::new(model)?),
+        Order::Given(_) => None,
+    };
+    let ctx = Context {
+        model,
+        options: *options,
+        layout,
+        exact,
+        checks: check_speeds(speeds),
+        levels: possible_orders(options)
+            .into_iter()
+            .map(|n| (n, OnceLock::new()))
+            .collect(),
+    };
+    let run = |rpm: &f64| ctx.point(*rpm);
+    let points: Vec<SweepPoint> = if sweep.parallel {
+        speeds.par_iter().map(run).collect::<Result<_>>()?
+    } else {
+        speeds.iter().map(run).collect::<Result<_>>()?
+    };
+    let orders = ctx
+        .levels
+        .iter()
+        .filter_map(|(_, cell)| match cell.get() {
+            Some(Ok(l)) => Some(l.report.clone()),
+            _ => None,
+        })
+        .collect();
+    Ok(Sweep { points, orders })
+}
+
+/// The lowest, the middle and the highest speed.
+fn check_speeds(speeds: &[f64]) -> Vec<f64> {
+    let mut s: Vec<f64> = speeds.to_vec();
+    s.sort_by(f64::total_cmp);
+    let mut out: Vec<f64> = Vec::new();
+    for i in [0, s.len() / 2, s.len().saturating_sub(1)] {
+        if let Some(&v) = s.get(i)
+            && out.last() != Some(&v)
+        {
+            out.push(v);
+        }
+    }
+    out
+}
+
+/// Every order the options can use: the given one, or powers of two up to the maximum
+/// and the maximum.
+fn possible_orders(options: &SolverOptions) -> Vec<usize> {
+    match options.order {
+        Order::Given(n) => alloc::vec![n],
+        Order::Auto { max_order, .. } => {
+            let mut v = Vec::new();
+            let mut n = 1;
+            while n < max_order {
+                v.push(n);
+                n *= 2;
+            }
+            v.push(max_order);
+            v
+        }
+    }
+}
+
+impl Context<'_> {
+    /// The prepared order `n` (built on first use, by one thread).
+    fn level(&self, n: usize) -> Result<Arc<Level>> {
+        let slot =
+            self.levels.iter().find(|(m, _)| *m == n).ok_or_else(|| {
+                Error::invalid("solver.order", "an order outside the sweep's set")
+            })?;
+        slot.1
+            .get_or_init(|| self.build(n).map(Arc::new).map_err(|e| e.to_string()))
+            .clone()
+            .map_err(|e| Error::invalid("sweep", e))
+    }
+
+    fn operator(&self, n: usize) -> Result<HarmonicOperator> {
+        let nu = self.options.subharmonic;
+        match (&self.exact, self.options.method) {
+            (Some(ex), _) => ex.operator(n, nu),
+            (None, Method::Collocation) => Ok(crate::hbm::collocation::collocation_operator(
+                self.model,
+                n,
+                self.options.collocation_points(n),
+                nu,
+            )),
+            (None, _) => galerkin_operator(self.model, self.options.variant, n, nu),
+        }
+    }
+
+    fn build(&self, n: usize) -> Result<Level> {
+        let nu = self.options.subharmonic;
+        let op = self.operator(n)?;
+        let estimate = estimate_functional(n, nu);
+        let outputs = functional(self.model, &self.layout, n, nu)?;
+        let mut level = Level {
+            op,
+            estimate,
+            outputs,
+            evaluation: Evaluation::Direct,
+            report: OrderReport {
+                order: n,
+                poles: false,
+                check_error: None,
+            },
+        };
+        let Ok(pencil) = Pencil::new(&level.op) else {
+            return Ok(level);
+        };
+        let (Ok(estimate), Ok(outputs)) = (
+            pencil.residues(&level.estimate),
+            pencil.residues(&level.outputs),
+        ) else {
+            return Ok(level);
+        };
+        level.evaluation = Evaluation::Poles(Box::new(Poles {
+            pencil,
+            estimate,
+            outputs,
+        }));
+        let check = self.check(&level);
+        level.report.check_error = check;
+        if check.is_some_and(|e| e <= CHECK_TOLERANCE) {
+            level.report.poles = true;
+        } else {
+            level.evaluation = Evaluation::Direct;
+        }
+        Ok(level)
+    }
+
+    /// Largest relative disagreement of the pole–residue outputs with direct solves at
+    /// the check speeds (per output series, relative to its largest value); `None` when
+    /// no check speed could be solved directly.
+    fn check(&self, level: &Level) -> Option<f64> {
+        let Evaluation::Poles(p) = &level.evaluation else {
+            return None;
+        };
+        let (pencil, outputs) = (&p.pencil, &p.outputs);
+        let mut worst: Option<f64> = None;
+        let mut got = Vec::new();
+        for &rpm in &self.checks {
+            let (t_c, w) = self.periods(rpm);
+            let Ok(delta) = direct(&level.op, t_c) else {
+                continue;
+            };
+            let want = level.outputs.apply(w, &delta);
+            let Some(gamma) = pencil.weights(w) else {
+                return Some(f64::INFINITY);
+            };
+            pencil.evaluate(outputs, w, &gamma, &mut got);
+            let b = self.layout.block();
+            for j in 0..self.layout.series() {
+                let rows = j * b..(j + 1) * b;
+                let scale = want.rows(rows.start, b).amax();
+                let diff = rows
+                    .clone()
+                    .map(|r| (got[r] - want[r]).abs())
+                    .fold(0.0, f64::max);
+                let e = if scale > 0.0 { diff / scale } else { diff };
+                let e = if e.is_finite() { e } else { f64::INFINITY };
+                worst = Some(worst.map_or(e, |x: f64| x.max(e)));
+            }
+        }
+        worst
+    }
+
+    /// `t_c` (s) and the fundamental `w = 2π/(ν t_c)` (rad/s) at `rpm`.
+    fn periods(&self, rpm: f64) -> (f64, f64) {
+        let t_c = self.model.mesh_period_rpm(rpm);
+        let w = core::f64::consts::TAU / (self.options.subharmonic as f64 * t_c);
+        (t_c, w)
+    }
+
+    fn at_speed(&self, n: usize, rpm: f64) -> Result<AtSpeed> {
+        let level = self.level(n)?;
+        let (t_c, w) = self.periods(rpm);
+        let state = match &level.evaluation {
+            Evaluation::Poles(p) => {
+                State::Poles(p.pencil.weights(w).ok_or_else(|| Error::Singular {
+                    what: "K_h".into(),
+                    rcond: 0.0,
+                })?)
+            }
+            Evaluation::Direct => State::Direct(direct(&level.op, t_c)?),
+        };
+        Ok(AtSpeed { level, state })
+    }
+
+    /// One speed.
+    fn point(&self, rpm: f64) -> Result<SweepPoint> {
+        let (t_c, w) = self.periods(rpm);
+        let nu = self.options.subharmonic;
+        let (order, values, auto) = match self.options.order {
+            Order::Given(n) => (n, self.at_speed(n, rpm)?.outputs(w), None),
+            Order::Auto {
+                tolerance,
+                max_order,
+            } => {
+                let k_m = self.model.mean_mesh_stiffness();
+                let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
+                let list = orders(h, nu, max_order);
+                let mut seen: Vec<(usize, AtSpeed)> = Vec::new();
+                let a: AutoOrder = solve_auto_with(&list, nu, tolerance, |n| {
+                    let at = self.at_speed(n, rpm)?;
+                    let s = at.estimate(w);
+                    seen.push((n, at));
+                    Ok(s)
+                })?;
+                let find = |n: usize| seen.iter().find(|(m, _)| *m == n).map(|(_, a)| a);
+                let top = find(a.order)
+                    .ok_or_else(|| Error::invalid("solver.order", "order not evaluated"))?
+                    .outputs(w);
+                let values = match a.extrapolation {
+                    None => top,
+                    Some((prev, f)) => {
+                        let low = find(prev)
+                            .ok_or_else(|| Error::invalid("solver.order", "order not evaluated"))?
+                            .outputs(w);
+                        top.iter()
+                            .zip(&low)
+                            .map(|(x, y)| (1.0 + f) * x - f * y)
+                            .collect()
+                    }
+                };
+                (a.order, values, Some(a))
+            }
+        };
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(Error::Singular {
+                what: "K_h".into(),
+                rcond: 0.0,
+            });
+        }
+        let l = &self.layout;
+        let series = |j: usize| l.series_at(&values, j);
+        let pairs = if l.spec.loads { l.pairs } else { 0 };
+        Ok(SweepPoint {
+            solution: Solution {
+                speed_rpm: rpm,
+                mesh_period: t_c,
+                method: self.options.method,
+                variant: Some(self.options.variant)
+                    .filter(|_| self.options.method == Method::Galerkin),
+                order,
+                subharmonic: nu,
+                dte: series(0),
+                error_estimate: auto.as_ref().map(|a| a.error_estimate),
+                converged: auto.as_ref().map(|a| a.converged),
+                stability: None,
+            },
+            loads: (0..pairs).map(|i| series(1 + i)).collect(),
+            friction: (0..pairs).map(|i| series(1 + pairs + i)).collect(),
+        })
+    }
+}
+
+impl AtSpeed {
+    /// `Δ`'s harmonics `0..=4ν` (the rows the automatic order compares).
+    fn estimate(&self, w: f64) -> Series {
+        let v = match (&self.state, &self.level.evaluation) {
+            (State::Poles(g), Evaluation::Poles(p)) => {
+                let mut out = Vec::new();
+                p.pencil.evaluate(&p.estimate, w, g, &mut out);
+                out
+            }
+            (State::Direct(delta), _) => self.level.estimate.apply(w, delta).as_slice().to_vec(),
+            _ => Vec::new(),
+        };
+        Series::from_slice(&v)
+    }
+
+    /// Every output row.
+    fn outputs(&self, w: f64) -> Vec<f64> {
+        match (&self.state, &self.level.evaluation) {
+            (State::Poles(g), Evaluation::Poles(p)) => {
+                let mut out = Vec::new();
+                p.pencil.evaluate(&p.outputs, w, g, &mut out);
+                out
+            }
+            (State::Direct(delta), _) => self.level.outputs.apply(w, delta).as_slice().to_vec(),
+            _ => Vec::new(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;
+
+/// `Δ` by a dense LU at mesh period `t_c`.
+fn direct(op: &HarmonicOperator, t_c: f64) -> Result<DVector<f64>> {
+    let s = op.at(t_c);
+    crate::hbm::linsolve::solve_checked(s.matrix, &s.rhs, "K_h")
+}
+
+/// Fixed and time: one solve per speed, loads from [`LoadSeries`].
+fn per_speed(
+    model: &GearModel,
+    options: &SolverOptions,
+    speeds: &[f64],
+    sweep: &SweepOptions,
+    layout: &Layout,
+) -> Result<Sweep> {
+    let solver = Solver::new(model, *options)?;
+    let n = match options.order {
+        Order::Given(n) => n,
+        Order::Auto { max_order, .. } => max_order,
+    };
+    let loads = if layout.spec.loads {
+        Some(LoadSeries::new(model, n)?)
+    } else {
+        None
+    };
+    let h = layout.spec.harmonics;
+    let run = |rpm: &f64| -> Result<SweepPoint> {
+        let sol = solver.solve(*rpm)?;
+        let (l, f) = match &loads {
+            Some(ls) => (
+                ls.mesh_loads(&sol).iter().map(|s| s.truncated(h)).collect(),
+                ls.friction_forces(&sol)
+                    .iter()
+                    .map(|s| s.truncated(h))
+                    .collect(),
+            ),
+            None => (Vec::new(), Vec::new()),
+        };
+        let mut solution = sol;
+        solution.dte = solution.dte.truncated(h);
+        Ok(SweepPoint {
+            solution,
+            loads: l,
+            friction: f,
+        })
+    };
+    let points: Vec<SweepPoint> = if sweep.parallel {
+        speeds.par_iter().map(run).collect::<Result<_>>()?
+    } else {
+        speeds.iter().map(run).collect::<Result<_>>()?
+    };
+    Ok(Sweep {
+        points,
+        orders: Vec::new(),
+    })
+}

@@ -1,0 +1,345 @@
+//! `K_h` as a quadratic pencil in the fundamental `w = 2π/(ν t_c)` and its pole–residue
+//! form (docs/performance.md "Sweeps").
+//!
+//! With `K_h(w) = P[K] + w P[C]D − w² m_e diag(0, 1, 1, 4, 4, …)` and the right-hand side
+//! `r(w) = r_s + (ν w/2π) r_r`, column 0 of `K_h` (the mean unknown `A_0`) does not depend
+//! on `w` (`D` annihilates a constant, the mass term has no mean). Row 0 gives
+//! `A_0 = (r_0(w) − (a_0 + w a_1)·y)/k_00` for the other unknowns `y`, and eliminating it
+//! leaves
+//!
+//! ```text
+//! S(w) y = (S_0 + w S_1 + w² S_2) y = g_0 + w g_1,     S_2 = −m_e diag(1, 1, 4, 4, …, N², N²)
+//! ```
+//!
+//! with `S_2` invertible. In `s = w/ω_r` (`ω_r = sqrt(k_00/m_e)`, which brings the three
+//! terms to one scale) the companion matrix
+//! `L = [[0, I], [−S̃_2⁻¹S_0, −S̃_2⁻¹S̃_1]]` (`S̃_1 = ω_r S_1`, `S̃_2 = ω_r² S_2`) has
+//! `S(s)⁻¹ = [I 0] (s − L)⁻¹ [0; S̃_2⁻¹]`; with `L = V diag(μ_k) V⁻¹`:
+//!
+//! ```text
+//! y(s) = Σ_k φ_k (β⁰_k + s β¹_k) / (s − μ_k),    φ_k = V[0..2N, k],   β^j = V⁻¹ [0; S̃_2⁻¹ g̃_j]
+//! ```
+//!
+//! Any output `o = c(w) + G(w) Δ` affine in `w` (the DTE harmonics, the mesh loads and
+//! friction forces of docs/model.md §8) is then `c(s) + Σ_k (G⁰φ_k + s G¹φ_k) γ_k(s)`,
+//! `γ_k = (β⁰_k + s β¹_k)/(s − μ_k)`: per speed `O(poles × outputs)`. The poles come in
+//! conjugate pairs (a real pencil), so each pair is summed once as twice its real part.
+
+use alloc::vec::Vec;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+use crate::error::{Error, Result};
+use crate::hbm::HarmonicOperator;
+
+/// Outputs affine in `w`: `o(w) = c0 + w c1 + (g0 + w g1) Δ`, one row per output, over
+/// the unknowns `Δ = [A_0, A_1, B_1, …, A_N, B_N]`. Column 0 of `g1` must be zero (as
+/// it is for every output of docs/model.md §8: `D` annihilates the mean).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Functional {
+    /// Rows × `(2N+1)`.
+    pub g0: DMatrix<f64>,
+    /// Rows × `(2N+1)`, per unit `w` (rad/s).
+    pub g1: DMatrix<f64>,
+    /// Constant part.
+    pub c0: DVector<f64>,
+    /// Constant part per unit `w`.
+    pub c1: DVector<f64>,
+}
+
+impl Functional {
+    /// The unknowns themselves, rows `0..rows` of `Δ`.
+    pub fn unknowns(rows: usize, order: usize) -> Self {
+        let d = 2 * order + 1;
+        Functional {
+            g0: DMatrix::from_fn(rows, d, |r, c| if r == c { 1.0 } else { 0.0 }),
+            g1: DMatrix::zeros(rows, d),
+            c0: DVector::zeros(rows),
+            c1: DVector::zeros(rows),
+        }
+    }
+
+    /// Number of outputs.
+    pub fn rows(&self) -> usize {
+        self.g0.nrows()
+    }
+
+    /// The outputs at `w` for a solved `Δ` (the direct route).
+    pub fn apply(&self, w: f64, delta: &DVector<f64>) -> DVector<f64> {
+        &self.c0 + &self.c1 * w + (&self.g0 + &self.g1 * w) * delta
+    }
+
+    /// The rows `rows` stacked after those of `self`.
+    pub fn stack(&self, other: &Functional) -> Functional {
+        let stack = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
+            DMatrix::from_fn(a.nrows() + b.nrows(), a.ncols(), |r, c| {
+                if r < a.nrows() {
+                    a[(r, c)]
+                } else {
+                    b[(r - a.nrows(), c)]
+                }
+            })
+        };
+        let stack_v = |a: &DVector<f64>, b: &DVector<f64>| {
+            DVector::from_iterator(a.len() + b.len(), a.iter().chain(b.iter()).copied())
+        };
+        Functional {
+            g0: stack(&self.g0, &other.g0),
+            g1: stack(&self.g1, &other.g1),
+            c0: stack_v(&self.c0, &other.c0),
+            c1: stack_v(&self.c1, &other.c1),
+        }
+    }
+}
+
+/// The residues of one functional: `o(s) = c0 + s c1 + Re Σ_k w_k (ρ0_k + s ρ1_k) γ_k(s)`
+/// over the poles kept (one of each conjugate pair, weight 2; real poles weight 1).
+#[derive(Clone, Debug)]
+pub struct Residues {
+    rows: usize,
+    /// `ρ0`, pole-major: `rho0[k * rows + r]`.
+    rho0: Vec<Complex64>,
+    /// `ρ1`, pole-major.
+    rho1: Vec<Complex64>,
+    c0: Vec<f64>,
+    c1: Vec<f64>,
+}
+
+/// The eigendecomposition of one order's pencil.
+#[derive(Clone, Debug)]
+pub struct Pencil {
+    /// Order `N`.
+    pub order: usize,
+    /// Subharmonic index `ν`.
+    pub subharmonic: usize,
+    /// `ω_r`, rad/s: `s = w/ω_r`.
+    pub scale: f64,
+    /// Every eigenvalue `λ_k = ω_r μ_k` of the pencil, rad/s (values of the fundamental
+    /// `w` where `K_h` is singular), in conjugate pairs.
+    pub poles: Vec<Complex64>,
+    /// `φ_k` of every pole: `2N` rows (`A_1, B_1, …`), pole-major.
+    modes: Vec<Complex64>,
+    /// Indices of the poles summed (`Im μ ≥ 0`) and their weights.
+    kept: Vec<(usize, f64)>,
+    /// `β⁰`, `β¹` of every pole.
+    beta0: Vec<Complex64>,
+    beta1: Vec<Complex64>,
+    /// Elimination of the mean: `A_0 = x0c0 + s x0c1 + (x0g0 + s x0g1)·y`.
+    x0c: (f64, f64),
+    x0g0: Vec<f64>,
+    x0g1: Vec<f64>,
+}
+
+impl Pencil {
+    /// Eliminates the mean, linearises and decomposes. Refuses a zero mean stiffness, a
+    /// zero mass, and an eigendecomposition that does not converge.
+    pub fn new(op: &HarmonicOperator) -> Result<Self> {
+        let n_ord = op.order;
+        let n = 2 * n_ord;
+        let k00 = op.stiffness[(0, 0)];
+        if !(k00.is_finite() && k00 != 0.0 && op.m_e > 0.0 && op.m_e.is_finite()) {
+            return Err(Error::invalid(
+                "mesh.stiffness",
+                "the pencil needs a non-zero mean stiffness and a positive mass",
+            ));
+        }
+        let scale = libm::sqrt((k00 / op.m_e).abs());
+        let nu = op.subharmonic as f64;
+        let rate = nu / core::f64::consts::TAU;
+        // y-block of P[K], P[C]D with the mean eliminated; s-scaled.
+        let s0 = DMatrix::from_fn(n, n, |r, c| {
+            op.stiffness[(r + 1, c + 1)] - op.stiffness[(r + 1, 0)] * op.stiffness[(0, c + 1)] / k00
+        });
+        let s1 = DMatrix::from_fn(n, n, |r, c| {
+            scale
+                * (op.damping[(r + 1, c + 1)]
+                    - op.stiffness[(r + 1, 0)] * op.damping[(0, c + 1)] / k00)
+        });
+        // S̃_2 = −m_e ω_r² q², its inverse per row
+        let s2_inv: Vec<f64> = (0..n)
+            .map(|r| {
+                let q = (r / 2 + 1) as f64;
+                -1.0 / (op.m_e * scale * scale * q * q)
+            })
+            .collect();
+        let m = 2 * n;
+        let l = faer::Mat::<f64>::from_fn(m, m, |r, c| {
+            if r < n {
+                if c == r + n { 1.0 } else { 0.0 }
+            } else if c < n {
+                -s2_inv[r - n] * s0[(r - n, c)]
+            } else {
+                -s2_inv[r - n] * s1[(r - n, c - n)]
+            }
+        });
+        let eig = faer::linalg::solvers::Eigen::new_from_real(l.as_ref()).map_err(|_| {
+            Error::invalid(
+                "solver.order",
+                "the eigendecomposition of the harmonic pencil did not converge",
+            )
+        })?;
+        let u = eig.U();
+        let mu: Vec<Complex64> = (0..m).map(|k| eig.S()[k]).collect();
+        // right-hand side in y: g(w) = g0 + w g1, scaled to s
+        let r0 = (op.rhs_static[0], rate * op.rhs_rate[0]);
+        let g0: Vec<f64> = (0..n)
+            .map(|r| op.rhs_static[r + 1] - op.stiffness[(r + 1, 0)] * r0.0 / k00)
+            .collect();
+        let g1: Vec<f64> = (0..n)
+            .map(|r| scale * (rate * op.rhs_rate[r + 1] - op.stiffness[(r + 1, 0)] * r0.1 / k00))
+            .collect();
+        let rhs = faer::Mat::<Complex64>::from_fn(m, 2, |r, c| {
+            if r < n {
+                Complex64::new(0.0, 0.0)
+            } else {
+                let g = if c == 0 { g0[r - n] } else { g1[r - n] };
+                Complex64::new(s2_inv[r - n] * g, 0.0)
+            }
+        });
+        let lu = u.partial_piv_lu();
+        let beta = faer::linalg::solvers::Solve::solve(&lu, rhs.as_ref());
+        let mut modes = Vec::with_capacity(m * n);
+        for k in 0..m {
+            for r in 0..n {
+                modes.push(u[(r, k)]);
+            }
+        }
+        let beta0: Vec<Complex64> = (0..m).map(|k| beta[(k, 0)]).collect();
+        let beta1: Vec<Complex64> = (0..m).map(|k| beta[(k, 1)]).collect();
+        if beta0
+            .iter()
+            .chain(&beta1)
+            .chain(&modes)
+            .any(|z| !z.is_finite())
+        {
+            return Err(Error::Singular {
+                what: "eigenvectors of the harmonic pencil".into(),
+                rcond: 0.0,
+            });
+        }
+        let kept = conjugate_halves(&mu)?;
+        Ok(Pencil {
+            order: n_ord,
+            subharmonic: op.subharmonic,
+            scale,
+            poles: mu.iter().map(|z| z * scale).collect(),
+            modes,
+            kept,
+            beta0,
+            beta1,
+            x0c: (r0.0 / k00, scale * r0.1 / k00),
+            x0g0: (0..n).map(|c| -op.stiffness[(0, c + 1)] / k00).collect(),
+            x0g1: (0..n)
+                .map(|c| -scale * op.damping[(0, c + 1)] / k00)
+                .collect(),
+        })
+    }
+
+    /// The residues of `f` (over `Δ` of this order).
+    pub fn residues(&self, f: &Functional) -> Result<Residues> {
+        let n = 2 * self.order;
+        let rows = f.rows();
+        if f.g0.ncols() != n + 1 || f.g1.ncols() != n + 1 {
+            return Err(Error::invalid(
+                "sweep",
+                "a functional of another order than the pencil's",
+            ));
+        }
+        if f.g1.column(0).iter().any(|&v| v != 0.0) {
+            return Err(Error::invalid(
+                "sweep",
+                "an output whose rate part depends on the mean unknown",
+            ));
+        }
+        // In y and s: G0y = g0[:,1:] + g0[:,0] x0g0, G1y = ω_r g1[:,1:] + g0[:,0] x0g1,
+        // constants c0 + g0[:,0] x0c0, ω_r c1 + g0[:,0] x0c1.
+        let g0y = DMatrix::from_fn(rows, n, |r, c| {
+            f.g0[(r, c + 1)] + f.g0[(r, 0)] * self.x0g0[c]
+        });
+        let g1y = DMatrix::from_fn(rows, n, |r, c| {
+            self.scale * f.g1[(r, c + 1)] + f.g0[(r, 0)] * self.x0g1[c]
+        });
+        let mut rho0 = Vec::with_capacity(self.kept.len() * rows);
+        let mut rho1 = Vec::with_capacity(self.kept.len() * rows);
+        for &(k, weight) in &self.kept {
+            let phi = &self.modes[k * n..(k + 1) * n];
+            for r in 0..rows {
+                let mut a = Complex64::new(0.0, 0.0);
+                let mut b = Complex64::new(0.0, 0.0);
+                for (c, p) in phi.iter().enumerate() {
+                    a += p * g0y[(r, c)];
+                    b += p * g1y[(r, c)];
+                }
+                rho0.push(a * weight);
+                rho1.push(b * weight);
+            }
+        }
+        Ok(Residues {
+            rows,
+            rho0,
+            rho1,
+            c0: (0..rows)
+                .map(|r| f.c0[r] + f.g0[(r, 0)] * self.x0c.0)
+                .collect(),
+            c1: (0..rows)
+                .map(|r| self.scale * f.c1[r] + f.g0[(r, 0)] * self.x0c.1)
+                .collect(),
+        })
+    }
+
+    /// `γ_k(s)` of the poles kept, at the fundamental `w` (rad/s); `None` when `w` is a
+    /// pole to round-off (an undamped resonance: `K_h` is singular there).
+    pub fn weights(&self, w: f64) -> Option<Vec<Complex64>> {
+        let s = w / self.scale;
+        let mut out = Vec::with_capacity(self.kept.len());
+        for &(k, _) in &self.kept {
+            let mu = self.poles[k] / self.scale;
+            let d = Complex64::new(s, 0.0) - mu;
+            if d.norm() <= 1e-13 * mu.norm().max(s.abs()) {
+                return None;
+            }
+            out.push((self.beta0[k] + self.beta1[k] * s) / d);
+        }
+        Some(out)
+    }
+
+    /// The outputs of `res` at `w` with the weights of [`Pencil::weights`] at that `w`.
+    pub fn evaluate(&self, res: &Residues, w: f64, gamma: &[Complex64], out: &mut Vec<f64>) {
+        let s = w / self.scale;
+        let rows = res.rows;
+        out.clear();
+        out.extend((0..rows).map(|r| res.c0[r] + s * res.c1[r]));
+        for (k, g) in gamma.iter().enumerate() {
+            let base = k * rows;
+            for (r, o) in out.iter_mut().enumerate() {
+                let z = (res.rho0[base + r] + res.rho1[base + r] * s) * g;
+                *o += z.re;
+            }
+        }
+    }
+}
+
+/// The poles with `Im μ ≥ 0`, each conjugate pair once with weight 2 and real poles with
+/// weight 1; refuses a spectrum that is not closed under conjugation (it would make the
+/// sum complex).
+fn conjugate_halves(mu: &[Complex64]) -> Result<Vec<(usize, f64)>> {
+    let mut kept = Vec::new();
+    let (mut upper, mut lower) = (0usize, 0usize);
+    for (k, z) in mu.iter().enumerate() {
+        if z.im > 0.0 {
+            kept.push((k, 2.0));
+            upper += 1;
+        } else if z.im == 0.0 {
+            kept.push((k, 1.0));
+        } else {
+            lower += 1;
+        }
+    }
+    if upper != lower {
+        return Err(Error::invalid(
+            "sweep",
+            "the pencil's eigenvalues are not in conjugate pairs",
+        ));
+    }
+    Ok(kept)
+}

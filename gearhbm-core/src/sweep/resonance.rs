@@ -1,0 +1,1 @@
+//! Resonances of the parametrically excited pair from the poles of the harmonic pencil.

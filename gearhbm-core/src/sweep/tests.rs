@@ -1,0 +1,117 @@
+use super::*;
+use crate::hbm::Variant;
+use crate::model::GearInput;
+use crate::model::tests::{nasa_input, unequal_input};
+
+/// Largest difference between two series relative to the largest coefficient of `b`.
+fn rel(a: &Series, b: &Series) -> f64 {
+    let (va, vb) = (a.to_vec(), b.to_vec());
+    let scale = vb.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    va.iter()
+        .zip(&vb)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+        / scale
+}
+
+/// The sweep against per-speed solves: `Solver::solve` and `LoadSeries`, truncated to `H`.
+fn compare(input: &GearInput, options: SolverOptions, speeds: &[f64], h: usize) -> f64 {
+    let model = GearModel::new(input).unwrap();
+    let s = sweep(
+        &model,
+        &options,
+        speeds,
+        &SweepOptions {
+            harmonics: h,
+            loads: true,
+            parallel: false,
+        },
+    )
+    .unwrap();
+    let solver = Solver::new(&model, options).unwrap();
+    let mut worst: f64 = 0.0;
+    for (p, &rpm) in s.points.iter().zip(speeds) {
+        let d = solver.solve(rpm).unwrap();
+        assert_eq!(p.solution.order, d.order, "order at {rpm} rpm");
+        let est = (p.solution.error_estimate, d.error_estimate);
+        if let (Some(a), Some(b)) = est {
+            assert!((a - b).abs() <= 1e-6 * b, "estimate at {rpm}: {a} vs {b}");
+        }
+        worst = worst.max(rel(&p.solution.dte, &d.dte.truncated(h)));
+        let ls = LoadSeries::new(&model, d.order).unwrap();
+        for (a, b) in p.loads.iter().zip(ls.mesh_loads(&d)) {
+            worst = worst.max(rel(a, &b.truncated(h)));
+        }
+        for (a, b) in p.friction.iter().zip(ls.friction_forces(&d)) {
+            worst = worst.max(rel(a, &b.truncated(h)));
+        }
+    }
+    assert!(s.orders.iter().all(|o| o.poles), "{:?}", s.orders);
+    worst
+}
+
+/// The automatic order by pole–residue sums picks the same orders as the per-speed rule
+/// and reproduces its `δ`, loads and friction forces to round-off (1e-13 expected for a
+/// well-conditioned decomposition; 1e-9 leaves room for the conditioning of `K_h` near
+/// the natural frequency, which both routes share).
+#[test]
+fn auto_sweep_equals_per_speed_solves() {
+    let speeds = [2600.0, 7000.0, 12000.0];
+    let e = compare(&nasa_input(), SolverOptions::default(), &speeds, 8);
+    assert!(e < 1e-9, "{e:e}");
+}
+
+/// The same at low speeds, where the orders reach 64–128 (poles up to 512).
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "dense solves at N = 128 take seconds unoptimised: run with --release"
+)]
+fn auto_sweep_equals_per_speed_solves_at_low_speed() {
+    let speeds = [300.0, 450.0, 700.0, 1000.0, 1700.0];
+    let e = compare(&nasa_input(), SolverOptions::default(), &speeds, 8);
+    assert!(e < 1e-9, "{e:e}");
+    let e = compare(&unequal_input(), SolverOptions::default(), &speeds, 8);
+    assert!(e < 1e-9, "{e:e}");
+}
+
+/// A given order, a pair with `b ≠ 0` and a static transmission error (the forcing and
+/// the loads' `ε` terms are affine in `w`).
+#[test]
+fn given_order_with_static_error_equals_per_speed_solves() {
+    let mut input = unequal_input();
+    input.static_error = Some((
+        alloc::vec![0.0, 0.3, 0.7],
+        alloc::vec![0.0, 2.0e-6, -1.0e-6],
+    ));
+    let options = SolverOptions::given(Method::Galerkin, 24, Variant::Exact);
+    let e = compare(&input, options, &[800.0, 3000.0, 9000.0], 6);
+    assert!(e < 1e-9, "{e:e}");
+    let options = SolverOptions::given(Method::Galerkin, 12, Variant::Truncated);
+    let e = compare(&input, options, &[800.0, 3000.0, 9000.0], 6);
+    assert!(e < 1e-9, "{e:e}");
+}
+
+/// Speeds in parallel give the serial result bit for bit.
+#[test]
+fn parallel_is_bit_identical() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let speeds = crate::solver::speed_grid(3000.0, 9000.0, 12);
+    let run = |parallel| {
+        sweep(
+            &model,
+            &SolverOptions::default(),
+            &speeds,
+            &SweepOptions {
+                parallel,
+                ..SweepOptions::default()
+            },
+        )
+        .unwrap()
+    };
+    let (a, b) = (run(true), run(false));
+    for (x, y) in a.points.iter().zip(&b.points) {
+        assert!(x == y, "{} rpm differs", x.solution.speed_rpm);
+    }
+    assert_eq!(a.orders, b.orders);
+}
