@@ -21,9 +21,17 @@
 //! ```
 //!
 //! Any output `o = c(w) + G(w) Δ` affine in `w` (the DTE harmonics, the mesh loads and
-//! friction forces of docs/model.md §8) is then `c(s) + Σ_k (G⁰φ_k + s G¹φ_k) γ_k(s)`,
-//! `γ_k = (β⁰_k + s β¹_k)/(s − μ_k)`: per speed `O(poles × outputs)`. The poles come in
-//! conjugate pairs (a real pencil), so each pair is summed once as twice its real part.
+//! friction forces of docs/model.md §8) is then
+//! `c(s) + Σ_k (ρ⁰_k + s ρ¹_k)(β⁰_k + s β¹_k)/(s − μ_k)` with `ρ^j_k = G^j φ_k`; dividing
+//! the quadratic numerator by `s − μ_k` leaves
+//!
+//! ```text
+//! o(s) = C_0 + s C_1 + Σ_k R_k / (s − μ_k),    R_k = (ρ⁰_k + μ_k ρ¹_k)(β⁰_k + μ_k β¹_k)
+//! ```
+//!
+//! (the polynomial parts summed into `C_0`, `C_1` once): per speed one complex reciprocal
+//! per pole and one complex product per pole and output. The poles come in conjugate
+//! pairs (a real pencil), so each pair is summed once as twice its real part.
 
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};
@@ -92,15 +100,13 @@ impl Functional {
     }
 }
 
-/// The residues of one functional: `o(s) = c0 + s c1 + Re Σ_k w_k (ρ0_k + s ρ1_k) γ_k(s)`
-/// over the poles kept (one of each conjugate pair, weight 2; real poles weight 1).
+/// The residues of one functional: `o(s) = C_0 + s C_1 + Re Σ_k R_k/(s − μ_k)` over the
+/// poles kept (one of each conjugate pair with its residue doubled; real poles once).
 #[derive(Clone, Debug)]
 pub struct Residues {
     rows: usize,
-    /// `ρ0`, pole-major: `rho0[k * rows + r]`.
-    rho0: Vec<Complex64>,
-    /// `ρ1`, pole-major.
-    rho1: Vec<Complex64>,
+    /// `R_k`, pole-major: `r[k * rows + row]`.
+    r: Vec<Complex64>,
     c0: Vec<f64>,
     c1: Vec<f64>,
 }
@@ -259,36 +265,41 @@ impl Pencil {
         let g1y = DMatrix::from_fn(rows, n, |r, c| {
             self.scale * f.g1[(r, c + 1)] + f.g0[(r, 0)] * self.x0g1[c]
         });
-        let mut rho0 = Vec::with_capacity(self.kept.len() * rows);
-        let mut rho1 = Vec::with_capacity(self.kept.len() * rows);
+        let mut res = Vec::with_capacity(self.kept.len() * rows);
+        let mut c0: Vec<f64> = (0..rows)
+            .map(|r| f.c0[r] + f.g0[(r, 0)] * self.x0c.0)
+            .collect();
+        let mut c1: Vec<f64> = (0..rows)
+            .map(|r| self.scale * f.c1[r] + f.g0[(r, 0)] * self.x0c.1)
+            .collect();
         for &(k, weight) in &self.kept {
             let phi = &self.modes[k * n..(k + 1) * n];
+            let mu = self.poles[k] / self.scale;
+            let (b0, b1) = (self.beta0[k], self.beta1[k]);
             for r in 0..rows {
-                let mut a = Complex64::new(0.0, 0.0);
-                let mut b = Complex64::new(0.0, 0.0);
+                let mut rho0 = Complex64::new(0.0, 0.0);
+                let mut rho1 = Complex64::new(0.0, 0.0);
                 for (c, p) in phi.iter().enumerate() {
-                    a += p * g0y[(r, c)];
-                    b += p * g1y[(r, c)];
+                    rho0 += p * g0y[(r, c)];
+                    rho1 += p * g1y[(r, c)];
                 }
-                rho0.push(a * weight);
-                rho1.push(b * weight);
+                // (ρ0 + sρ1)(β0 + sβ1)/(s − μ) = cs + (b + cμ) + R/(s − μ)
+                let (qa, qb, qc) = (rho0 * b0, rho0 * b1 + rho1 * b0, rho1 * b1);
+                c0[r] += weight * (qb + qc * mu).re;
+                c1[r] += weight * qc.re;
+                res.push((qa + qb * mu + qc * mu * mu) * weight);
             }
         }
         Ok(Residues {
             rows,
-            rho0,
-            rho1,
-            c0: (0..rows)
-                .map(|r| f.c0[r] + f.g0[(r, 0)] * self.x0c.0)
-                .collect(),
-            c1: (0..rows)
-                .map(|r| self.scale * f.c1[r] + f.g0[(r, 0)] * self.x0c.1)
-                .collect(),
+            r: res,
+            c0,
+            c1,
         })
     }
 
-    /// `γ_k(s)` of the poles kept, at the fundamental `w` (rad/s); `None` when `w` is a
-    /// pole to round-off (an undamped resonance: `K_h` is singular there).
+    /// `1/(s − μ_k)` of the poles kept at the fundamental `w` (rad/s); `None` when `w`
+    /// is a pole to round-off (an undamped resonance: `K_h` is singular there).
     pub fn weights(&self, w: f64) -> Option<Vec<Complex64>> {
         let s = w / self.scale;
         let mut out = Vec::with_capacity(self.kept.len());
@@ -298,22 +309,21 @@ impl Pencil {
             if d.norm() <= 1e-13 * mu.norm().max(s.abs()) {
                 return None;
             }
-            out.push((self.beta0[k] + self.beta1[k] * s) / d);
+            out.push(d.inv());
         }
         Some(out)
     }
 
     /// The outputs of `res` at `w` with the weights of [`Pencil::weights`] at that `w`.
-    pub fn evaluate(&self, res: &Residues, w: f64, gamma: &[Complex64], out: &mut Vec<f64>) {
+    pub fn evaluate(&self, res: &Residues, w: f64, z: &[Complex64], out: &mut Vec<f64>) {
         let s = w / self.scale;
         let rows = res.rows;
         out.clear();
         out.extend((0..rows).map(|r| res.c0[r] + s * res.c1[r]));
-        for (k, g) in gamma.iter().enumerate() {
-            let base = k * rows;
-            for (r, o) in out.iter_mut().enumerate() {
-                let z = (res.rho0[base + r] + res.rho1[base + r] * s) * g;
-                *o += z.re;
+        for (k, zk) in z.iter().enumerate() {
+            let rk = &res.r[k * rows..(k + 1) * rows];
+            for (o, r) in out.iter_mut().zip(rk) {
+                *o += r.re * zk.re - r.im * zk.im;
             }
         }
     }
