@@ -298,6 +298,18 @@ impl Pencil {
         })
     }
 
+    /// The poles summed (one of each conjugate pair, `Im λ ≥ 0`), as indices into
+    /// [`Pencil::poles`].
+    pub fn kept(&self) -> impl Iterator<Item = usize> + '_ {
+        self.kept.iter().map(|&(k, _)| k)
+    }
+
+    /// `φ_k`: the mode of pole `k` on the unknowns `A_1, B_1, …, A_N, B_N`.
+    pub fn mode(&self, k: usize) -> &[Complex64] {
+        let n = 2 * self.order;
+        &self.modes[k * n..(k + 1) * n]
+    }
+
     /// `1/(s − μ_k)` of the poles kept at the fundamental `w` (rad/s); `None` when `w`
     /// is a pole to round-off (an undamped resonance: `K_h` is singular there).
     pub fn weights(&self, w: f64) -> Option<Vec<Complex64>> {

@@ -1,1 +1,0 @@
-//! Resonances of the parametrically excited pair from the poles of the harmonic pencil.

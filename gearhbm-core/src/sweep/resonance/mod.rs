@@ -1,0 +1,127 @@
+//! Resonances of the parametrically excited pair from the poles of the harmonic pencil
+//! ([`super::pencil`]).
+//!
+//! A pole `λ` of `K_h(w)` (a complex fundamental `w` where `K_h` is singular) with mode
+//! `φ` is a free periodic vibration of the pair: where `w` comes near `λ` the response
+//! grows as `1/(w − λ)`. For a time-invariant pair (constant `K`, `C`) harmonic `q` has
+//! the poles `w = (±ω_d + iζω)/q` and `(±ω_d − iζω)/q`, `ω_d = ω sqrt(1 − ζ²)`, so
+//!
+//! - the speed of a resonance is where the fundamental equals `|λ|` (`q|λ| = ω`, the
+//!   critical speed of [`crate::modes::critical_speeds`] for the SDOF frequency),
+//! - its mesh harmonic is the ϑ-harmonic `q` on which `φ` is largest, divided by `ν`,
+//! - its modal damping ratio is `Im λ / |λ|`.
+//!
+//! With a periodic stiffness the poles move and new ones appear: with `ν = 2` the odd
+//! ϑ-harmonics are the half-order (principal parametric) resonances near twice the
+//! natural frequency, where two real poles (`ζ = 0`) bound a band of parametric
+//! instability (no stable periodic response between them). A pole is reported only when
+//! its harmonic is at most `N/2` (the truncation at `N` moves the poles of the highest
+//! harmonics).
+
+use alloc::vec::Vec;
+use num_complex::Complex64;
+
+use super::pencil::Pencil;
+use crate::error::{Error, Result};
+use crate::hbm::auto::natural_harmonic;
+use crate::hbm::exact::ExactSeries;
+use crate::model::{GearModel, check_speed};
+
+/// Largest order [`resonances`] decomposes (a pencil of `4N = 1024` unknowns).
+pub const MAX_RESONANCE_ORDER: usize = 256;
+
+/// One resonance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Resonance {
+    /// Pinion speed where the fundamental equals `|λ|`, rpm.
+    pub speed_rpm: f64,
+    /// Mesh harmonic `q/ν` of the resonance (`0.5`: half the mesh frequency).
+    pub mesh_harmonic: f64,
+    /// ϑ-harmonic `q` on which the mode is largest.
+    pub harmonic: usize,
+    /// Subharmonic index `ν` of the pencil.
+    pub subharmonic: usize,
+    /// Modal damping ratio `Im λ / |λ|` (`0`: a boundary of parametric instability, or
+    /// an undamped mode).
+    pub damping_ratio: f64,
+    /// The pole `λ`, rad/s of the fundamental `2π/(ν t_c)`.
+    pub pole: Complex64,
+}
+
+/// The resonances of a decomposed pencil with fundamental in `[w_lo, w_hi]` (rad/s), as
+/// `(pole index, harmonic)`, harmonic at most `N/2`.
+pub fn resolved_poles(pencil: &Pencil, w_lo: f64, w_hi: f64) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    for k in pencil.kept() {
+        let l = pencil.poles[k];
+        if l.re <= 0.0 || l.norm() < w_lo || l.norm() > w_hi {
+            continue;
+        }
+        let phi = pencil.mode(k);
+        let mut best = (0usize, -1.0f64);
+        for q in 1..=pencil.order {
+            let e = phi[2 * q - 2].norm_sqr() + phi[2 * q - 1].norm_sqr();
+            if e > best.1 {
+                best = (q, e);
+            }
+        }
+        if best.0 >= 1 && 2 * best.0 <= pencil.order {
+            out.push((k, best.0));
+        }
+    }
+    out
+}
+
+/// The resonances of `model` between `from_rpm` and `to_rpm` from the Galerkin pencil
+/// (variant E) with subharmonic index `nu` (1: mesh harmonics; 2: also the half-order
+/// ones), at an order that resolves every harmonic whose resonance lies at or above
+/// `from_rpm` (twice the natural-frequency harmonic there), at most
+/// [`MAX_RESONANCE_ORDER`]. Sorted by speed.
+pub fn resonances(
+    model: &GearModel,
+    from_rpm: f64,
+    to_rpm: f64,
+    nu: usize,
+) -> Result<Vec<Resonance>> {
+    check_speed("from", from_rpm)?;
+    check_speed("to", to_rpm)?;
+    if to_rpm < from_rpm {
+        return Err(Error::invalid("to", "must be at least --from"));
+    }
+    if nu == 0 {
+        return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
+    }
+    let t_lo = model.mesh_period_rpm(from_rpm);
+    let h = natural_harmonic(model.mean_mesh_stiffness(), model.m_e, t_lo) * nu as f64;
+    let order = ((2.0 * h).ceil() as usize + 2)
+        .max(8 * nu)
+        .next_power_of_two()
+        .min(MAX_RESONANCE_ORDER);
+    let op = ExactSeries::new(model)?.operator(order, nu)?;
+    let pencil = Pencil::new(&op)?;
+    // fundamental w = 2π/(ν t_c), t_c ∝ 1/rpm
+    let w_of = |rpm: f64| core::f64::consts::TAU / (nu as f64 * model.mesh_period_rpm(rpm));
+    let rpm_of = |w: f64| {
+        let t_c = core::f64::consts::TAU / (nu as f64 * w);
+        model.mesh_period_rpm(1.0) / t_c
+    };
+    let mut out: Vec<Resonance> = resolved_poles(&pencil, w_of(from_rpm), w_of(to_rpm))
+        .into_iter()
+        .map(|(k, q)| {
+            let l = pencil.poles[k];
+            Resonance {
+                speed_rpm: rpm_of(l.norm()),
+                mesh_harmonic: q as f64 / nu as f64,
+                harmonic: q,
+                subharmonic: nu,
+                damping_ratio: l.im / l.norm(),
+                pole: l,
+            }
+        })
+        .collect();
+    out.sort_by(|a, b| a.speed_rpm.total_cmp(&b.speed_rpm));
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests;
