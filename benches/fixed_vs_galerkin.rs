@@ -88,7 +88,7 @@ fn galerkin(order: usize, variant: Variant, g: &GearInputs) -> Series {
             k.product(&series(&g.eps, hf), hf),
             c.product(&series(&g.deps, hf), hf),
         ),
-        Variant::Exact => (series(&g.q, hf), Series::zeros(hf)),
+        Variant::Exact => (series(&g.qk, hf), series(&g.qc, hf)),
     };
     let mut rhs_static = projection_vector(order, &|q| k_eps.coef(q));
     rhs_static[0] += g.f_e;

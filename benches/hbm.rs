@@ -26,7 +26,9 @@ use gearhbm::core::time::ShootingOptions;
 
 const CASE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cases/nasa-like.toml");
 /// Speeds of the per-speed comparison (auto HBM vs time vs scipy).
-const SPEEDS: [f64; 6] = [500.0, 1000.0, 2000.0, 3000.0, 4000.0, 6000.0];
+const SPEEDS: [f64; 9] = [
+    500.0, 1000.0, 1500.0, 2000.0, 3000.0, 4000.0, 6000.0, 10000.0, 20000.0,
+];
 /// Order of every `time` solve (harmonics reported).
 const TIME_ORDER: usize = 8;
 
@@ -248,27 +250,29 @@ fn print_calibration(cal: &[Calibrated]) {
     }
 }
 
-/// One speed at N = 5, 16, 64 (Solver prepared outside the loop).
+/// One speed through `Solver` (prepared outside the loop): the run-time Galerkin at
+/// N = 1..8, 16, 64 and the compile-time generated (fixed, prepared) solvers at N = 1..8.
 fn bench_orders(c: &mut Criterion, model: &GearModel) {
     let mut g = c.benchmark_group("solve_2000rpm_galerkin_exact");
-    for n in [5usize, 16, 64] {
+    for n in [1usize, 2, 3, 4, 5, 6, 7, 8, 16, 64] {
         let solver = Solver::new(model, galerkin(n)).unwrap();
-        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+        g.bench_with_input(BenchmarkId::new("galerkin", n), &n, |b, _| {
             b.iter(|| solver.solve(black_box(2000.0)).unwrap())
         });
+        if n <= 8 {
+            let fixed = Solver::new(
+                model,
+                SolverOptions {
+                    method: Method::Fixed,
+                    ..galerkin(n)
+                },
+            )
+            .unwrap();
+            g.bench_with_input(BenchmarkId::new("fixed", n), &n, |b, _| {
+                b.iter(|| fixed.solve(black_box(2000.0)).unwrap())
+            });
+        }
     }
-    // For comparison: the compile-time generated formulas at N = 5.
-    let fixed = Solver::new(
-        model,
-        SolverOptions {
-            method: Method::Fixed,
-            ..galerkin(5)
-        },
-    )
-    .unwrap();
-    g.bench_function("fixed_5", |b| {
-        b.iter(|| fixed.solve(black_box(2000.0)).unwrap())
-    });
     g.finish();
 }
 

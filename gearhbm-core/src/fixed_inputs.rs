@@ -4,7 +4,7 @@
 use alloc::format;
 
 use crate::error::{Error, Result};
-use crate::fixed::{self, FixedError, GearInputs, MAX_ORDER, MAX_PAIRS, SERIES_LEN};
+use crate::fixed::{self, FixedError, GearInputs, MAX_ORDER, MAX_PAIRS, PreparedGear, SERIES_LEN};
 use crate::hbm::{HarmonicSystem, Variant};
 use crate::model::GearModel;
 use crate::periodic::PeriodicFn;
@@ -66,8 +66,16 @@ pub fn gear_inputs(
         g.a[i] = p.a;
     }
     if let Some((e, de)) = &model.static_error {
-        fill(&mut g.eps, &series(e));
-        fill(&mut g.deps, &series(de));
+        match variant {
+            Variant::Truncated => {
+                fill(&mut g.eps, &series(e));
+                fill(&mut g.deps, &series(de));
+            }
+            Variant::Exact => {
+                fill(&mut g.qk, &model.k_total.mul(e)?.fourier(order));
+                fill(&mut g.qc, &model.c_total.mul(de)?.fourier(order));
+            }
+        }
     }
     g.b = model.b;
     g.m_e = model.m_e;
@@ -75,47 +83,28 @@ pub fn gear_inputs(
     Ok(g)
 }
 
-/// The inputs at mesh period `t_c`: `t_c` itself and, for variant E with a static error,
-/// the exact forcing `q = K ε + C ε′/t_c`.
-fn at_speed(
+/// [`gear_inputs`] with the speed-independent work of the generated solver done
+/// ([`fixed::prepare_gear`]): per speed only the scaled sum of `K_h`'s parts and the LU
+/// remain.
+pub fn prepare(
     model: &GearModel,
-    inputs: &GearInputs,
     variant: Variant,
     order: usize,
-    t_c: f64,
-) -> Result<GearInputs> {
-    let mut g = *inputs;
-    g.t_c = t_c;
-    if variant == Variant::Exact
-        && let Some((e, de)) = &model.static_error
-    {
-        let q = model
-            .k_total
-            .mul(e)?
-            .fourier(order)
-            .add_scaled(1.0 / t_c, &model.c_total.mul(de)?.fourier(order));
-        fill(&mut g.q, &q);
-    }
-    Ok(g)
+    nu: usize,
+) -> Result<PreparedGear> {
+    fixed::prepare_gear(order, variant, &gear_inputs(model, variant, order, nu)?).map_err(to_error)
 }
 
-/// Assembles and solves the fixed system at mesh period `t_c`; returns `K_h` with its
+/// Solves the prepared system at mesh period `t_c` (s); returns `K_h` with its
 /// right-hand side and `δ`.
-pub fn solve(
-    model: &GearModel,
-    inputs: &GearInputs,
-    variant: Variant,
-    order: usize,
-    t_c: f64,
-) -> Result<(HarmonicSystem, Series)> {
-    let g = at_speed(model, inputs, variant, order, t_c)?;
-    let sol = fixed::solve_gear(order, variant, &g).map_err(to_error)?;
+pub fn solve(prepared: &PreparedGear, t_c: f64) -> Result<(HarmonicSystem, Series)> {
+    let sol = prepared.solve(t_c).map_err(to_error)?;
     let d = sol.dim;
     let matrix = nalgebra::DMatrix::from_fn(d, d, |r, c| sol.matrix[r][c]);
     let rhs = nalgebra::DVector::from_column_slice(sol.rhs());
     Ok((
         HarmonicSystem {
-            order,
+            order: prepared.order(),
             subharmonic: 1,
             matrix,
             rhs,
@@ -124,17 +113,11 @@ pub fn solve(
     ))
 }
 
-/// `δ` alone at mesh period `t_c` (what a sweep needs): no conversion of `K_h`.
-pub fn solve_dte(
-    model: &GearModel,
-    inputs: &GearInputs,
-    variant: Variant,
-    order: usize,
-    t_c: f64,
-) -> Result<Series> {
-    let g = at_speed(model, inputs, variant, order, t_c)?;
-    let sol = fixed::solve_gear(order, variant, &g).map_err(to_error)?;
-    Ok(Series::from_slice(sol.delta()))
+/// `δ` alone at mesh period `t_c` (what a sweep needs): no copy of `K_h`.
+pub fn solve_dte(prepared: &PreparedGear, t_c: f64) -> Result<Series> {
+    let mut delta = [0.0; fixed::MAX_DIM];
+    let d = prepared.solve_into(t_c, &mut delta).map_err(to_error)?;
+    Ok(Series::from_slice(&delta[..d]))
 }
 
 fn to_error(e: FixedError) -> Error {

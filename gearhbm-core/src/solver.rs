@@ -21,8 +21,8 @@ enum Prepared<'a> {
     /// The automatic order: the exact series, grown to what the orders tried need, and
     /// the mean mesh stiffness `k_m` (N/m), whose natural frequency sets the first order.
     Auto(ExactSeries<'a>, f64),
-    /// Fixed-order generated formulas (inputs depend on the order only).
-    Fixed(alloc::boxed::Box<crate::fixed::GearInputs>),
+    /// Fixed-order generated formulas, prepared (the parts of `K_h` per power of `t_c`).
+    Fixed(alloc::boxed::Box<crate::fixed::PreparedGear>),
     /// Time-domain reference: nothing to prepare.
     Time,
 }
@@ -67,7 +67,7 @@ impl<'a> Solver<'a> {
                 }
             }
             (Method::Fixed, Order::Given(n)) => Prepared::Fixed(alloc::boxed::Box::new(
-                crate::fixed_inputs::gear_inputs(model, options.variant, n, nu)?,
+                crate::fixed_inputs::prepare(model, options.variant, n, nu)?,
             )),
             (Method::Time, Order::Given(_)) => Prepared::Time,
             (m, Order::Auto { .. }) => {
@@ -130,7 +130,7 @@ impl<'a> Solver<'a> {
             }
             (Prepared::Fixed(inputs), Order::Given(n)) => {
                 sol.order = n;
-                sol.dte = crate::fixed_inputs::solve_dte(self.model, inputs, o.variant, n, t_c)?;
+                sol.dte = crate::fixed_inputs::solve_dte(inputs, t_c)?;
             }
             (Prepared::Time, Order::Given(n)) => {
                 sol.order = n;
@@ -214,7 +214,9 @@ impl<'a> Solver<'a> {
                 series.system(a.order, self.options.subharmonic, t_c)
             }
             (Prepared::Operator(op), _) => Ok(op.at(t_c)),
-            (Prepared::Fixed(inputs), Order::Given(n)) => Ok(self.fixed(inputs, n, t_c)?.0),
+            (Prepared::Fixed(prepared), Order::Given(_)) => {
+                Ok(crate::fixed_inputs::solve(prepared, t_c)?.0)
+            }
             _ => Err(Error::invalid(
                 "solver.method",
                 "the time-domain reference has no harmonic matrix K_h; choose fixed, galerkin or collocation",
@@ -237,15 +239,6 @@ impl<'a> Solver<'a> {
         let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
         let list = orders(h, nu, max_order);
         solve_auto_with(&list, nu, tolerance, |n| series.system(n, nu, t_c)?.solve())
-    }
-
-    fn fixed(
-        &self,
-        inputs: &crate::fixed::GearInputs,
-        n: usize,
-        t_c: f64,
-    ) -> Result<(HarmonicSystem, Series)> {
-        crate::fixed_inputs::solve(self.model, inputs, self.options.variant, n, t_c)
     }
 
     /// Shooting: `δ` harmonics (ϑ-harmonic `q` = mesh harmonic `q/ν`) and stability.

@@ -54,7 +54,8 @@ fn random_inputs(seed: u64) -> GearInputs {
     }
     g.eps = r.series();
     g.deps = r.series();
-    g.q = r.series();
+    g.qk = r.series();
+    g.qc = r.series();
     g.b = 0.2 * r.next();
     g.m_e = 1.0 + 0.5 * r.next();
     g.t_c = 1.0 + 0.5 * r.next();
@@ -116,7 +117,7 @@ fn reference(order: usize, variant: Variant, g: &GearInputs) -> (Vec<Vec<f64>>, 
         }
         forcing += match variant {
             Variant::Truncated => k * eval(&g.eps, hf, tau) + c * eval(&g.deps, hf, tau) / g.t_c,
-            Variant::Exact => eval(&g.q, hf, tau),
+            Variant::Exact => eval(&g.qk, hf, tau) + eval(&g.qc, hf, tau) / g.t_c,
         };
         for r in 0..dim {
             // row r: mean (weight 1) or cos/sin coefficient (weight 2)
@@ -167,7 +168,7 @@ fn galerkin(order: usize, variant: Variant, g: &GearInputs) -> (Vec<Vec<f64>>, V
             k.product(&series(&g.eps, hf), hf),
             c.product(&series(&g.deps, hf), hf),
         ),
-        Variant::Exact => (series(&g.q, hf), Series::zeros(hf)),
+        Variant::Exact => (series(&g.qk, hf), series(&g.qc, hf)),
     };
     let mut rhs_static = projection_vector(order, &|q| k_eps.coef(q));
     rhs_static[0] += g.f_e;
@@ -289,4 +290,30 @@ fn singular_matrix_is_an_error() {
 fn pi_is_pi() {
     // guard for the reference: the derivative factor is 2πn
     assert!((TAU - 2.0 * PI).abs() < 1e-15);
+}
+
+/// The prepared form (`K_h`'s parts per power of `t_c`, computed once) gives the same
+/// system and solution as the direct assembly at that `t_c`: the same polynomials,
+/// summed in another order, so equal to round-off.
+#[test]
+fn prepared_equals_direct_assembly() {
+    for seed in 0..4 {
+        let g = random_inputs(seed);
+        for &order in BUILT_IN_ORDERS {
+            for variant in [Variant::Exact, Variant::Truncated] {
+                let direct = solve_gear(order, variant, &g).unwrap();
+                let prepared = gearhbm_core::fixed::prepare_gear(order, variant, &g)
+                    .unwrap()
+                    .solve(g.t_c)
+                    .unwrap();
+                let scale = direct.delta().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                for (a, b) in prepared.delta().iter().zip(direct.delta()) {
+                    assert!(
+                        (a - b).abs() <= 1e-11 * scale,
+                        "N = {order} {variant:?}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
 }

@@ -245,6 +245,18 @@ impl Checker {
 }
 
 /// Check the parsed invocation; on success resolve the order and the symbols.
+/// Whether `expr` uses the identifier `name`.
+fn mentions(expr: &syn::Expr, name: &str) -> bool {
+    fn walk(t: proc_macro2::TokenStream, name: &str) -> bool {
+        t.into_iter().any(|tt| match tt {
+            proc_macro2::TokenTree::Ident(i) => i == name,
+            proc_macro2::TokenTree::Group(g) => walk(g.stream(), name),
+            _ => false,
+        })
+    }
+    walk(quote::ToTokens::to_token_stream(expr), name)
+}
+
 pub fn check(spec: &Spec) -> syn::Result<Checked> {
     let mut errors: Option<syn::Error> = None;
     let mut push = |e: syn::Error| match &mut errors {
@@ -337,7 +349,19 @@ pub fn check(spec: &Spec) -> syn::Result<Checked> {
         unknown: unknown.clone(),
         errors: None,
     };
+    let parameter = spec.parameter.map(|i| spec.constants[i].to_string());
     for (j, l) in spec.lets.iter().enumerate() {
+        if let Some(p) = &parameter
+            && mentions(&l.expr, p)
+        {
+            checker.error(
+                l.expr.span(),
+                format!(
+                    "the parameter `{p}` cannot appear in a `let` (a let is hoisted out of the \
+                     per-solve work whole): write the terms with `{p}` in the equation"
+                ),
+            );
+        }
         let info = checker.expr(&l.expr);
         if info.degree > 0 {
             checker.error(

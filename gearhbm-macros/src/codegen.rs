@@ -215,13 +215,18 @@ pub fn formulas(spec: &Spec, system: &System) -> String {
         let what = match &node.kind {
             NodeKind::Product(..) => "product".to_string(),
             NodeKind::Let => "let".to_string(),
-            NodeKind::Coef(0) => format!("coefficient of {unknown}"),
-            NodeKind::Coef(p) => format!("coefficient of d^{p}({unknown})"),
-            NodeKind::Rhs => "known terms, moved to the right-hand side".to_string(),
+            NodeKind::Coef(0, e) => format!("coefficient of {unknown}{}", times_power(spec, *e)),
+            NodeKind::Coef(p, e) => {
+                format!("coefficient of d^{p}({unknown}){}", times_power(spec, *e))
+            }
+            NodeKind::Rhs(e) => format!(
+                "known terms, moved to the right-hand side{}",
+                times_power(spec, *e)
+            ),
         };
         let _ = writeln!(t, "\n{} = {what}, harmonics 0..{}:", node.label, node.cap);
         let series = match (&expanded, &node.kind) {
-            (Some(e), NodeKind::Coef(_) | NodeKind::Rhs) => &e[j],
+            (Some(e), NodeKind::Coef(..) | NodeKind::Rhs(_)) => &e[j],
             _ => &node.series,
         };
         for (idx, p) in series.iter().enumerate() {
@@ -255,6 +260,14 @@ pub fn formulas(spec: &Spec, system: &System) -> String {
     t
 }
 
+/// `", times t^e"` for a node split by the parameter's power (empty for `e = 0`).
+fn times_power(spec: &Spec, e: i32) -> String {
+    match spec.parameter {
+        Some(p) if e != 0 => format!(", times {}^{e}", spec.constants[p]),
+        _ => String::new(),
+    }
+}
+
 fn basis_text(h: usize) -> String {
     match h {
         0 => "[A_0]".into(),
@@ -269,6 +282,341 @@ fn rows_of(m: usize) -> Vec<usize> {
         vec![0]
     } else {
         vec![2 * m - 1, 2 * m]
+    }
+}
+
+/// The generated type's fields (inputs, then constants) and their zero values.
+fn struct_fields(spec: &Spec, system: &System) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let mut fields = Vec::new();
+    let mut zero = Vec::new();
+    for (inp, &h) in spec.inputs.iter().zip(&system.input_harmonics) {
+        let name = &inp.name;
+        let len = Literal::usize_unsuffixed(2 * h + 1);
+        let doc = format!(
+            " Periodic input `{name}(τ)`: Fourier coefficients `{}` of \
+             `A_0 + Σ (A_n cos 2πnτ + B_n sin 2πnτ)`.",
+            basis_text(h)
+        );
+        fields.push(quote!(#[doc = #doc] pub #name: [f64; #len]));
+        zero.push(quote!(#name: [0.0; #len]));
+    }
+    for (i, c) in spec.constants.iter().enumerate() {
+        let doc = if spec.parameter == Some(i) {
+            format!(" Parameter `{c}` (varies per solve; see `prepare`).")
+        } else {
+            format!(" Constant `{c}`.")
+        };
+        fields.push(quote!(#[doc = #doc] pub #c: f64));
+        zero.push(quote!(#c: 0.0));
+    }
+    (fields, zero)
+}
+
+/// `const PI` when any of `polys` uses π.
+fn pi_const<'p>(mut polys: impl Iterator<Item = &'p Poly>) -> Option<TokenStream> {
+    polys.any(uses_pi).then(|| {
+        quote!(
+            const PI: f64 = ::core::f64::consts::PI;
+        )
+    })
+}
+
+/// The hoisted series: the `Hoisted` fields, their zeros, the calls filling them and one
+/// function per node.
+struct HoistItems {
+    fields: Vec<TokenStream>,
+    zero: Vec<TokenStream>,
+    calls: Vec<TokenStream>,
+    fns: Vec<TokenStream>,
+}
+
+fn hoist_items(names: &Names<'_>, system: &System) -> HoistItems {
+    let mut items = HoistItems {
+        fields: Vec::new(),
+        zero: Vec::new(),
+        calls: Vec::new(),
+        fns: Vec::new(),
+    };
+    for node in &system.nodes {
+        let ident = format_ident!("{}", node.ident);
+        let fname = format_ident!("hoist_{}", node.ident);
+        let len = Literal::usize_unsuffixed(node.series.len());
+        items.fields.push(quote!(#ident: [f64; #len]));
+        items.zero.push(quote!(#ident: [0.0; #len]));
+        items.calls.push(quote!(h.#ident = self.#fname(&h);));
+        let entries: Vec<TokenStream> = node.series.iter().map(|p| names.poly_tokens(p)).collect();
+        let pi = pi_const(node.series.iter());
+        let doc = format!(
+            " Coefficients of `{}` (harmonics 0..{}).",
+            node.label, node.cap
+        );
+        items.fns.push(quote! {
+            #[doc = #doc]
+            #[inline]
+            fn #fname(&self, h: &Hoisted) -> [f64; #len] {
+                #pi
+                [#(#entries),*]
+            }
+        });
+    }
+    items
+}
+
+/// One function per non-zero `2×2` (or `1×n`, `n×1`) block of harmonics of `matrix`,
+/// named `{prefix}_{m}_{k}`, and the calls placing each block into `target`.
+fn block_items(
+    names: &Names<'_>,
+    krate: &TokenStream,
+    matrix: &[Vec<Poly>],
+    prefix: &str,
+    target: &TokenStream,
+) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let n = (matrix.len() - 1) / 2;
+    let mut fns = Vec::new();
+    let mut calls = Vec::new();
+    for m in 0..=n {
+        for k in 0..=n {
+            let (rows, cols) = (rows_of(m), rows_of(k));
+            let entries: Vec<&Poly> = rows
+                .iter()
+                .flat_map(|&r| cols.iter().map(move |&c| &matrix[r][c]))
+                .collect();
+            if entries.iter().all(|p| p.is_zero()) {
+                continue;
+            }
+            let pi = pi_const(entries.iter().copied());
+            let row_tokens: Vec<TokenStream> = rows
+                .iter()
+                .map(|&r| {
+                    let e: Vec<TokenStream> = cols
+                        .iter()
+                        .map(|&c| names.poly_tokens(&matrix[r][c]))
+                        .collect();
+                    quote!([#(#e),*])
+                })
+                .collect();
+            let fname = format_ident!("{prefix}_{m}_{k}");
+            let (nr, nc) = (
+                Literal::usize_unsuffixed(rows.len()),
+                Literal::usize_unsuffixed(cols.len()),
+            );
+            let doc = format!(
+                " Block of `K_h`: rows of harmonic {m} (equations), columns of harmonic {k} (unknowns)."
+            );
+            fns.push(quote! {
+                #[doc = #doc]
+                #[inline]
+                fn #fname(&self, h: &Hoisted) -> [[f64; #nc]; #nr] {
+                    #pi
+                    [#(#row_tokens),*]
+                }
+            });
+            let (r0, c0) = (
+                Literal::usize_unsuffixed(rows[0]),
+                Literal::usize_unsuffixed(cols[0]),
+            );
+            calls.push(quote!(#krate::private::place_block(#target, #r0, #c0, &self.#fname(&h));));
+        }
+    }
+    (fns, calls)
+}
+
+/// `rhs` as one function named `fname`.
+fn rhs_fn(names: &Names<'_>, rhs: &[Poly], fname: &syn::Ident, doc: &str) -> TokenStream {
+    let entries: Vec<TokenStream> = rhs.iter().map(|p| names.poly_tokens(p)).collect();
+    let pi = pi_const(rhs.iter());
+    let dim = Literal::usize_unsuffixed(rhs.len());
+    quote! {
+        #[doc = #doc]
+        #[inline]
+        fn #fname(&self, h: &Hoisted) -> [f64; #dim] {
+            #pi
+            [#(#entries),*]
+        }
+    }
+}
+
+/// `poly` split by the power of constant `param`: `{e: coefficient of param^e}`.
+fn split_by_power(poly: &Poly, param: usize) -> std::collections::BTreeMap<i32, Poly> {
+    let mut out: std::collections::BTreeMap<i32, Poly> = Default::default();
+    for (m, c) in &poly.0 {
+        let e = m
+            .iter()
+            .find(|(a, _)| *a == Atom::Const(param))
+            .map_or(0, |(_, e)| *e);
+        let rest: Monomial = m
+            .iter()
+            .filter(|(a, _)| *a != Atom::Const(param))
+            .copied()
+            .collect();
+        out.entry(e).or_default().add_term(rest, *c);
+    }
+    out
+}
+
+/// `t^e` as an expression in `t` (multiplications only: `powi` is not in `core`).
+fn power_tokens(e: i32) -> TokenStream {
+    let factors: Vec<TokenStream> = (0..e.unsigned_abs()).map(|_| quote!(t)).collect();
+    match e.cmp(&0) {
+        std::cmp::Ordering::Equal => quote!(1.0),
+        std::cmp::Ordering::Greater => join_mul(&factors),
+        std::cmp::Ordering::Less if factors.len() == 1 => quote!(1.0 / t),
+        std::cmp::Ordering::Less => {
+            let d = join_mul(&factors);
+            quote!(1.0 / (#d))
+        }
+    }
+}
+
+/// With a `parameter t`: `{Name}Prepared` holding `K_h = Σ_e t^e M_e` and
+/// `rhs = Σ_e t^e r_e` (the `M_e`, `r_e` computed once by `prepare`), whose per-solve
+/// work is only the scaled sum and the LU.
+fn prepared_items(
+    names: &Names<'_>,
+    spec: &Spec,
+    system: &System,
+    name: &syn::Ident,
+) -> (TokenStream, TokenStream) {
+    let Some(param) = spec.parameter else {
+        return (TokenStream::new(), TokenStream::new());
+    };
+    let krate = &spec.krate;
+    let vis = &spec.vis;
+    let dim = system.rhs.len();
+    let dim_lit = Literal::usize_unsuffixed(dim);
+    let split_m: Vec<Vec<std::collections::BTreeMap<i32, Poly>>> = system
+        .matrix
+        .iter()
+        .map(|row| row.iter().map(|p| split_by_power(p, param)).collect())
+        .collect();
+    let split_r: Vec<std::collections::BTreeMap<i32, Poly>> = system
+        .rhs
+        .iter()
+        .map(|p| split_by_power(p, param))
+        .collect();
+    let mut powers: Vec<i32> = split_m
+        .iter()
+        .flatten()
+        .chain(&split_r)
+        .flat_map(|m| m.keys().copied())
+        .collect();
+    powers.sort();
+    powers.dedup();
+    if powers.is_empty() {
+        powers.push(0);
+    }
+    let ne = Literal::usize_unsuffixed(powers.len());
+    let pname = format_ident!("{}Prepared", name);
+    let mut fns = Vec::new();
+    let mut fill = Vec::new();
+    for (i, &e) in powers.iter().enumerate() {
+        let mat: Vec<Vec<Poly>> = split_m
+            .iter()
+            .map(|row| {
+                row.iter()
+                    .map(|m| m.get(&e).cloned().unwrap_or_default())
+                    .collect()
+            })
+            .collect();
+        let idx = Literal::usize_unsuffixed(i);
+        let target = quote!(&mut p.matrices[#idx]);
+        let sfx = power_suffix_text(e);
+        let (bf, bc) = block_items(names, krate, &mat, &format!("prepared{sfx}"), &target);
+        fns.extend(bf);
+        fill.extend(bc);
+        let rhs: Vec<Poly> = split_r
+            .iter()
+            .map(|m| m.get(&e).cloned().unwrap_or_default())
+            .collect();
+        if rhs.iter().any(|p| !p.is_zero()) {
+            let f = format_ident!("prepared{sfx}_rhs");
+            fns.push(rhs_fn(
+                names,
+                &rhs,
+                &f,
+                " Right-hand side: the part of this power of the parameter.",
+            ));
+            fill.push(quote!(p.rhs[#idx] = self.#f(&h);));
+        }
+    }
+    let t = &spec.constants[param];
+    let scales: Vec<TokenStream> = powers.iter().map(|&e| power_tokens(e)).collect();
+    let powers_lit: Vec<Literal> = powers.iter().map(|&e| Literal::i32_unsuffixed(e)).collect();
+    let pdoc = format!(
+        " `{name}` with everything that does not depend on the parameter `{t}` computed \
+         once: `K_h({t}) = Σ_e {t}^e M_e` and `rhs({t}) = Σ_e {t}^e r_e` for the powers \
+         [`Self::POWERS`]. Per solve only the scaled sum and the LU remain."
+    );
+    let ty = quote! {
+        #[doc = #pdoc]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #vis struct #pname {
+            matrices: [[[f64; #dim_lit]; #dim_lit]; #ne],
+            rhs: [[f64; #dim_lit]; #ne],
+        }
+    };
+    let prepare_doc = format!(
+        " The parts of `K_h` and the right-hand side per power of the parameter `{t}` (its \
+         field is ignored): the speed-independent work, done once."
+    );
+    let imp = quote! {
+        impl #name {
+            #[doc = #prepare_doc]
+            pub fn prepare(&self) -> #pname {
+                let h = self.hoist();
+                let mut p = #pname {
+                    matrices: [[[0.0; #dim_lit]; #dim_lit]; #ne],
+                    rhs: [[0.0; #dim_lit]; #ne],
+                };
+                #(#fill)*
+                p
+            }
+
+            #(#fns)*
+        }
+
+        impl #pname {
+            /// Powers `e` of the parameter, one per stored part.
+            pub const POWERS: [i32; #ne] = [#(#powers_lit),*];
+
+            /// `K_h` and the right-hand side at parameter value `t`.
+            pub fn assemble(&self, t: f64, matrix: &mut [[f64; #dim_lit]; #dim_lit], rhs: &mut [f64; #dim_lit]) {
+                let s: [f64; #ne] = [#(#scales),*];
+                for r in 0..#dim_lit {
+                    rhs[r] = 0.0;
+                    for c in 0..#dim_lit {
+                        matrix[r][c] = 0.0;
+                    }
+                }
+                for (k, sk) in s.iter().enumerate() {
+                    for r in 0..#dim_lit {
+                        rhs[r] += sk * self.rhs[k][r];
+                        for c in 0..#dim_lit {
+                            matrix[r][c] += sk * self.matrices[k][r][c];
+                        }
+                    }
+                }
+            }
+
+            /// Solve `K_h Δ = rhs` at parameter value `t` (fixed-size LU with partial
+            /// pivoting, no allocation); a singular `K_h` is an error.
+            pub fn solve(&self, t: f64) -> ::core::result::Result<[f64; #dim_lit], #krate::private::SingularMatrix> {
+                let mut matrix = [[0.0; #dim_lit]; #dim_lit];
+                let mut rhs = [0.0; #dim_lit];
+                self.assemble(t, &mut matrix, &mut rhs);
+                #krate::private::lu_solve(&mut matrix, &mut rhs)?;
+                ::core::result::Result::Ok(rhs)
+            }
+        }
+    };
+    (ty, imp)
+}
+
+/// Suffix of the prepared block functions of power `e`: `_t0`, `_tm1`, `_tp2`.
+fn power_suffix_text(e: i32) -> String {
+    match e.cmp(&0) {
+        std::cmp::Ordering::Less => format!("_tm{}", -e),
+        _ => format!("_t{e}"),
     }
 }
 
@@ -290,117 +638,19 @@ pub fn generate(spec: &Spec, system: &System) -> TokenStream {
         .as_ref()
         .map(|i| i.to_string())
         .unwrap_or_default();
-
-    let mut fields = Vec::new();
-    let mut zero_fields = Vec::new();
-    for (inp, &h) in spec.inputs.iter().zip(&system.input_harmonics) {
-        let name = &inp.name;
-        let len = Literal::usize_unsuffixed(2 * h + 1);
-        let doc = format!(
-            " Periodic input `{name}(τ)`: Fourier coefficients `{}` of \
-             `A_0 + Σ (A_n cos 2πnτ + B_n sin 2πnτ)`.",
-            basis_text(h)
-        );
-        fields.push(quote!(#[doc = #doc] pub #name: [f64; #len]));
-        zero_fields.push(quote!(#name: [0.0; #len]));
-    }
-    for c in &spec.constants {
-        let doc = format!(" Constant `{c}`.");
-        fields.push(quote!(#[doc = #doc] pub #c: f64));
-        zero_fields.push(quote!(#c: 0.0));
-    }
-
-    let mut hoisted_fields = Vec::new();
-    let mut hoisted_zero = Vec::new();
-    let mut hoist_calls = Vec::new();
-    let mut hoist_fns = Vec::new();
-    for node in &system.nodes {
-        let ident = format_ident!("{}", node.ident);
-        let fname = format_ident!("hoist_{}", node.ident);
-        let len = Literal::usize_unsuffixed(node.series.len());
-        hoisted_fields.push(quote!(#ident: [f64; #len]));
-        hoisted_zero.push(quote!(#ident: [0.0; #len]));
-        hoist_calls.push(quote!(h.#ident = self.#fname(&h);));
-        let entries: Vec<TokenStream> = node.series.iter().map(|p| names.poly_tokens(p)).collect();
-        let pi = node.series.iter().any(uses_pi).then(|| {
-            quote!(
-                const PI: f64 = ::core::f64::consts::PI;
-            )
-        });
-        let doc = format!(
-            " Coefficients of `{}` (harmonics 0..{}).",
-            node.label, node.cap
-        );
-        hoist_fns.push(quote! {
-            #[doc = #doc]
-            #[inline]
-            fn #fname(&self, h: &Hoisted) -> [f64; #len] {
-                #pi
-                [#(#entries),*]
-            }
-        });
-    }
-
-    let mut block_fns = Vec::new();
-    let mut block_calls = Vec::new();
-    for m in 0..=n {
-        for k in 0..=n {
-            let rows = rows_of(m);
-            let cols = rows_of(k);
-            let entries: Vec<&Poly> = rows
-                .iter()
-                .flat_map(|&r| cols.iter().map(move |&c| (r, c)))
-                .map(|(r, c)| &system.matrix[r][c])
-                .collect();
-            if entries.iter().all(|p| p.is_zero()) {
-                continue;
-            }
-            let pi = entries.iter().any(|p| uses_pi(p)).then(|| {
-                quote!(
-                    const PI: f64 = ::core::f64::consts::PI;
-                )
-            });
-            let row_tokens: Vec<TokenStream> = rows
-                .iter()
-                .map(|&r| {
-                    let e: Vec<TokenStream> = cols
-                        .iter()
-                        .map(|&c| names.poly_tokens(&system.matrix[r][c]))
-                        .collect();
-                    quote!([#(#e),*])
-                })
-                .collect();
-            let fname = format_ident!("block_{}_{}", m, k);
-            let (nr, nc) = (
-                Literal::usize_unsuffixed(rows.len()),
-                Literal::usize_unsuffixed(cols.len()),
-            );
-            let doc = format!(
-                " Block of `K_h`: rows of harmonic {m} (equations), columns of harmonic {k} (unknowns)."
-            );
-            block_fns.push(quote! {
-                #[doc = #doc]
-                #[inline]
-                fn #fname(&self, h: &Hoisted) -> [[f64; #nc]; #nr] {
-                    #pi
-                    [#(#row_tokens),*]
-                }
-            });
-            let (r0, c0) = (
-                Literal::usize_unsuffixed(rows[0]),
-                Literal::usize_unsuffixed(cols[0]),
-            );
-            block_calls
-                .push(quote!(#krate::private::place_block(matrix, #r0, #c0, &self.#fname(&h));));
-        }
-    }
-    let rhs_entries: Vec<TokenStream> = system.rhs.iter().map(|p| names.poly_tokens(p)).collect();
-    let rhs_pi = system.rhs.iter().any(uses_pi).then(|| {
-        quote!(
-            const PI: f64 = ::core::f64::consts::PI;
-        )
-    });
-
+    let (fields, zero_fields) = struct_fields(spec, system);
+    let hoist = hoist_items(&names, system);
+    let (hoisted_fields, hoisted_zero, hoist_calls, hoist_fns) =
+        (hoist.fields, hoist.zero, hoist.calls, hoist.fns);
+    let (block_fns, block_calls) =
+        block_items(&names, krate, &system.matrix, "block", &quote!(matrix));
+    let rhs = rhs_fn(
+        &names,
+        &system.rhs,
+        &format_ident!("assemble_rhs"),
+        " Right-hand side: the known terms, harmonics 0..N.",
+    );
+    let (prepared_ty, prepared_impl) = prepared_items(&names, spec, system, name);
     let text = formulas(spec, system);
     let struct_doc = format!(
         " Harmonic balance of order N = {n} for the unknown `{unknown}(τ)`, generated by \
@@ -416,6 +666,8 @@ pub fn generate(spec: &Spec, system: &System) -> TokenStream {
         #vis struct #name {
             #(#fields,)*
         }
+
+        #prepared_ty
 
         #[allow(non_snake_case, unused_variables, clippy::all)]
         const _: () = {
@@ -470,13 +722,10 @@ pub fn generate(spec: &Spec, system: &System) -> TokenStream {
 
                 #(#block_fns)*
 
-                /// Right-hand side: the known terms, harmonics 0..N.
-                #[inline]
-                fn assemble_rhs(&self, h: &Hoisted) -> [f64; #dim_lit] {
-                    #rhs_pi
-                    [#(#rhs_entries),*]
-                }
+                #rhs
             }
+
+            #prepared_impl
         };
     }
 }

@@ -7,6 +7,10 @@
 //!
 //! where `P[X]` projects `δ ↦ X δ` onto harmonics `0..N` and `D` is d/dτ.
 //! Each node keeps only the harmonics its users need (demand propagated top-down).
+//!
+//! With a `parameter t`, each `X_p` and `R` is split by the power of `t` in its terms,
+//! `X_p = Σ_e t^e X_{p,e}`, every node then free of `t`, and the entries carry `t^e`
+//! explicitly: what does not depend on `t` can be computed once per set of inputs.
 
 use std::collections::HashMap;
 
@@ -22,10 +26,12 @@ pub enum NodeKind {
     Product(SeriesRef, SeriesRef),
     /// a `let`
     Let,
-    /// the coefficient series of the `p`-th derivative of the unknown
-    Coef(u32),
-    /// the known terms, moved to the right-hand side
-    Rhs,
+    /// the part of the coefficient series of the `p`-th derivative of the unknown that
+    /// multiplies `parameter^e` (`e = 0` without a parameter)
+    Coef(u32, i32),
+    /// the part of the known terms (moved to the right-hand side) that multiplies
+    /// `parameter^e`
+    Rhs(i32),
 }
 
 /// A term of a linear-combination node: `coef · scalars · series`.
@@ -175,99 +181,169 @@ impl Builder<'_> {
     }
 }
 
-impl System {
-    /// Hoist, propagate demands, compute every node's series and the balance.
-    pub fn build(spec: &Spec, model: &Model) -> System {
-        let n = model.order;
-        let mut b = Builder {
-            spec,
-            model,
-            nodes: Vec::new(),
-            products: HashMap::new(),
-            let_nodes: Vec::new(),
-        };
-        for (j, terms) in model.lets.iter().enumerate() {
-            let name = spec.lets[j].name.to_string();
-            let id = b.linear(
+/// The power of constant `param` in `m`, and `m` without it.
+fn split_power(m: &Monomial, param: Option<usize>) -> (i32, Monomial) {
+    let Some(p) = param else {
+        return (0, m.clone());
+    };
+    let e = m
+        .iter()
+        .find(|(a, _)| *a == Atom::Const(p))
+        .map_or(0, |(_, e)| *e);
+    let rest = m
+        .iter()
+        .filter(|(a, _)| *a != Atom::Const(p))
+        .copied()
+        .collect();
+    (e, rest)
+}
+
+/// Suffix of a node split by the parameter's power `e`: `""`, `"m2"` (`t^-2`), `"p1"`.
+fn power_suffix(e: i32) -> String {
+    match e.cmp(&0) {
+        std::cmp::Ordering::Equal => String::new(),
+        std::cmp::Ordering::Less => format!("m{}", -e),
+        std::cmp::Ordering::Greater => format!("p{e}"),
+    }
+}
+
+/// `terms` grouped by the parameter's power, the parameter removed from the scalars;
+/// ascending powers.
+fn by_power(terms: &[Term], param: Option<usize>) -> Vec<(i32, Vec<Term>)> {
+    let mut groups: std::collections::BTreeMap<i32, Vec<Term>> = Default::default();
+    for t in terms {
+        let (e, scalars) = split_power(&t.scalars, param);
+        groups.entry(e).or_default().push(Term {
+            scalars,
+            ..t.clone()
+        });
+    }
+    groups.into_iter().collect()
+}
+
+impl Builder<'_> {
+    /// Phase 1: every `let` becomes a node.
+    fn hoist_lets(&mut self) {
+        for (j, terms) in self.model.lets.iter().enumerate() {
+            let name = self.spec.lets[j].name.to_string();
+            let id = self.linear(
                 NodeKind::Let,
                 terms,
                 false,
                 name.clone(),
                 format!("let_{name}"),
             );
-            b.let_nodes.push(id);
+            self.let_nodes.push(id);
         }
-        let mut derivs: Vec<u32> = model.residual.iter().filter_map(|t| t.deriv).collect();
+    }
+
+    /// Phase 2: the coefficient series `X_{p,e}` of each derivative and power of the
+    /// parameter, demanded to harmonic `2N`; returns `(p, e, node)`.
+    fn hoist_coefficients(&mut self) -> Vec<(u32, i32, usize)> {
+        let n = self.model.order;
+        let mut derivs: Vec<u32> = self.model.residual.iter().filter_map(|t| t.deriv).collect();
         derivs.sort();
         derivs.dedup();
-        let mut coef_nodes = Vec::new();
+        let mut out = Vec::new();
         for &p in &derivs {
-            let terms: Vec<Term> = model
+            let terms: Vec<Term> = self
+                .model
                 .residual
                 .iter()
                 .filter(|t| t.deriv == Some(p))
                 .cloned()
                 .collect();
-            let id = b.linear(
-                NodeKind::Coef(p),
-                &terms,
-                false,
-                format!("X{p}"),
-                format!("coef_d{p}"),
-            );
-            b.nodes[id].cap = 2 * n; // demand
-            coef_nodes.push((p, id));
+            for (e, group) in by_power(&terms, self.spec.parameter) {
+                let sfx = power_suffix(e);
+                let id = self.linear(
+                    NodeKind::Coef(p, e),
+                    &group,
+                    false,
+                    format!("X{p}{sfx}"),
+                    format!("coef_d{p}{sfx}"),
+                );
+                self.nodes[id].cap = 2 * n;
+                out.push((p, e, id));
+            }
         }
-        let known: Vec<Term> = model
+        out
+    }
+
+    /// Phase 3: the known terms `R_e`, negated onto the right-hand side, demanded to
+    /// harmonic `N`; returns `(e, node)`.
+    fn hoist_rhs(&mut self) -> Vec<(i32, usize)> {
+        let known: Vec<Term> = self
+            .model
             .residual
             .iter()
             .filter(|t| t.deriv.is_none())
             .cloned()
             .collect();
-        let rhs_node = b.linear(NodeKind::Rhs, &known, true, "R".into(), "rhs".into());
-        b.nodes[rhs_node].cap = n;
+        let mut out = Vec::new();
+        for (e, group) in by_power(&known, self.spec.parameter) {
+            let sfx = power_suffix(e);
+            let id = self.linear(
+                NodeKind::Rhs(e),
+                &group,
+                true,
+                format!("R{sfx}"),
+                format!("rhs{sfx}"),
+            );
+            self.nodes[id].cap = self.model.order;
+            out.push((e, id));
+        }
+        out
+    }
 
-        // demand propagation, users before their dependencies (reverse creation order)
-        for j in (0..b.nodes.len()).rev() {
-            let cap = b.nodes[j].cap.min(b.nodes[j].nat);
-            b.nodes[j].cap = cap;
+    /// Phase 4: demands propagated from users to their dependencies (reverse creation
+    /// order), each node capped at its natural harmonics.
+    fn propagate_demand(&mut self) {
+        for j in (0..self.nodes.len()).rev() {
+            let cap = self.nodes[j].cap.min(self.nodes[j].nat);
+            self.nodes[j].cap = cap;
             let demand = |s: SeriesRef, need: usize, nodes: &mut Vec<Node>| {
                 if let SeriesRef::Node(k) = s {
                     nodes[k].cap = nodes[k].cap.max(need);
                 }
             };
-            match b.nodes[j].kind.clone() {
+            match self.nodes[j].kind.clone() {
                 NodeKind::Product(l, r) => {
-                    let (nl, nr) = (b.nat(l), b.nat(r));
-                    demand(l, nl.min(cap + nr), &mut b.nodes);
-                    demand(r, nr.min(cap + nl), &mut b.nodes);
+                    let (nl, nr) = (self.nat(l), self.nat(r));
+                    demand(l, nl.min(cap + nr), &mut self.nodes);
+                    demand(r, nr.min(cap + nl), &mut self.nodes);
                 }
                 _ => {
-                    let refs: Vec<SeriesRef> =
-                        b.nodes[j].terms.iter().filter_map(|t| t.series).collect();
+                    let refs: Vec<SeriesRef> = self.nodes[j]
+                        .terms
+                        .iter()
+                        .filter_map(|t| t.series)
+                        .collect();
                     for s in refs {
-                        demand(s, cap, &mut b.nodes);
+                        demand(s, cap, &mut self.nodes);
                     }
                 }
             }
         }
-        // series, in creation order (dependencies first)
-        for j in 0..b.nodes.len() {
-            let cap = b.nodes[j].cap;
-            let series = match b.nodes[j].kind.clone() {
+    }
+
+    /// Phase 5: every node's series, in creation order (dependencies first).
+    fn compute_series(&mut self) {
+        for j in 0..self.nodes.len() {
+            let cap = self.nodes[j].cap;
+            let series = match self.nodes[j].kind.clone() {
                 NodeKind::Product(l, r) => {
-                    let (nl, nr) = (b.nat(l), b.nat(r));
+                    let (nl, nr) = (self.nat(l), self.nat(r));
                     series_mul(
-                        &b.atoms(l, nl.min(cap + nr)),
-                        &b.atoms(r, nr.min(cap + nl)),
+                        &self.atoms(l, nl.min(cap + nr)),
+                        &self.atoms(r, nr.min(cap + nl)),
                         cap,
                     )
                 }
                 _ => {
                     let mut out = vec![Poly::zero(); 2 * cap + 1];
-                    for t in b.nodes[j].terms.clone() {
+                    for t in self.nodes[j].terms.clone() {
                         let s = match t.series {
-                            Some(s) => b.atoms(s, cap),
+                            Some(s) => self.atoms(s, cap),
                             None => vec![Poly::constant(1.0)],
                         };
                         for (o, p) in out.iter_mut().zip(&s) {
@@ -277,20 +353,38 @@ impl System {
                     out
                 }
             };
-            b.nodes[j].series = series;
+            self.nodes[j].series = series;
         }
-        // the balance: rows of Σ_p X_p · D^p δ, harmonics 0..N
+    }
+
+    /// `parameter^e` as a monomial (empty for `e = 0` or without a parameter).
+    fn power(&self, e: i32) -> Monomial {
+        match (self.spec.parameter, e) {
+            (Some(p), e) if e != 0 => vec![(Atom::Const(p), e)],
+            _ => Vec::new(),
+        }
+    }
+
+    /// Phase 6: the balance, rows of `Σ_{p,e} t^e X_{p,e} · D^p δ` for harmonics `0..N`,
+    /// split into the matrix (coefficients of the unknowns) and the right-hand side.
+    fn balance(
+        &self,
+        coef_nodes: &[(u32, i32, usize)],
+        rhs_nodes: &[(i32, usize)],
+    ) -> (Vec<Vec<Poly>>, Vec<Poly>) {
+        let n = self.model.order;
         let dim = 2 * n + 1;
         let unknown: Series = (0..dim).map(|c| Poly::atom(Atom::Unknown(c))).collect();
         let mut rows = vec![Poly::zero(); dim];
-        for &(p, id) in &coef_nodes {
+        for &(p, e, id) in coef_nodes {
             let mut d = unknown.clone();
             for _ in 0..p {
                 d = series_deriv(&d);
             }
-            let prod = series_mul(&b.atoms(SeriesRef::Node(id), 2 * n), &d, n);
+            let prod = series_mul(&self.atoms(SeriesRef::Node(id), 2 * n), &d, n);
+            let t = self.power(e);
             for (r, q) in rows.iter_mut().zip(&prod) {
-                r.add_scaled(q, 1.0);
+                r.add_scaled(&q.scale_mono(&t, 1.0), 1.0);
             }
         }
         let mut matrix = vec![vec![Poly::zero(); dim]; dim];
@@ -310,10 +404,35 @@ impl System {
                 matrix[r][col].add_term(rest, *c);
             }
         }
-        let mut rhs = b.atoms(SeriesRef::Node(rhs_node), n);
-        rhs.resize(dim, Poly::zero());
+        let mut rhs = vec![Poly::zero(); dim];
+        for &(e, id) in rhs_nodes {
+            let t = self.power(e);
+            for (r, q) in rhs.iter_mut().zip(self.atoms(SeriesRef::Node(id), n)) {
+                r.add_scaled(&q.scale_mono(&t, 1.0), 1.0);
+            }
+        }
+        (matrix, rhs)
+    }
+}
+
+impl System {
+    /// Hoist, propagate demands, compute every node's series and the balance.
+    pub fn build(spec: &Spec, model: &Model) -> System {
+        let mut b = Builder {
+            spec,
+            model,
+            nodes: Vec::new(),
+            products: HashMap::new(),
+            let_nodes: Vec::new(),
+        };
+        b.hoist_lets();
+        let coef_nodes = b.hoist_coefficients();
+        let rhs_nodes = b.hoist_rhs();
+        b.propagate_demand();
+        b.compute_series();
+        let (matrix, rhs) = b.balance(&coef_nodes, &rhs_nodes);
         System {
-            order: n,
+            order: model.order,
             input_harmonics: model.input_harmonics.clone(),
             nodes: b.nodes,
             matrix,

@@ -7,6 +7,7 @@
 //! unknown x;                        // the unknown x(τ)
 //! input k[N], p[2*N], e[3];         // periodic inputs and their harmonics
 //! constant m, c;                    // scalar constants (f64)
+//! parameter t;                      // optional: the one constant that varies per solve
 //! let K = k * (1.0 + c * p);        // a named periodic coefficient (kept whole)
 //! equation m * d2(x) + K * x = e;   // linear in x, d(x), d2(x), …
 //! text expanded;                    // optional: formula text with products substituted
@@ -48,6 +49,8 @@ pub struct Spec {
     pub unknown: Option<Ident>,
     pub inputs: Vec<InputDecl>,
     pub constants: Vec<Ident>,
+    /// Index into `constants` of the `parameter` (a constant that varies per solve).
+    pub parameter: Option<usize>,
     pub lets: Vec<LetDecl>,
     /// `(lhs, rhs, span of the whole equation)`
     pub equation: Option<(Expr, Expr, Span)>,
@@ -55,7 +58,7 @@ pub struct Spec {
 }
 
 const STATEMENTS: &str = "expected one of `pub struct Name;`, `N = 4;`, `unknown x;`, \
-     `input k[N], p[2*N];`, `constant m, c;`, `let K = …;`, `equation … = …;`, `text expanded;`";
+     `input k[N], p[2*N];`, `constant m, c;`, `parameter t;`, `let K = …;`, `equation … = …;`, `text expanded;`";
 
 impl Parse for Spec {
     fn parse(input: ParseStream) -> syn::Result<Self> {
@@ -75,6 +78,7 @@ impl Parse for Spec {
             unknown: None,
             inputs: Vec::new(),
             constants: Vec::new(),
+            parameter: None,
             lets: Vec::new(),
             equation: None,
             expanded_text: false,
@@ -154,6 +158,18 @@ impl Parse for Spec {
                     }
                     let _: Token![,] = input.parse()?;
                 },
+                "parameter" => {
+                    let name: Ident = input.parse()?;
+                    let _: Token![;] = input.parse()?;
+                    if spec.parameter.is_some() {
+                        return Err(syn::Error::new(
+                            name.span(),
+                            "only one parameter is supported: keep one `parameter t;`",
+                        ));
+                    }
+                    spec.parameter = Some(spec.constants.len());
+                    spec.constants.push(name);
+                }
                 "equation" => {
                     let expr: Expr = input.parse()?;
                     let _: Token![;] = input.parse()?;

@@ -24,6 +24,40 @@ fn tiny_system_code() {
     insta::assert_snapshot!("tiny_system_code", pretty(out));
 }
 
+/// With a `parameter`: the coefficient series split by its power, and the prepared form.
+#[test]
+fn tiny_prepared_code() {
+    let out = crate::expand(quote! {
+        [crate]
+        /// A tiny periodic system in a parameter `t`.
+        pub struct TinyP;
+        N = 1;
+        unknown x;
+        input q[N], f[N];
+        constant m, c;
+        parameter t;
+        equation m / (t * t) * d2(x) + c / t * d(x) + q * x = 1.0 + f / t;
+    });
+    insta::assert_snapshot!("tiny_prepared_code", pretty(out));
+}
+
+#[test]
+fn parameter_in_a_let_is_refused() {
+    let out = crate::expand(quote! {
+        [crate]
+        pub struct Bad;
+        N = 1;
+        unknown x;
+        input q[N];
+        constant m;
+        parameter t;
+        let K = t * q;
+        equation m * d2(x) + K * x = 1.0;
+    });
+    let s = out.to_string();
+    assert!(s.contains("cannot appear in a `let`"), "{s}");
+}
+
 #[test]
 fn errors_are_combined() {
     let out = crate::expand(quote! {

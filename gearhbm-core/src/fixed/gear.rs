@@ -15,7 +15,8 @@ macro_rules! gear_t {
             input k0[N], k1[N], k2[N], c0[N], c1[N], c2[N];
             input s0[N], s1[N], s2[N], fs0[N], fs1[N], fs2[N];
             input eps[N], deps[N];
-            constant a0, a1, a2, b, m_e, t_c, F_e;
+            constant a0, a1, a2, b, m_e, F_e;
+            parameter t_c;
             let K = k0 * (1.0 + a0 * s0 + b * fs0) + k1 * (1.0 + a1 * s1 + b * fs1)
                 + k2 * (1.0 + a2 * s2 + b * fs2);
             let C = c0 * (1.0 + a0 * s0 + b * fs0) + c1 * (1.0 + a1 * s1 + b * fs1)
@@ -61,7 +62,8 @@ macro_rules! gear_e {
             /// Variant E (exact grouping, MODEL.md 5) of the gear equation for up to three
             /// tooth pairs: `(m_e/t_c²) δ″ + (1/t_c) C δ′ + K δ = F_e + q` with
             /// `K = Σ_i [k_i + a_i (s_i k_i) + b (f0 s_i k_i)]`, `C` alike, each product an
-            /// input with its exact coefficients up to `2N`, and `q = K ε + C ε′/t_c` exact.
+            /// input with its exact coefficients up to `2N`, and `K ε`, `C ε′` exact
+            /// (`qk`, `qc`; the forcing is `qk + qc/t_c`).
             pub struct $name;
             N = $n;
             unknown delta;
@@ -69,11 +71,12 @@ macro_rules! gear_e {
             input fsk0[2*N], fsk1[2*N], fsk2[2*N];
             input c0[2*N], c1[2*N], c2[2*N], sc0[2*N], sc1[2*N], sc2[2*N];
             input fsc0[2*N], fsc1[2*N], fsc2[2*N];
-            input q[N];
-            constant a0, a1, a2, b, m_e, t_c, F_e;
+            input qk[N], qc[N];
+            constant a0, a1, a2, b, m_e, F_e;
+            parameter t_c;
             let K = k0 + a0 * sk0 + b * fsk0 + k1 + a1 * sk1 + b * fsk1 + k2 + a2 * sk2 + b * fsk2;
             let C = c0 + a0 * sc0 + b * fsc0 + c1 + a1 * sc1 + b * fsc1 + c2 + a2 * sc2 + b * fsc2;
-            equation m_e / (t_c * t_c) * d2(delta) + C / t_c * d(delta) + K * delta = F_e + q;
+            equation m_e / (t_c * t_c) * d2(delta) + C / t_c * d(delta) + K * delta = F_e + qk + qc / t_c;
         }
 
         impl $name {
@@ -98,7 +101,8 @@ macro_rules! gear_e {
                     fsc0: head(&i.fsc[0]),
                     fsc1: head(&i.fsc[1]),
                     fsc2: head(&i.fsc[2]),
-                    q: head(&i.q),
+                    qk: head(&i.qk),
+                    qc: head(&i.qc),
                     a0: i.a[0],
                     a1: i.a[1],
                     a2: i.a[2],

@@ -17,7 +17,12 @@
 //!   `K ε + C ε′/t_c` with `ε`, `ε′` truncated to `N`.
 //! - **E** (exact grouping): `K = Σ_i [k_i + a_i (s_i k_i) + b (f0 s_i k_i)]`, `C` alike,
 //!   each bracketed product an input with its exact coefficients up to `2N`; the
-//!   right-hand side is the exact series `q = K ε + C ε′/t_c` (harmonics `0..N`).
+//!   right-hand side is `qk + qc/t_c` with the exact series `qk = K ε`, `qc = C ε′`
+//!   (harmonics `0..N`).
+//!
+//! The mesh period `t_c` is the generator's `parameter`: [`prepare_gear`] computes once
+//! everything that does not depend on it (the products, the sums, the parts of `K_h` per
+//! power of `t_c`), and [`PreparedGear::solve`] only scales, adds and factorises.
 //!
 //! [`solve_gear`] dispatches on the order and the variant; [`paper`] holds the literal
 //! `S = 1` form of the paper's Eq. 4a (`N = 1` gives Eq. 10a–10c).
@@ -70,8 +75,10 @@ pub struct GearInputs {
     pub eps: [f64; SERIES_LEN],
     /// `ε′(τ) = dε/dτ` (T only).
     pub deps: [f64; SERIES_LEN],
-    /// exact `K ε + C ε′/t_c` (E only; zero when `ε = 0`).
-    pub q: [f64; SERIES_LEN],
+    /// exact `K ε` (E only; zero when `ε = 0`).
+    pub qk: [f64; SERIES_LEN],
+    /// exact `C ε′` (E only; zero when `ε = 0`); the forcing is `qk + qc/t_c`.
+    pub qc: [f64; SERIES_LEN],
     /// `a_i` of the friction factor `g_i = 1 + s_i (a_i + b f0)`.
     pub a: [f64; MAX_PAIRS],
     /// `b` of the friction factor.
@@ -97,7 +104,8 @@ impl GearInputs {
         fsc: [[0.0; SERIES_LEN]; MAX_PAIRS],
         eps: [0.0; SERIES_LEN],
         deps: [0.0; SERIES_LEN],
-        q: [0.0; SERIES_LEN],
+        qk: [0.0; SERIES_LEN],
+        qc: [0.0; SERIES_LEN],
         a: [0.0; MAX_PAIRS],
         b: 0.0,
         m_e: 0.0,
@@ -173,6 +181,102 @@ impl core::fmt::Display for OrderList {
         }
         Ok(())
     }
+}
+
+/// One built-in order and variant with its speed-independent work done
+/// ([`prepare_gear`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PreparedGear {
+    order: usize,
+    variant: Variant,
+    parts: Parts,
+}
+
+macro_rules! parts {
+    ($($n:tt => $t:ident, $e:ident, $tp:ident, $ep:ident;)*) => {
+        /// The prepared parts of one generated type.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[allow(clippy::large_enum_variant, clippy::enum_variant_names)]
+        enum Parts {
+            $($tp($tp), $ep($ep),)*
+        }
+
+        /// Prepares order `order` in `variant` from `inputs` (its `t_c` is not used).
+        pub fn prepare_gear(
+            order: usize,
+            variant: Variant,
+            inputs: &GearInputs,
+        ) -> Result<PreparedGear, FixedError> {
+            let parts = match (order, variant) {
+                $(
+                    ($n, Variant::Truncated) => Parts::$tp($t::from_inputs(inputs).prepare()),
+                    ($n, Variant::Exact) => Parts::$ep($e::from_inputs(inputs).prepare()),
+                )*
+                _ => return Err(FixedError::UnsupportedOrder { order }),
+            };
+            Ok(PreparedGear { order, variant, parts })
+        }
+
+        impl PreparedGear {
+            /// Order `N`.
+            pub fn order(&self) -> usize {
+                self.order
+            }
+
+            /// Coefficient variant.
+            pub fn variant(&self) -> Variant {
+                self.variant
+            }
+
+            /// `Δ` at mesh period `t_c` into `delta[..2N+1]` (allocates nothing); returns
+            /// `2N + 1`.
+            pub fn solve_into(&self, t_c: f64, delta: &mut [f64; MAX_DIM]) -> Result<usize, FixedError> {
+                match &self.parts {
+                    $(
+                        Parts::$tp(p) => {
+                            delta[..$t::DIM].copy_from_slice(&p.solve(t_c)?);
+                            Ok($t::DIM)
+                        }
+                        Parts::$ep(p) => {
+                            delta[..$e::DIM].copy_from_slice(&p.solve(t_c)?);
+                            Ok($e::DIM)
+                        }
+                    )*
+                }
+            }
+
+            /// `K_h`, the right-hand side and `Δ` at mesh period `t_c`.
+            pub fn solve(&self, t_c: f64) -> Result<FixedSolution, FixedError> {
+                match &self.parts {
+                    $(
+                        Parts::$tp(p) => {
+                            let mut m = [[0.0; $t::DIM]; $t::DIM];
+                            let mut r = [0.0; $t::DIM];
+                            p.assemble(t_c, &mut m, &mut r);
+                            finish($n, &m, &r)
+                        }
+                        Parts::$ep(p) => {
+                            let mut m = [[0.0; $e::DIM]; $e::DIM];
+                            let mut r = [0.0; $e::DIM];
+                            p.assemble(t_c, &mut m, &mut r);
+                            finish($n, &m, &r)
+                        }
+                    )*
+                }
+            }
+        }
+    };
+}
+
+parts! {
+    1 => GearT1, GearE1, GearT1Prepared, GearE1Prepared;
+    2 => GearT2, GearE2, GearT2Prepared, GearE2Prepared;
+    3 => GearT3, GearE3, GearT3Prepared, GearE3Prepared;
+    4 => GearT4, GearE4, GearT4Prepared, GearE4Prepared;
+    5 => GearT5, GearE5, GearT5Prepared, GearE5Prepared;
+    6 => GearT6, GearE6, GearT6Prepared, GearE6Prepared;
+    7 => GearT7, GearE7, GearT7Prepared, GearE7Prepared;
+    8 => GearT8, GearE8, GearT8Prepared, GearE8Prepared;
 }
 
 /// Copy an assembled `D×D` system into a [`FixedSolution`] and solve it.

@@ -7,6 +7,8 @@ pub mod auto;
 pub mod collocation;
 pub mod exact;
 pub mod galerkin;
+#[cfg(feature = "std")]
+pub mod iterative;
 pub mod linsolve;
 pub mod operator;
 pub mod options;

@@ -1,0 +1,292 @@
+//! `K_h Δ = rhs` without a dense matrix: BiCGStab (faer's matrix-free solver) with
+//! products by FFT, preconditioned by the time-invariant part of `K_h`.
+//!
+//! `P[X] Δ` is harmonics `0..N` of the product of `X` (truncated to `2N`) with `δ`
+//! (docs/model.md §5), and `P[C] D Δ` that of `C` with `dδ/dϑ`. Both come from one
+//! inverse FFT of `δ + i dδ/dϑ` on `M ≥ 4N + 1` points, a pointwise product with the
+//! samples of `K` and `C`, and one forward FFT: `M > 4N` keeps the harmonics `N+1..3N`
+//! of the product from aliasing onto `0..N`, so the product is exact, not a collocation.
+//! A product costs `O(N log N)` instead of `O(N²)`, and nothing of size `N²` is stored.
+//!
+//! The preconditioner is `K_h` of the mean coefficients, block-diagonal per harmonic:
+//! `[[k̄ − m_e w² q², w q c̄], [−w q c̄, k̄ − m_e w² q²]]` on `(A_q, B_q)`, `k̄` on `A_0`.
+
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::matrix_free::bicgstab::{BicgParams, bicgstab, bicgstab_scratch};
+use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
+use faer::{MatMut, MatRef, Par};
+use num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+
+/// Relative residual at which BiCGStab stops: the solution is then accurate to about
+/// this times the condition number of `K_h`, below 1e-9 even a few damping bandwidths
+/// from resonance — far below the 1e-4 the automatic order asks of the harmonics.
+pub const RELATIVE_RESIDUAL: f64 = 1e-13;
+/// Iterations after which the solve gives up (and the caller falls back to a dense LU).
+pub const MAX_ITERATIONS: usize = 400;
+
+/// `K_h(w)` as a matrix-free operator of order `N`.
+pub struct FftOperator {
+    order: usize,
+    m: usize,
+    w: f64,
+    m_e: f64,
+    k: Vec<f64>,
+    c: Vec<f64>,
+    mean_k: f64,
+    mean_c: f64,
+    forward: Arc<dyn Fft<f64>>,
+    inverse: Arc<dyn Fft<f64>>,
+}
+
+impl core::fmt::Debug for FftOperator {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "FftOperator(N = {}, M = {})", self.order, self.m)
+    }
+}
+
+/// Samples `Σ_{|q| ≤ 2N} x_q e^{iqϑ_j}` of a series given as `coef(q) = (A_q, B_q)`.
+fn samples(coef: &dyn Fn(usize) -> (f64, f64), h: usize, inverse: &dyn Fft<f64>) -> Vec<f64> {
+    let m = inverse.len();
+    let mut z = alloc::vec![Complex64::new(0.0, 0.0); m];
+    for q in 0..=h {
+        let (a, b) = coef(q);
+        if q == 0 {
+            z[0] = Complex64::new(a, 0.0);
+        } else {
+            z[q] = Complex64::new(0.5 * a, -0.5 * b);
+            z[m - q] = Complex64::new(0.5 * a, 0.5 * b);
+        }
+    }
+    inverse.process(&mut z);
+    z.iter().map(|v| v.re).collect()
+}
+
+impl FftOperator {
+    /// `K_h` of order `order` at fundamental `w` (rad/s) from the coefficients of `K` and
+    /// `C` in ϑ-harmonics (`q = 0..=2N`).
+    pub fn new(
+        order: usize,
+        k: &dyn Fn(usize) -> (f64, f64),
+        c: &dyn Fn(usize) -> (f64, f64),
+        w: f64,
+        m_e: f64,
+    ) -> Self {
+        let m = (4 * order + 1).next_power_of_two();
+        let mut planner = FftPlanner::new();
+        let forward = planner.plan_fft_forward(m);
+        let inverse = planner.plan_fft_inverse(m);
+        FftOperator {
+            order,
+            m,
+            w,
+            m_e,
+            k: samples(k, 2 * order, &*inverse),
+            c: samples(c, 2 * order, &*inverse),
+            mean_k: k(0).0,
+            mean_c: c(0).0,
+            forward,
+            inverse,
+        }
+    }
+
+    /// `K_h x` into `y` (both `2N+1` long).
+    pub fn apply_to(&self, x: &[f64], y: &mut [f64]) {
+        let (n, m) = (self.order, self.m);
+        let mut z = alloc::vec![Complex64::new(0.0, 0.0); m];
+        // δ + i dδ/dϑ: coefficient x_q (1 − q) for q = −N..N, x_{−q} = conj x_q
+        z[0] = Complex64::new(x[0], 0.0);
+        for q in 1..=n {
+            let xq = Complex64::new(0.5 * x[2 * q - 1], -0.5 * x[2 * q]);
+            z[q] = xq * (1.0 - q as f64);
+            z[m - q] = xq.conj() * (1.0 + q as f64);
+        }
+        self.inverse.process(&mut z);
+        for ((v, k), c) in z.iter_mut().zip(&self.k).zip(&self.c) {
+            *v = Complex64::new(k * v.re + self.w * c * v.im, 0.0);
+        }
+        self.forward.process(&mut z);
+        let s = 1.0 / m as f64;
+        y[0] = z[0].re * s;
+        for q in 1..=n {
+            let mass = self.m_e * self.w * self.w * (q * q) as f64;
+            y[2 * q - 1] = 2.0 * z[q].re * s - mass * x[2 * q - 1];
+            y[2 * q] = -2.0 * z[q].im * s - mass * x[2 * q];
+        }
+    }
+
+    /// The preconditioner (inverse of the mean part) applied to `x` in place.
+    fn precondition(&self, x: &mut [f64]) {
+        x[0] /= self.mean_k;
+        for q in 1..=self.order {
+            let wq = self.w * q as f64;
+            let a = self.mean_k - self.m_e * wq * wq;
+            let b = wq * self.mean_c;
+            let det = a * a + b * b;
+            let (u, v) = (x[2 * q - 1], x[2 * q]);
+            x[2 * q - 1] = (a * u - b * v) / det;
+            x[2 * q] = (b * u + a * v) / det;
+        }
+    }
+}
+
+/// The mean-part preconditioner as a faer operator.
+#[derive(Debug)]
+struct MeanPart<'a>(&'a FftOperator);
+
+fn each_column(out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, f: impl Fn(&[f64], &mut [f64])) {
+    let mut out = out;
+    let n = rhs.nrows();
+    let mut x = alloc::vec![0.0; n];
+    let mut y = alloc::vec![0.0; n];
+    for j in 0..rhs.ncols() {
+        for (i, v) in x.iter_mut().enumerate() {
+            *v = rhs[(i, j)];
+        }
+        f(&x, &mut y);
+        for (i, v) in y.iter().enumerate() {
+            out[(i, j)] = *v;
+        }
+    }
+}
+
+impl LinOp<f64> for FftOperator {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        2 * self.order + 1
+    }
+    fn ncols(&self) -> usize {
+        2 * self.order + 1
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _s: &mut MemStack) {
+        each_column(out, rhs, |x, y| self.apply_to(x, y));
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
+        self.apply(out, rhs, par, s);
+    }
+}
+
+impl LinOp<f64> for MeanPart<'_> {
+    fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
+        StackReq::EMPTY
+    }
+    fn nrows(&self) -> usize {
+        self.0.nrows()
+    }
+    fn ncols(&self) -> usize {
+        self.0.ncols()
+    }
+    fn apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, _par: Par, _s: &mut MemStack) {
+        each_column(out, rhs, |x, y| {
+            y.copy_from_slice(x);
+            self.0.precondition(y);
+        });
+    }
+    fn conj_apply(&self, out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, par: Par, s: &mut MemStack) {
+        self.apply(out, rhs, par, s);
+    }
+}
+
+impl Precond<f64> for MeanPart<'_> {}
+
+/// The result of an iterative solve.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IterativeSolution {
+    /// `Δ`.
+    pub delta: Vec<f64>,
+    /// BiCGStab iterations.
+    pub iterations: usize,
+    /// Final relative residual.
+    pub relative_residual: f64,
+}
+
+impl FftOperator {
+    /// Solves `K_h Δ = rhs`; `None` when BiCGStab does not reach [`RELATIVE_RESIDUAL`]
+    /// within [`MAX_ITERATIONS`] (near an undamped resonance), so that the caller can
+    /// fall back to the dense LU and its condition check.
+    pub fn solve(&self, rhs: &[f64]) -> Option<IterativeSolution> {
+        let d = 2 * self.order + 1;
+        let b = faer::Mat::<f64>::from_fn(d, 1, |i, _| rhs[i]);
+        let mut x = faer::Mat::<f64>::zeros(d, 1);
+        let pre = MeanPart(self);
+        let ident = faer::matrix_free::IdentityPrecond { dim: d };
+        let mut mem = MemBuffer::new(bicgstab_scratch(&ident, &pre, self, 1, Par::Seq));
+        let params = BicgParams {
+            // `Zero` leaves faer 0.24's residual uninitialised (it is only computed for
+            // `MaybeNonZero`): start from x = 0 that way, at the cost of one product.
+            initial_guess: InitialGuessStatus::MaybeNonZero,
+            abs_tolerance: 0.0,
+            rel_tolerance: RELATIVE_RESIDUAL,
+            max_iters: MAX_ITERATIONS,
+            ..Default::default()
+        };
+        let info = bicgstab(
+            x.as_mut(),
+            &ident,
+            &pre,
+            self,
+            b.as_ref(),
+            params,
+            |_| {},
+            Par::Seq,
+            MemStack::new(&mut mem),
+        )
+        .ok()?;
+        let delta: Vec<f64> = (0..d).map(|i| x[(i, 0)]).collect();
+        if delta.iter().any(|v| !v.is_finite()) {
+            return None;
+        }
+        Some(IterativeSolution {
+            delta,
+            iterations: info.iter_count,
+            relative_residual: info.rel_residual,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hbm::projection::harmonic_matrix;
+    use crate::series::Series;
+
+    /// The FFT product equals the dense `K_h` to round-off, and the solve reproduces the
+    /// dense LU.
+    #[test]
+    fn matches_the_dense_matrix() {
+        let n = 12;
+        let k = Series::from_slice(
+            &(0..=4 * n)
+                .map(|i| if i == 0 { 10.0 } else { 1.0 / (i * i) as f64 })
+                .collect::<Vec<_>>(),
+        );
+        let c = Series::from_slice(
+            &(0..=4 * n)
+                .map(|i| if i == 0 { 0.3 } else { 0.05 / (i as f64) })
+                .collect::<Vec<_>>(),
+        );
+        let (w, m) = (1.3, 0.7);
+        let dense = harmonic_matrix(n, &|q| k.coef(q), &|q| c.coef(q), w, m);
+        let op = FftOperator::new(n, &|q| k.coef(q), &|q| c.coef(q), w, m);
+        let x: Vec<f64> = (0..2 * n + 1).map(|i| ((i * 7) % 5) as f64 - 2.0).collect();
+        let mut y = alloc::vec![0.0; 2 * n + 1];
+        op.apply_to(&x, &mut y);
+        let want = &dense * nalgebra::DVector::from_column_slice(&x);
+        for (a, b) in y.iter().zip(want.iter()) {
+            assert!((a - b).abs() < 1e-12 * want.amax(), "{a} vs {b}");
+        }
+        let rhs: Vec<f64> = (0..2 * n + 1).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let sol = op.solve(&rhs).unwrap();
+        let exact = dense
+            .lu()
+            .solve(&nalgebra::DVector::from_column_slice(&rhs))
+            .unwrap();
+        for (a, b) in sol.delta.iter().zip(exact.iter()) {
+            assert!((a - b).abs() < 1e-10 * exact.amax(), "{a} vs {b}");
+        }
+    }
+}
