@@ -45,6 +45,7 @@ fn run(
             harmonics: 8,
             loads: true,
             parallel,
+            route: Default::default(),
         },
     )
     .expect("sweep");

@@ -238,7 +238,7 @@ impl<'a> Solver<'a> {
         let nu = self.options.subharmonic;
         let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
         let list = orders(h, nu, max_order);
-        solve_auto_with(&list, nu, tolerance, |n| series.system(n, nu, t_c)?.solve())
+        solve_auto_with(&list, nu, tolerance, |n| series.solve(n, nu, t_c))
     }
 
     /// Shooting: `δ` harmonics (ϑ-harmonic `q` = mesh harmonic `q/ν`) and stability.

@@ -18,6 +18,11 @@ use super::projection::{harmonic_matrix, projection_vector};
 use crate::error::Result;
 use crate::model::GearModel;
 
+/// Order from which [`ExactSeries::solve`] goes iterative: measured on nasa-like
+/// (`benches/iterative.rs`), BiCGStab needs 30–45 iterations at every order and is
+/// 2–3× faster than the dense LU at N = 128, level at 64.
+pub const ITERATIVE_FROM: usize = 128;
+
 #[cfg(feature = "std")]
 type Cell<T> = std::sync::RwLock<T>;
 #[cfg(not(feature = "std"))]
@@ -100,6 +105,46 @@ impl<'a> ExactSeries<'a> {
             matrix,
             rhs,
         })
+    }
+
+    /// `δ` of order `n` with subharmonic index `nu` at mesh period `t_c` (s): from
+    /// [`ITERATIVE_FROM`] on (with feature `std`, and damping) by BiCGStab with FFT
+    /// products ([`super::iterative`]), 2–80× faster than the dense LU at N = 128–512;
+    /// otherwise, or when BiCGStab does not converge, by the checked dense LU.
+    pub fn solve(&self, n: usize, nu: usize, t_c: f64) -> Result<crate::series::Series> {
+        #[cfg(feature = "std")]
+        if n >= ITERATIVE_FROM
+            && let Some(delta) = self.solve_iterative(n, nu, t_c)?
+        {
+            return Ok(crate::series::Series::from_slice(&delta));
+        }
+        self.system(n, nu, t_c)?.solve()
+    }
+
+    /// BiCGStab with FFT products; `None` without damping (no margin from an undamped
+    /// resonance for the residual to bound the error) or without convergence.
+    #[cfg(feature = "std")]
+    pub fn solve_iterative(&self, n: usize, nu: usize, t_c: f64) -> Result<Option<Vec<f64>>> {
+        let s = self.to_harmonic(n.div_ceil(nu))?;
+        if s.c.mean.is_nan() || s.c.mean <= 0.0 {
+            return Ok(None);
+        }
+        let w = core::f64::consts::TAU / (nu as f64 * t_c);
+        let op = super::iterative::FftOperator::new(
+            n,
+            &|q| theta_coef(&s.k, q, nu),
+            &|q| theta_coef(&s.c, q, nu),
+            w,
+            self.model.m_e,
+        );
+        let mut rhs = projection_vector(n, &|q| theta_coef(&s.k_eps, q, nu));
+        rhs[0] += self.model.f_e;
+        rhs.axpy(
+            1.0 / t_c,
+            &projection_vector(n, &|q| theta_coef(&s.c_deps, q, nu)),
+            1.0,
+        );
+        Ok(op.solve(rhs.as_slice()).map(|sol| sol.delta))
     }
 
     /// The speed-independent operator of order `n` (the matrices `P[K]`, `P[C] D`), for

@@ -33,7 +33,7 @@ use rayon::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::hbm::auto::{AutoOrder, natural_harmonic, orders, solve_auto_with};
-use crate::hbm::exact::ExactSeries;
+use crate::hbm::exact::{ExactSeries, ITERATIVE_FROM};
 use crate::hbm::galerkin::galerkin_operator;
 use crate::hbm::{HarmonicOperator, Method, Order, SolverOptions};
 use crate::loads::LoadSeries;
@@ -50,6 +50,14 @@ use pencil::{Functional, Pencil, Residues};
 /// and far above the round-off of a well-conditioned decomposition (about 1e-13).
 pub const CHECK_TOLERANCE: f64 = 1e-8;
 
+/// Cost model of the choice per order between one eigendecomposition and a solve per
+/// speed, in seconds (measured on the development machine, `benches/sweep.rs` and
+/// `benches/iterative.rs`; only their ratios matter): the decomposition of the `4N × 4N`
+/// companion matrix, a dense LU of `K_h`, and BiCGStab with FFT products.
+const EIGEN_SECONDS_PER_CUBE: f64 = 2e-9;
+const LU_SECONDS_PER_CUBE: f64 = 2.5e-10;
+const ITERATIVE_SECONDS_PER_ORDER: f64 = 1.2e-5;
+
 /// What a sweep returns besides `δ`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepOptions {
@@ -60,6 +68,21 @@ pub struct SweepOptions {
     pub loads: bool,
     /// Speeds on all cores (rayon); the result is bit-identical either way.
     pub parallel: bool,
+    /// Per order: a decomposition or a solve per speed.
+    pub route: Route,
+}
+
+/// How each order of a sweep is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Route {
+    /// A decomposition where it costs less than the solves it replaces (a cost model of
+    /// the expected speeds per order).
+    #[default]
+    Cheapest,
+    /// Always the pole–residue sums (still checked, and falling back on failure).
+    Poles,
+    /// A solve per speed.
+    PerSpeed,
 }
 
 impl Default for SweepOptions {
@@ -68,6 +91,7 @@ impl Default for SweepOptions {
             harmonics: 8,
             loads: true,
             parallel: true,
+            route: Route::Cheapest,
         }
     }
 }
@@ -89,9 +113,12 @@ pub struct SweepPoint {
 pub struct OrderReport {
     /// Order `N`.
     pub order: usize,
-    /// `true`: pole–residue sums; `false`: a dense LU per speed (the decomposition failed
-    /// or its check did).
+    /// `true`: pole–residue sums; `false`: a solve per speed (dense LU, or BiCGStab from
+    /// `ITERATIVE_FROM` on): fewer speeds use the order than a decomposition is worth, or
+    /// the decomposition or its check failed.
     pub poles: bool,
+    /// Speeds expected to use this order (its share of the sweep).
+    pub expected_speeds: usize,
     /// Largest relative disagreement with the direct solves at the check speeds (`None`
     /// when the decomposition failed).
     pub check_error: Option<f64>,
@@ -151,11 +178,14 @@ struct Context<'a> {
     model: &'a GearModel,
     options: SolverOptions,
     layout: Layout,
+    route: Route,
     exact: Option<ExactSeries<'a>>,
     /// Check speeds, rpm.
     checks: Vec<f64>,
     /// One slot per possible order (ascending).
     levels: Vec<(usize, Slot)>,
+    /// Speeds expected to use each order of `levels`.
+    expected: Vec<usize>,
 }
 
 /// Solves `model` at every speed of `speeds` (rpm) with `options` (any method; Galerkin
@@ -187,17 +217,32 @@ pub fn sweep(
         Order::Auto { .. } => Some(ExactSeries::new(model)?),
         Order::Given(_) => None,
     };
+    let possible = possible_orders(options);
+    let expected = expected_speeds(model, options, speeds, &possible);
     let ctx = Context {
         model,
         options: *options,
         layout,
+        route: sweep.route,
         exact,
         checks: check_speeds(speeds),
-        levels: possible_orders(options)
-            .into_iter()
-            .map(|n| (n, OnceLock::new()))
-            .collect(),
+        levels: possible.iter().map(|&n| (n, OnceLock::new())).collect(),
+        expected,
     };
+    // the decompositions the speeds will use, built side by side (largest first)
+    let mut wanted: Vec<usize> = ctx
+        .levels
+        .iter()
+        .zip(&ctx.expected)
+        .filter(|(slot, e)| **e > 0 && ctx.worth_poles(slot.0, **e))
+        .map(|(slot, _)| slot.0)
+        .collect();
+    wanted.reverse();
+    if sweep.parallel {
+        wanted
+            .par_iter()
+            .try_for_each(|&n| ctx.level(n).map(|_| ()))?;
+    }
     let run = |rpm: &f64| ctx.point(*rpm);
     let points: Vec<SweepPoint> = if sweep.parallel {
         speeds.par_iter().map(run).collect::<Result<_>>()?
@@ -228,6 +273,33 @@ fn check_speeds(speeds: &[f64]) -> Vec<f64> {
         }
     }
     out
+}
+
+/// How many speeds will use each order of `possible`: a given order, all; the automatic
+/// order, the first three of each speed's sequence (where it usually stops).
+fn expected_speeds(
+    model: &GearModel,
+    options: &SolverOptions,
+    speeds: &[f64],
+    possible: &[usize],
+) -> Vec<usize> {
+    let mut count = alloc::vec![0usize; possible.len()];
+    match options.order {
+        Order::Given(_) => count.iter_mut().for_each(|c| *c = speeds.len()),
+        Order::Auto { max_order, .. } => {
+            let nu = options.subharmonic;
+            let k_m = model.mean_mesh_stiffness();
+            for &rpm in speeds {
+                let h = natural_harmonic(k_m, model.m_e, model.mesh_period_rpm(rpm)) * nu as f64;
+                for n in orders(h, nu, max_order).into_iter().take(3) {
+                    if let Some(i) = possible.iter().position(|&m| m == n) {
+                        count[i] += 1;
+                    }
+                }
+            }
+        }
+    }
+    count
 }
 
 /// Every order the options can use: the given one, or powers of two up to the maximum
@@ -275,8 +347,29 @@ impl Context<'_> {
         }
     }
 
+    /// Whether one decomposition of order `n` costs less than `speeds` solves.
+    fn worth_poles(&self, n: usize, speeds: usize) -> bool {
+        match self.route {
+            Route::Poles => return true,
+            Route::PerSpeed => return false,
+            Route::Cheapest => {}
+        }
+        let nf = n as f64;
+        let eig = EIGEN_SECONDS_PER_CUBE * (4.0 * nf).powi(3);
+        let mut per_speed = LU_SECONDS_PER_CUBE * (2.0 * nf + 1.0).powi(3);
+        if self.exact.is_some() && n >= ITERATIVE_FROM {
+            per_speed = per_speed.min(ITERATIVE_SECONDS_PER_ORDER * nf);
+        }
+        eig < speeds as f64 * per_speed
+    }
+
     fn build(&self, n: usize) -> Result<Level> {
         let nu = self.options.subharmonic;
+        let expected = self
+            .levels
+            .iter()
+            .position(|(m, _)| *m == n)
+            .map_or(0, |i| self.expected[i]);
         let op = self.operator(n)?;
         let estimate = estimate_functional(n, nu);
         let outputs = functional(self.model, &self.layout, n, nu)?;
@@ -288,9 +381,13 @@ impl Context<'_> {
             report: OrderReport {
                 order: n,
                 poles: false,
+                expected_speeds: expected,
                 check_error: None,
             },
         };
+        if !self.worth_poles(n, expected) {
+            return Ok(level);
+        }
         let Ok(pencil) = Pencil::new(&level.op) else {
             return Ok(level);
         };
@@ -368,7 +465,7 @@ impl Context<'_> {
                     rcond: 0.0,
                 })?)
             }
-            Evaluation::Direct => State::Direct(direct(&level.op, t_c)?),
+            Evaluation::Direct => State::Direct(self.direct(&level.op, n, t_c)?),
         };
         Ok(AtSpeed { level, state })
     }
@@ -472,6 +569,20 @@ impl AtSpeed {
 
 #[cfg(test)]
 mod tests;
+
+impl Context<'_> {
+    /// `Δ` by a solve at mesh period `t_c`: BiCGStab with FFT products from
+    /// [`ITERATIVE_FROM`] on (automatic order), else or on failure a dense LU.
+    fn direct(&self, op: &HarmonicOperator, n: usize, t_c: f64) -> Result<DVector<f64>> {
+        if n >= ITERATIVE_FROM
+            && let Some(ex) = &self.exact
+            && let Some(d) = ex.solve_iterative(n, self.options.subharmonic, t_c)?
+        {
+            return Ok(DVector::from_vec(d));
+        }
+        direct(op, t_c)
+    }
+}
 
 /// `Δ` by a dense LU at mesh period `t_c`.
 fn direct(op: &HarmonicOperator, t_c: f64) -> Result<DVector<f64>> {

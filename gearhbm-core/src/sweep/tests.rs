@@ -16,6 +16,16 @@ fn rel(a: &Series, b: &Series) -> f64 {
 
 /// The sweep against per-speed solves: `Solver::solve` and `LoadSeries`, truncated to `H`.
 fn compare(input: &GearInput, options: SolverOptions, speeds: &[f64], h: usize) -> f64 {
+    compare_by(input, options, speeds, h, Route::Poles)
+}
+
+fn compare_by(
+    input: &GearInput,
+    options: SolverOptions,
+    speeds: &[f64],
+    h: usize,
+    route: Route,
+) -> f64 {
     let model = GearModel::new(input).unwrap();
     let s = sweep(
         &model,
@@ -25,6 +35,7 @@ fn compare(input: &GearInput, options: SolverOptions, speeds: &[f64], h: usize) 
             harmonics: h,
             loads: true,
             parallel: false,
+            route,
         },
     )
     .unwrap();
@@ -46,7 +57,11 @@ fn compare(input: &GearInput, options: SolverOptions, speeds: &[f64], h: usize) 
             worst = worst.max(rel(a, &b.truncated(h)));
         }
     }
-    assert!(s.orders.iter().all(|o| o.poles), "{:?}", s.orders);
+    assert!(
+        s.orders.iter().all(|o| o.poles == (route == Route::Poles)),
+        "{:?}",
+        s.orders
+    );
     worst
 }
 
@@ -58,6 +73,25 @@ fn compare(input: &GearInput, options: SolverOptions, speeds: &[f64], h: usize) 
 fn auto_sweep_equals_per_speed_solves() {
     let speeds = [2600.0, 7000.0, 12000.0];
     let e = compare(&nasa_input(), SolverOptions::default(), &speeds, 8);
+    assert!(e < 1e-9, "{e:e}");
+}
+
+/// Solved per speed (dense LU; BiCGStab with FFT products from N = 128): the same
+/// result.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "solves at N = 128 take seconds unoptimised: run with --release"
+)]
+fn per_speed_route_equals_per_speed_solves() {
+    let speeds = [350.0, 2600.0, 7000.0];
+    let e = compare_by(
+        &nasa_input(),
+        SolverOptions::default(),
+        &speeds,
+        8,
+        Route::PerSpeed,
+    );
     assert!(e < 1e-9, "{e:e}");
 }
 
@@ -104,6 +138,7 @@ fn parallel_is_bit_identical() {
             &speeds,
             &SweepOptions {
                 parallel,
+                route: Route::Poles,
                 ..SweepOptions::default()
             },
         )
