@@ -541,6 +541,46 @@ fn prepared_items(
     }
     let t = &spec.constants[param];
     let scales: Vec<TokenStream> = powers.iter().map(|&e| power_tokens(e)).collect();
+    // entry (r, c) = Σ over the powers present in it of s[i] · part[i][r][c]
+    let sum_of =
+        |parts: &std::collections::BTreeMap<i32, Poly>, at: TokenStream, store: TokenStream| {
+            let terms: Vec<TokenStream> = powers
+                .iter()
+                .enumerate()
+                .filter(|(_, e)| parts.get(e).is_some_and(|p| !p.is_zero()))
+                .map(|(i, &e)| {
+                    let i = Literal::usize_unsuffixed(i);
+                    if e == 0 {
+                        quote!(self.#store[#i]#at)
+                    } else {
+                        quote!(s[#i] * self.#store[#i]#at)
+                    }
+                })
+                .collect();
+            if terms.is_empty() {
+                quote!(0.0)
+            } else {
+                let mut out = TokenStream::new();
+                for (j, term) in terms.iter().enumerate() {
+                    if j > 0 {
+                        out.extend(quote!(+));
+                    }
+                    out.extend(term.clone());
+                }
+                out
+            }
+        };
+    let mut sums = Vec::new();
+    for (r, row) in split_m.iter().enumerate() {
+        let rl = Literal::usize_unsuffixed(r);
+        for (c, parts) in row.iter().enumerate() {
+            let cl = Literal::usize_unsuffixed(c);
+            let v = sum_of(parts, quote!([#rl][#cl]), quote!(matrices));
+            sums.push(quote!(matrix[#rl][#cl] = #v;));
+        }
+        let v = sum_of(&split_r[r], quote!([#rl]), quote!(rhs));
+        sums.push(quote!(rhs[#rl] = #v;));
+    }
     let powers_lit: Vec<Literal> = powers.iter().map(|&e| Literal::i32_unsuffixed(e)).collect();
     let pdoc = format!(
         " `{name}` with everything that does not depend on the parameter `{t}` computed \
@@ -579,23 +619,11 @@ fn prepared_items(
             /// Powers `e` of the parameter, one per stored part.
             pub const POWERS: [i32; #ne] = [#(#powers_lit),*];
 
-            /// `K_h` and the right-hand side at parameter value `t`.
+            /// `K_h` and the right-hand side at parameter value `t`: per entry the sum of
+            /// its non-zero parts only (the pattern is known when generating).
             pub fn assemble(&self, t: f64, matrix: &mut [[f64; #dim_lit]; #dim_lit], rhs: &mut [f64; #dim_lit]) {
                 let s: [f64; #ne] = [#(#scales),*];
-                for r in 0..#dim_lit {
-                    rhs[r] = 0.0;
-                    for c in 0..#dim_lit {
-                        matrix[r][c] = 0.0;
-                    }
-                }
-                for (k, sk) in s.iter().enumerate() {
-                    for r in 0..#dim_lit {
-                        rhs[r] += sk * self.rhs[k][r];
-                        for c in 0..#dim_lit {
-                            matrix[r][c] += sk * self.matrices[k][r][c];
-                        }
-                    }
-                }
+                #(#sums)*
             }
 
             /// Solve `K_h Δ = rhs` at parameter value `t` (fixed-size LU with partial

@@ -105,8 +105,10 @@ impl Functional {
 #[derive(Clone, Debug)]
 pub struct Residues {
     rows: usize,
-    /// `R_k`, pole-major: `r[k * rows + row]`.
-    r: Vec<Complex64>,
+    /// `Re R_k` and `Im R_k`, pole-major (`re[k * rows + row]`), apart so that the sum
+    /// per pole is two contiguous multiply-adds over the rows (vectorised).
+    re: Vec<f64>,
+    im: Vec<f64>,
     c0: Vec<f64>,
     c1: Vec<f64>,
 }
@@ -265,7 +267,8 @@ impl Pencil {
         let g1y = DMatrix::from_fn(rows, n, |r, c| {
             self.scale * f.g1[(r, c + 1)] + f.g0[(r, 0)] * self.x0g1[c]
         });
-        let mut res = Vec::with_capacity(self.kept.len() * rows);
+        let mut re = Vec::with_capacity(self.kept.len() * rows);
+        let mut im = Vec::with_capacity(self.kept.len() * rows);
         let mut c0: Vec<f64> = (0..rows)
             .map(|r| f.c0[r] + f.g0[(r, 0)] * self.x0c.0)
             .collect();
@@ -287,12 +290,15 @@ impl Pencil {
                 let (qa, qb, qc) = (rho0 * b0, rho0 * b1 + rho1 * b0, rho1 * b1);
                 c0[r] += weight * (qb + qc * mu).re;
                 c1[r] += weight * qc.re;
-                res.push((qa + qb * mu + qc * mu * mu) * weight);
+                let r = (qa + qb * mu + qc * mu * mu) * weight;
+                re.push(r.re);
+                im.push(r.im);
             }
         }
         Ok(Residues {
             rows,
-            r: res,
+            re,
+            im,
             c0,
             c1,
         })
@@ -333,9 +339,10 @@ impl Pencil {
         out.clear();
         out.extend((0..rows).map(|r| res.c0[r] + s * res.c1[r]));
         for (k, zk) in z.iter().enumerate() {
-            let rk = &res.r[k * rows..(k + 1) * rows];
-            for (o, r) in out.iter_mut().zip(rk) {
-                *o += r.re * zk.re - r.im * zk.im;
+            let re = &res.re[k * rows..(k + 1) * rows];
+            let im = &res.im[k * rows..(k + 1) * rows];
+            for ((o, a), b) in out.iter_mut().zip(re).zip(im) {
+                *o += a * zk.re - b * zk.im;
             }
         }
     }
