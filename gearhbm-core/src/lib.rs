@@ -102,6 +102,8 @@ pub mod solver;
 pub mod stability;
 #[cfg(feature = "alloc")]
 pub mod stiffness;
+#[cfg(feature = "std")]
+pub mod sweep;
 #[cfg(feature = "alloc")]
 pub mod time;
 pub mod variant;

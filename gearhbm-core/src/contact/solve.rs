@@ -13,7 +13,7 @@ use crate::continuation::{
     ContinuationOptions, ContinuationProblem, Linearization, StopReason, continue_branch,
 };
 use crate::error::{Error, Result};
-use crate::hbm::auto::{change_estimate, orders};
+use crate::hbm::auto::{change_estimate, natural_harmonic, orders};
 use crate::hbm::{Method, Order, SolverOptions, Variant};
 use crate::model::{GearModel, check_speed};
 use crate::solution::{Solution, Stability};
@@ -109,7 +109,10 @@ impl<'a> BacklashSolver<'a> {
                 tolerance,
                 max_order,
             } => {
-                let list = orders(max_order);
+                // from the natural-frequency harmonic as the linear rule, but not below
+                // N = 8: separation adds harmonics the linear solution does not have
+                let h = natural_harmonic(model.mean_mesh_stiffness(), model.m_e, t_c) * nu as f64;
+                let list = orders(h.max(16.0 * nu as f64), nu, max_order);
                 let mut prev: Option<(DVector<f64>, usize)> = None;
                 let mut result = None;
                 let mut start = Start::Newton;

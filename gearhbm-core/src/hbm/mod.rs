@@ -5,7 +5,10 @@
 pub mod auto;
 #[cfg(feature = "std")]
 pub mod collocation;
+pub mod exact;
 pub mod galerkin;
+#[cfg(feature = "std")]
+pub mod iterative;
 pub mod linsolve;
 pub mod operator;
 pub mod options;

@@ -1,0 +1,157 @@
+//! The exact coefficient series of variant E (docs/model.md §5), computed to the
+//! harmonics the orders actually tried need and extended on demand.
+//!
+//! Every entry of `P[X]` depends only on its row and column (Toeplitz-plus-Hankel in the
+//! coefficients of `X`), so the system of a larger order extends that of a smaller one:
+//! what has to be kept is the coefficient series, `O(N)` numbers, never the `(2N+1)²`
+//! matrices of the largest order allowed. The automatic order assembles `K_h` straight
+//! from these series at each order it tries; the doubling sequence of orders computes
+//! series that add up to at most twice the last.
+
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+
+use super::galerkin::{CoefficientSeries, theta_coef};
+use super::operator::{HarmonicOperator, HarmonicSystem};
+use super::options::Variant;
+use super::projection::{harmonic_matrix, projection_vector};
+use crate::error::Result;
+use crate::model::GearModel;
+
+/// Order from which [`ExactSeries::solve`] goes iterative: measured on nasa-like
+/// (`benches/iterative.rs`), BiCGStab needs 30–45 iterations at every order and is
+/// 2–3× faster than the dense LU at N = 128, level at 64.
+pub const ITERATIVE_FROM: usize = 128;
+
+#[cfg(feature = "std")]
+type Cell<T> = std::sync::RwLock<T>;
+#[cfg(not(feature = "std"))]
+type Cell<T> = core::cell::RefCell<T>;
+
+/// The exact series of `K`, `C` (to `2h` mesh harmonics) and `K ε`, `C ε′` (to `h`), for
+/// `h` the powers of two that the orders asked for need, each computed once. Thread-safe
+/// with feature `std`.
+///
+/// Each request is served from the series of the smallest power of two `h ≥` the
+/// harmonics it needs, never from a larger one that happens to be cached: the quadrature
+/// of the damping's coefficients depends (at round-off) on the highest harmonic computed,
+/// and this keeps every result independent of what was solved before it (a sweep in
+/// parallel is bit-identical to the serial one, and to single solves).
+pub struct ExactSeries<'a> {
+    model: &'a GearModel,
+    cell: Cell<Vec<(usize, Arc<CoefficientSeries>)>>,
+}
+
+impl<'a> ExactSeries<'a> {
+    /// Nothing computed yet; refuses a model whose products cannot be formed.
+    pub fn new(model: &'a GearModel) -> Result<Self> {
+        let s = CoefficientSeries::new(model, Variant::Exact, 1)?;
+        Ok(ExactSeries {
+            model,
+            cell: Cell::new(alloc::vec![(1, Arc::new(s))]),
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'a GearModel {
+        self.model
+    }
+
+    fn find(&self, h: usize) -> Option<Arc<CoefficientSeries>> {
+        #[cfg(feature = "std")]
+        let v = self
+            .cell
+            .read()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        #[cfg(not(feature = "std"))]
+        let v = self.cell.borrow();
+        v.iter().find(|(k, _)| *k == h).map(|(_, s)| s.clone())
+    }
+
+    /// The series to mesh harmonic `h.next_power_of_two()` (`K`, `C` to twice that).
+    pub fn to_harmonic(&self, h: usize) -> Result<Arc<CoefficientSeries>> {
+        let h = h.max(1).next_power_of_two();
+        if let Some(s) = self.find(h) {
+            return Ok(s);
+        }
+        let new = Arc::new(CoefficientSeries::new(self.model, Variant::Exact, h)?);
+        #[cfg(feature = "std")]
+        let mut v = self
+            .cell
+            .write()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        #[cfg(not(feature = "std"))]
+        let mut v = self.cell.borrow_mut();
+        if !v.iter().any(|(k, _)| *k == h) {
+            v.push((h, new.clone()));
+        }
+        Ok(new)
+    }
+
+    /// `K_h` and rhs of order `n` (ϑ-harmonics) with subharmonic index `nu` at mesh period
+    /// `t_c` (s), assembled in one pass from the series (no `P[K]`, `P[C]` kept).
+    pub fn system(&self, n: usize, nu: usize, t_c: f64) -> Result<HarmonicSystem> {
+        let s = self.to_harmonic(n.div_ceil(nu))?;
+        let sub = |x: &crate::series::Series, q: usize| theta_coef(x, q, nu);
+        let w = core::f64::consts::TAU / (nu as f64 * t_c);
+        let matrix = harmonic_matrix(n, &|q| sub(&s.k, q), &|q| sub(&s.c, q), w, self.model.m_e);
+        let mut rhs = projection_vector(n, &|q| sub(&s.k_eps, q));
+        rhs[0] += self.model.f_e;
+        let rate = projection_vector(n, &|q| sub(&s.c_deps, q));
+        rhs.axpy(1.0 / t_c, &rate, 1.0);
+        Ok(HarmonicSystem {
+            order: n,
+            subharmonic: nu,
+            matrix,
+            rhs,
+        })
+    }
+
+    /// `δ` of order `n` with subharmonic index `nu` at mesh period `t_c` (s): from
+    /// [`ITERATIVE_FROM`] on (with feature `std`, and damping) by BiCGStab with FFT
+    /// products ([`super::iterative`]), 2–80× faster than the dense LU at N = 128–512;
+    /// otherwise, or when BiCGStab does not converge, by the checked dense LU.
+    pub fn solve(&self, n: usize, nu: usize, t_c: f64) -> Result<crate::series::Series> {
+        #[cfg(feature = "std")]
+        if n >= ITERATIVE_FROM
+            && let Some(delta) = self.solve_iterative(n, nu, t_c)?
+        {
+            return Ok(crate::series::Series::from_slice(&delta));
+        }
+        self.system(n, nu, t_c)?.solve()
+    }
+
+    /// BiCGStab with FFT products; `None` without damping (no margin from an undamped
+    /// resonance for the residual to bound the error) or without convergence.
+    #[cfg(feature = "std")]
+    pub fn solve_iterative(&self, n: usize, nu: usize, t_c: f64) -> Result<Option<Vec<f64>>> {
+        let s = self.to_harmonic(n.div_ceil(nu))?;
+        if s.c.mean.is_nan() || s.c.mean <= 0.0 {
+            return Ok(None);
+        }
+        let w = core::f64::consts::TAU / (nu as f64 * t_c);
+        let op = super::iterative::FftOperator::new(
+            n,
+            &|q| theta_coef(&s.k, q, nu),
+            &|q| theta_coef(&s.c, q, nu),
+            w,
+            self.model.m_e,
+        );
+        let mut rhs = projection_vector(n, &|q| theta_coef(&s.k_eps, q, nu));
+        rhs[0] += self.model.f_e;
+        rhs.axpy(
+            1.0 / t_c,
+            &projection_vector(n, &|q| theta_coef(&s.c_deps, q, nu)),
+            1.0,
+        );
+        Ok(op.solve(rhs.as_slice()).map(|sol| sol.delta))
+    }
+
+    /// The speed-independent operator of order `n` (the matrices `P[K]`, `P[C] D`), for
+    /// the callers that need them (sweeps by eigendecomposition).
+    pub fn operator(&self, n: usize, nu: usize) -> Result<HarmonicOperator> {
+        Ok(self
+            .to_harmonic(n.div_ceil(nu))?
+            .operator(self.model, n, nu))
+    }
+}
