@@ -19,6 +19,7 @@ __all__ = [
     "NUMERIC_KEYS",
     "Case",
     "Response",
+    "Contact",
     "Series",
     "Sweep",
     "Modes",
@@ -144,6 +145,25 @@ class Response:
     """Gear displacement off the line of action, m (3N)."""
     yp_over_xp: list[float | None] | None
     """`|y_p,n| / |x_p,n|` for mesh orders 1..N/ν (None where x_p,n = 0)."""
+    contact: Contact
+    """How the teeth touch over the period (docs/model.md §11)."""
+
+@final
+class Contact:
+    """The contact state of a solution; `d = δ − e` is the mesh deflection, m."""
+
+    model: Literal["linear", "backlash"]
+    min_deflection: float
+    """`min d(τ)`, m; negative: the teeth separate."""
+    contact_loss: bool
+    """`min_deflection < 0` (for the linear model: not valid at this speed)."""
+    drive_fraction: float
+    """Share of the period on the drive flanks."""
+    separated_fraction: float
+    """Share of the period with the teeth apart."""
+    back_fraction: float
+    """Share of the period on the back flanks."""
+    impact: Literal["none", "single-sided", "double-sided"]
 
 @final
 class Sweep:

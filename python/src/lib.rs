@@ -4,6 +4,7 @@
 //! solves.
 
 mod case;
+mod contact;
 mod error;
 mod modes;
 mod response;
@@ -28,6 +29,7 @@ fn _gearhbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add_class::<case::PyCase>()?;
     m.add_class::<response::PyResponse>()?;
+    m.add_class::<contact::PyContact>()?;
     m.add_class::<series::PySeries>()?;
     m.add_class::<sweep::PySweep>()?;
     m.add_class::<modes::PyModes>()?;

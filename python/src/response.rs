@@ -5,6 +5,7 @@ use gearhbm_case::{Case, Response};
 use numpy::{Complex64, PyArray1};
 use pyo3::prelude::*;
 
+use crate::contact::PyContact;
 use crate::series::{PySeries, series_list};
 
 /// The periodic response at one pinion speed. Frequencies in Hz, the DTE and bearing
@@ -89,6 +90,10 @@ pub struct PyResponse {
     /// bearings; else None.
     #[pyo3(get)]
     yp_over_xp: Option<Vec<Option<f64>>>,
+    /// How the teeth touch over the period: `min_deflection`, `contact_loss`, the
+    /// fractions on each flank (docs/model.md §11).
+    #[pyo3(get)]
+    contact: Py<PyContact>,
 }
 
 /// Mesh frequency `z_p n / 60` (Hz) at pinion speed `rpm`, computed from the speed as the
@@ -143,6 +148,7 @@ impl PyResponse {
             xg,
             yg,
             yp_over_xp: ratio,
+            contact: PyContact::new(py, &r.contact)?,
         })
     }
 }

@@ -23,7 +23,7 @@ SOLVE_KEYS = {
     "speed_rpm", "model", "mesh_frequency_hz", "fundamental_hz", "order", "method",
     "coefficients", "subharmonic", "error_estimate", "converged", "contact_ratio",
     "pitch_point", "m_e", "f_e", "stable", "max_floquet_multiplier", "dte",
-    "mesh_load", "friction_force",
+    "mesh_load", "friction_force", "contact",
 }
 BEARING_KEYS = {"xp", "yp", "xg", "yg", "yp_over_xp"}
 
@@ -66,6 +66,10 @@ def same_response(r, j):
     for key in ("error_estimate", "converged", "stable", "max_floquet_multiplier"):
         same_optional(getattr(r, key), j[key], key)
     same_series(r.dte, j["dte"], "dte")
+    for key in ("model", "contact_loss", "impact"):
+        assert getattr(r.contact, key) == j["contact"][key], "contact." + key
+    for key in ("min_deflection", "drive_fraction", "separated_fraction", "back_fraction"):
+        close(getattr(r.contact, key), j["contact"][key], "contact." + key)
     for name in ("mesh_load", "friction_force"):
         got = getattr(r, name)
         assert len(got) == len(j[name]), name
