@@ -1,4 +1,4 @@
-//! Every refusal rule of INTERFACE.md: the command exits non-zero, names the key, and
+//! Every refusal rule of docs/case-file.md and docs/cli.md: the command exits non-zero, names the key, and
 //! writes nothing (stdout empty, no output file).
 
 mod support;

@@ -174,6 +174,14 @@ impl Case {
         Ok(c)
     }
 
+    /// The same case with the linear contact model (its `[contact]` section removed):
+    /// what the teeth would do if they never separated.
+    pub fn linear(&self) -> Result<Case> {
+        let mut t = self.table.clone();
+        t.remove("contact");
+        Self::from_table(t, &self.origin, &self.base)
+    }
+
     /// A copy at pinion torque `torque` (N m): with the gear geometry the stiffness is
     /// recomputed for it; a given `[load] torque_gear` is scaled in proportion.
     pub fn at_torque(&self, torque: f64) -> Result<Case> {

@@ -9,6 +9,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod args;
+pub mod continuation;
 pub mod error;
 pub mod figures;
 pub mod kh;
@@ -66,6 +67,10 @@ enum Command {
     /// chart), as CSV and optionally as a figure.
     #[command(after_help = EXIT_CODES)]
     StabilityMap(stability_map::StabilityMapArgs),
+    /// With [contact] model = "backlash": the branch of periodic solutions from one speed
+    /// to another, through its folds, each point with its stability.
+    #[command(after_help = EXIT_CODES)]
+    Continue(continuation::ContinueArgs),
     /// The paper's figures for a case (SVG, PNG with --png), each with its data as CSV.
     #[command(after_help = EXIT_CODES)]
     Figures(figures::FiguresArgs),
@@ -82,5 +87,6 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::MeshTable(a) => mesh_table::run(a),
         Command::StabilityMap(a) => stability_map::run(a),
         Command::Figures(a) => figures::run(a),
+        Command::Continue(a) => continuation::run(a),
     }
 }

@@ -196,7 +196,7 @@ fn csv_line(fields: &[String]) -> Result<String> {
 }
 
 /// The CSV beside `--plot FILE` (refused when it would overwrite the plot or `--output`).
-fn plot_csv_path(plot: Option<&Path>, output: Option<&Path>) -> Result<Option<PathBuf>> {
+pub(super) fn plot_csv_path(plot: Option<&Path>, output: Option<&Path>) -> Result<Option<PathBuf>> {
     let Some(path) = plot else {
         return Ok(None);
     };

@@ -8,6 +8,7 @@
 //! conversion with a bundled font.
 
 pub mod accuracy;
+pub mod branch;
 pub mod contour;
 pub mod critical;
 pub mod fig1;

@@ -6,7 +6,7 @@ pub mod number;
 pub mod sweep_csv;
 pub mod text;
 
-pub use json::{kh_json, modes_json, series_json, solve_json};
+pub use json::{contact_json, kh_json, modes_json, series_json, solve_json};
 pub use number::{mesh_hz, number, optional};
 pub use sweep_csv::SweepColumns;
 pub use text::solve_text;
