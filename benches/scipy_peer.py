@@ -2,7 +2,7 @@
 """The peer a Python user would write today: scipy solve_ivp from rest through the
 transient, FFT of the last mesh cycle.
 
-SDOF model of MODEL.md sections 1-4, written from the spec (profile stiffness only):
+SDOF model of docs/model.md §1–§4, written from the spec (profile stiffness only):
 
     m_e d2/dt2 delta + C(t) d/dt delta + K(t) delta = F_e,
     K = sum_i k_i g_i,  C = sum_i c_i g_i,  g_i = 1 + s_i (a_i + b f0),
@@ -45,7 +45,7 @@ ROOT = os.path.dirname(HERE)
 
 
 class Sdof:
-    """MODEL.md sections 1-4 for a case with a single-pair stiffness profile."""
+    """docs/model.md §1–§4 for a case with a single-pair stiffness profile."""
 
     def __init__(self, case):
         p = case["pair"]
@@ -85,7 +85,7 @@ class Sdof:
         if st.get("kind") != "profile" or "file" in st:
             raise ValueError("only an inline [mesh.stiffness] kind = \"profile\" is implemented")
         rho, k = list(st["rho"]), list(st["k"])
-        # Cut at sigma, interpolating the value there (MODEL.md section 4, item 2).
+        # Cut at sigma, interpolating the value there (docs/model.md §4, item 2).
         if rho[-1] > sigma:
             j = bisect.bisect_right(rho, sigma)
             ks = k[j - 1] + (k[j] - k[j - 1]) * (sigma - rho[j - 1]) / (rho[j] - rho[j - 1])

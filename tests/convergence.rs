@@ -134,7 +134,7 @@ fn exact_converges_cubically_truncated_stalls_at_mu_over_n() {
         // and E is far better than T at large N
         assert!(e[5] < 0.05 * t[5]);
         // collocation with M = 8(2N+1): only O(1/M) because of the jumps of K and C
-        // (MODEL.md 6), and not monotone, since where the jumps fall between samples
+        // (docs/model.md §6), and not monotone, since where the jumps fall between samples
         // changes with M. Assert the envelope: err · M bounded by the jump-error
         // constant, measured relative to the largest of |δ_1..δ_4| (aliasing spreads an absolute error over
         // every harmonic, so relative to a tiny δ_4 it looks large); observed ≤ 8, the

@@ -16,7 +16,7 @@ fn case() -> Case {
     Case::load(Path::new("examples/cases/nasa-like.toml")).unwrap()
 }
 
-/// Galerkin, exact coefficients, N = 64: δ₁..δ₄ within 1e-3 relative (MODEL.md 5 reports
+/// Galerkin, exact coefficients, N = 64: δ₁..δ₄ within 1e-3 relative (the accuracy table of docs/model.md reports
 /// 6e-7–1.4e-5 at 2000 rpm, so 1e-3 leaves room only for a real error).
 #[test]
 fn galerkin_exact_n64_matches_reference() {
@@ -159,7 +159,7 @@ fn transient_fft_agrees_with_shooting() {
     }
 }
 
-/// Parametric instability: near twice the natural frequency (MODEL.md 7: about
+/// Parametric instability: near twice the natural frequency (docs/model.md §7: about
 /// 30,500–33,000 rpm for nasa-like) a Floquet multiplier leaves the unit circle. Every
 /// method still returns the periodic solution, finite, and says `stable = false`.
 #[test]

@@ -1,5 +1,5 @@
 //! The paper's section 4 story: bearing motion by one-way coupling from the SDOF solution
-//! against the 6DOF model's periodic steady state (MODEL.md sections 8–9), at speeds
+//! against the 6DOF model's periodic steady state (docs/model.md §8–§9), at speeds
 //! chosen from `modes`; and the natural frequencies themselves.
 //!
 //! Why 3 % holds with stiff bearings outside the bands: the one-way coupling drops the

@@ -1,4 +1,4 @@
-//! The subharmonic index ν (MODEL.md 6): the periodic response of this linear system has
+//! The subharmonic index ν (docs/model.md §6): the periodic response of this linear system has
 //! the mesh period, so with ν = 2 every odd ϑ-harmonic must vanish and ϑ-harmonic 2q must
 //! be mesh harmonic q of the ν = 1 solution.
 

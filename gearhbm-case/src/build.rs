@@ -28,7 +28,7 @@ pub(crate) type Built = (
 
 /// The `[pair]` geometry: as given, or with `kind = "geometry"` derived from the blanks
 /// (module, teeth, shifts); a `[pair]` value given as well must agree with the derived
-/// one to 1e-6 relative (the tolerance of MODEL.md section 1), else it is refused naming
+/// one to 1e-6 relative (the tolerance of docs/model.md §1), else it is refused naming
 /// the key.
 fn pair_input(
     p: &PairSection,

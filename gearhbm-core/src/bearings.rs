@@ -1,4 +1,4 @@
-//! Bearing displacements by one-way coupling (MODEL.md section 8, paper section 4).
+//! Bearing displacements by one-way coupling (docs/model.md §8, paper section 4).
 
 use alloc::vec::Vec;
 use num_complex::Complex64;

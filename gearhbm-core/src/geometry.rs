@@ -1,4 +1,4 @@
-//! Spur gear pair geometry along the line of action (MODEL.md section 1).
+//! Spur gear pair geometry along the line of action (docs/model.md §1).
 
 use alloc::format;
 
@@ -30,7 +30,7 @@ pub struct PairInput {
 
 /// The pair's line of action: the points X (pinion base tangency), A (start of contact,
 /// gear tip), P (pitch point), C, D (end of contact, pinion tip), Y (gear base tangency),
-/// all lengths in m (MODEL.md section 1, Eq. 2 with the sign of 2b corrected).
+/// all lengths in m (docs/model.md §1, Eq. 2 with the sign of 2b corrected).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Geometry {
     /// The inputs.

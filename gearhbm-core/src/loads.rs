@@ -1,4 +1,4 @@
-//! Dynamic mesh loads and friction forces from a solved `δ` (MODEL.md section 8,
+//! Dynamic mesh loads and friction forces from a solved `δ` (docs/model.md §8,
 //! Eq. 18–19), with the exact `k_i`, `c_i`, `s_i` whatever method found `δ`.
 
 use alloc::vec::Vec;

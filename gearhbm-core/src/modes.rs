@@ -1,7 +1,7 @@
 //! Natural frequencies of the gear pair on its bearings and the critical speeds
-//! (MODEL.md section 8, paper Eq. 17 and Fig. 5).
+//! (docs/model.md §8, paper Eq. 17 and Fig. 5).
 //!
-//! The line-of-action (LOA) subsystem of the 6DOF model (MODEL.md section 9) with the mean
+//! The line-of-action (LOA) subsystem of the 6DOF model (docs/model.md §9) with the mean
 //! mesh stiffness `k_m = mean(Σ k_i)` (N/m), no damping and `μ = 0`, in the coordinates
 //! `q = (δ_t, x_p, x_g)` (m):
 //!
@@ -48,7 +48,7 @@ pub struct Modes {
     pub modes_hz: Vec<f64>,
 }
 
-/// One critical speed (INTERFACE.md `modes`).
+/// One critical speed (docs/cli.md `modes`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CriticalSpeed {
     /// Mesh order `n ≥ 1`.

@@ -1,5 +1,5 @@
 //! The SDOF gear equation as a periodic linear system for the time-domain reference
-//! (MODEL.md section 7).
+//! (docs/model.md §7).
 
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};

@@ -4,7 +4,7 @@ use alloc::vec::Vec;
 use num_complex::Complex64;
 
 /// A truncated Fourier series `x(τ) = A_0 + Σ_{n=1..H} (A_n cos ω_n τ + B_n sin ω_n τ)`,
-/// `ω_n = 2πn` (MODEL.md section 4, Eq. 5).
+/// `ω_n = 2πn` (docs/model.md §4, Eq. 5).
 ///
 /// `cos[n-1] = A_n`, `sin[n-1] = B_n`. The complex coefficients of
 /// `x = Σ x_n e^{iω_n τ}` are `x_0 = A_0`, `x_n = (A_n − iB_n)/2`, `x_{−n} = conj(x_n)`.

@@ -1,4 +1,4 @@
-//! The 6DOF gear pair on its bearings (MODEL.md section 9) as a periodic linear system for
+//! The 6DOF gear pair on its bearings (docs/model.md §9) as a periodic linear system for
 //! the shooting machinery of [`crate::time`], the numerical check of the one-way coupling
 //! of section 8.
 //!
@@ -221,7 +221,7 @@ fn to_series(h: &Harmonics, n: usize) -> Series {
 }
 
 /// Periodic steady state of the 6DOF model at pinion speed `rpm` by shooting over one mesh
-/// period (MODEL.md sections 7 and 9), with DTE order `order ≥ 1`; `opts.harmonics` is
+/// period (docs/model.md §7 and §9), with DTE order `order ≥ 1`; `opts.harmonics` is
 /// overridden by `3·order`.
 pub fn solve_sixdof(
     model: &GearModel,

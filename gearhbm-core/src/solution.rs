@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::hbm::{Method, Variant};
 use crate::series::Series;
 
-/// Floquet stability of the periodic response (MODEL.md section 7).
+/// Floquet stability of the periodic response (docs/model.md §7).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stability {
     /// Eigenvalues of the monodromy matrix over one mesh period.

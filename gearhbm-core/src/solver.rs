@@ -191,7 +191,7 @@ impl<'a> Solver<'a> {
             .map_err(|e| self.named_time_error(e))
     }
 
-    /// The 6DOF model's periodic steady state at `rpm` (MODEL.md section 9) by shooting:
+    /// The 6DOF model's periodic steady state at `rpm` (docs/model.md §9) by shooting:
     /// needs method `time`, an explicit order `N` and `ν = 1`; uses [`Solver::shooting`].
     pub fn solve_sixdof(
         &self,

@@ -1,4 +1,4 @@
-//! Per-pair mesh stiffness `k_i(τ)` from the three kinds of input (MODEL.md section 4).
+//! Per-pair mesh stiffness `k_i(τ)` from the three kinds of input (docs/model.md §4).
 
 use alloc::format;
 use alloc::vec::Vec;

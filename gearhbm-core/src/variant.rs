@@ -1,7 +1,7 @@
 //! The coefficient variant of harmonic balance, shared by the run-time and the
 //! compile-time (`no_std`) solvers.
 
-/// How the Fourier coefficients of `K(τ)` and `C(τ)` are obtained (MODEL.md section 5).
+/// How the Fourier coefficients of `K(τ)` and `C(τ)` are obtained (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variant {
     /// (E) exact coefficients of `K`, `C` up to `2N`: the Galerkin projection is exact for

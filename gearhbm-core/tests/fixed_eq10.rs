@@ -2,7 +2,7 @@
 #![allow(clippy::needless_range_loop)]
 
 //! `N = 1`, variant T, `S = 1`: column 0 of `K_h` is the paper's Eq. 10a–10c (with
-//! `A01E1` read as `A_k01 E1`, MODEL.md 10) evaluated independently, with `f0`'s
+//! `A01E1` read as `A_k01 E1`, docs/model.md §10) evaluated independently, with `f0`'s
 //! coefficients `A_f00 = 1/2, A_f01 = 0, B_f01 = −1/π`; and the literal Eq. 4a form
 //! equals the general three-pair gear system with `s_0 = 1, f0s_0 = f0, s_1 = f1,
 //! f0s_1 = f2, a_0 = E1, a_1 = E2, b = t_c E3`.

@@ -59,7 +59,7 @@ macro_rules! gear_t {
 macro_rules! gear_e {
     ($name:ident, $n:tt) => {
         crate::hbm_system! {
-            /// Variant E (exact grouping, MODEL.md 5) of the gear equation for up to three
+            /// Variant E (exact grouping, docs/model.md §5) of the gear equation for up to three
             /// tooth pairs: `(m_e/t_c²) δ″ + (1/t_c) C δ′ + K δ = F_e + q` with
             /// `K = Σ_i [k_i + a_i (s_i k_i) + b (f0 s_i k_i)]`, `C` alike, each product an
             /// input with its exact coefficients up to `2N`, and `K ε`, `C ε′` exact

@@ -1,14 +1,14 @@
 //! Fixed-order harmonic balance solvers generated at compile time by
 //! [`hbm_system!`](crate::hbm_system) (`method = "fixed"`).
 //!
-//! The gear equation in `τ = t/t_c` (MODEL.md 3, 5), `′ = d/dτ`:
+//! The gear equation in `τ = t/t_c` (docs/model.md §3, §5), `′ = d/dτ`:
 //!
 //! ```text
 //! (m_e/t_c²) δ″ + (1/t_c) C(τ) δ′ + K(τ) δ = F_e + rhs(τ)
 //! ```
 //!
 //! is instantiated for every order in [`BUILT_IN_ORDERS`] in two coefficient variants
-//! (MODEL.md 5), for up to [`MAX_PAIRS`] tooth pairs (`S ≤ 2`; absent pairs are passed
+//! (docs/model.md §5), for up to [`MAX_PAIRS`] tooth pairs (`S ≤ 2`; absent pairs are passed
 //! as zero series, so one type per order and variant serves every `S`):
 //!
 //! - **T** (truncated factors, the paper's direct method):
@@ -87,7 +87,7 @@ pub struct GearInputs {
     pub m_e: f64,
     /// mesh period `t_c` (s).
     pub t_c: f64,
-    /// effective force `F_e` (N/kg·…; MODEL.md 3).
+    /// effective force `F_e` (N/kg·…; docs/model.md §3).
     pub f_e: f64,
 }
 

@@ -1,4 +1,4 @@
-//! The paper's literal `S = 1` form of Eq. 4a (MODEL.md 3):
+//! The paper's literal `S = 1` form of Eq. 4a (docs/model.md §3):
 //! `K = k0 (1 + E1 + t_c E3 f0) + k1 (1 + E2 f1 + t_c E3 f2)`, `C` alike with `c0`, `c1`,
 //! every input truncated to `N` harmonics. At `N = 1` column 0 of `K_h` is Eq. 10a–10c
 //! (see `PaperT1::FORMULAS`).

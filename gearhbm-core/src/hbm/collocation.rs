@@ -1,4 +1,4 @@
-//! Matrix-DFT (collocation) harmonic balance, Eq. 11–16 (MODEL.md section 6).
+//! Matrix-DFT (collocation) harmonic balance, Eq. 11–16 (docs/model.md §6).
 
 use alloc::vec::Vec;
 use num_complex::Complex64;

@@ -1,4 +1,4 @@
-//! Galerkin harmonic balance (MODEL.md section 5): `K_h` from the Fourier series of the
+//! Galerkin harmonic balance (docs/model.md §5): `K_h` from the Fourier series of the
 //! coefficients, in variant E (exact) or T (truncated factors).
 
 use super::operator::{Coefficients, HarmonicOperator};

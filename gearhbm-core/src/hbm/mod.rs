@@ -1,4 +1,4 @@
-//! Harmonic balance: the Galerkin form (MODEL.md section 5) for any order and both
+//! Harmonic balance: the Galerkin form (docs/model.md §5) for any order and both
 //! coefficient variants, the matrix-DFT collocation form (section 6), and the
 //! automatic order.
 

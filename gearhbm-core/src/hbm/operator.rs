@@ -11,7 +11,7 @@ use crate::series::Series;
 /// fundamental (rad/s), `D` differentiates in `ϑ = Ω_f t` and `ε′ = dε/dτ`.
 ///
 /// With `ν = 1`, `Ω_f P[C] D = (1/t_c) P[C] d/dτ` and `m_e Ω_f² n² = (m_e/t_c²) ω_n²`:
-/// this is MODEL.md section 5's `K_h`. Everything but `Ω_f` is independent of the speed,
+/// this is docs/model.md §5's `K_h`. Everything but `Ω_f` is independent of the speed,
 /// so a sweep factorises a fresh matrix per speed but assembles nothing twice.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HarmonicOperator {
@@ -59,7 +59,7 @@ pub struct Coefficients<'a> {
 
 impl HarmonicOperator {
     /// Assembles `P[K]`, `P[C] D` and the right-hand sides from the coefficients
-    /// (MODEL.md 5; for collocation, Eq. 16a in the same Toeplitz-plus-Hankel form).
+    /// (docs/model.md §5; for collocation, Eq. 16a in the same Toeplitz-plus-Hankel form).
     pub fn new(order: usize, nu: usize, m_e: f64, f_e: f64, coef: &Coefficients<'_>) -> Self {
         let mut rhs_static = projection_vector(order, coef.k_eps);
         rhs_static[0] += f_e;

@@ -1,4 +1,4 @@
-//! What a user chooses about the solution method (INTERFACE.md `[solver]`).
+//! What a user chooses about the solution method (docs/case-file.md `[solver]`).
 
 use alloc::format;
 
@@ -15,7 +15,7 @@ pub enum Method {
     Galerkin,
     /// Matrix-DFT (collocation) harmonic balance, Eq. 16.
     Collocation,
-    /// Time-domain shooting reference, MODEL.md section 7.
+    /// Time-domain shooting reference, docs/model.md §7.
     Time,
 }
 

@@ -1,4 +1,4 @@
-//! The projection `P[X]` of `δ ↦ X δ` onto harmonics `0..N` (MODEL.md section 5), and
+//! The projection `P[X]` of `δ ↦ X δ` onto harmonics `0..N` (docs/model.md §5), and
 //! the derivative operator `D`.
 //!
 //! With the basis `[1, cos ϑ, sin ϑ, …, cos Nϑ, sin Nϑ]` and `X = A_0 + Σ (A_q cos qϑ +

@@ -1,4 +1,4 @@
-//! The SDOF gear pair model in the dynamic transmission error (MODEL.md sections 2–4):
+//! The SDOF gear pair model in the dynamic transmission error (docs/model.md §2–§4):
 //! constants, per-pair periodic coefficient functions, and the coefficients `K(τ)`, `C(τ)`.
 
 use alloc::format;

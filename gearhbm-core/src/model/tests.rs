@@ -126,7 +126,7 @@ fn s1_constants_are_eq3() {
         let k1 = m.pairs[1].k.eval(t);
         let eq4a = k0 * (1.0 + e1 + tc * e3 * f0) + k1 * (1.0 + e2 * f1 + tc * e3 * f0 * f1);
         assert!((m.k_total.eval(t) - eq4a).abs() < 1e-6, "τ = {t}");
-        // moment-arm definition of g_i (MODEL.md 3)
+        // moment-arm definition of g_i (docs/model.md §3)
         for i in 0..2 {
             let s = m.pairs[i].s.eval(t);
             let gi = 1.0

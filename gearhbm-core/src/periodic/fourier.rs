@@ -1,5 +1,5 @@
 //! Fourier coefficients of one segment of a periodic function: closed form for
-//! polynomials, Gauss–Legendre quadrature for `poly · sqrt(linear)` (MODEL.md section 4).
+//! polynomials, Gauss–Legendre quadrature for `poly · sqrt(linear)` (docs/model.md §4).
 
 use alloc::vec::Vec;
 use num_complex::Complex64;
@@ -96,7 +96,7 @@ pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Com
 /// `∫₀¹ f(τ) e^{−iω_n τ} dτ`, `ω_n = 2πn`, for `n = 0..=h`, of the piecewise function
 /// with `knots` and `segs`, in time `O((segments + knots) · h)` with a small constant.
 ///
-/// Polynomial parts (MODEL.md section 4): for `n ≥ 1`, integrating by parts on every
+/// Polynomial parts (docs/model.md §4): for `n ≥ 1`, integrating by parts on every
 /// segment and collecting the end terms at each knot gives the exact sum over knots
 /// `Σ_j e^{−iω τ_j} Σ_k [f^{(k)}]_j / (iω)^{k+1}`, where `[f^{(k)}]_j` is the jump of the
 /// `k`-th derivative at `τ_j` (right limit minus left, periodically). It costs one complex

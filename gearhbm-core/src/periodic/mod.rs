@@ -1,5 +1,5 @@
 //! Periodic, piecewise-smooth functions of the dimensionless time `τ ∈ [0, 1)`, with
-//! jumps, and their exact Fourier series (MODEL.md section 4).
+//! jumps, and their exact Fourier series (docs/model.md §4).
 //!
 //! On each segment `[τ_j, τ_{j+1})` a function is
 //! `p(x) + Σ_r q_r(x) sqrt(l_r(x))`, `x = τ − τ_j`, with polynomials `p`, `q_r` and linear
@@ -167,7 +167,7 @@ impl PeriodicFn {
         }
     }
 
-    /// Piecewise-linear function through nodes `(τ_j, v_j)` on `[0, 1)` (MODEL.md 4):
+    /// Piecewise-linear function through nodes `(τ_j, v_j)` on `[0, 1)` (docs/model.md §4):
     /// `τ_0 = 0`, `τ` non-decreasing, last `τ ≤ 1` (and `τ = 1` at most once); from the
     /// last node it runs linearly to `v_0` at `τ = 1`. A `τ` given twice is a jump (value
     /// before, value after); three times is refused. `key` names the input in errors.
@@ -257,7 +257,7 @@ impl PeriodicFn {
         self.segs[j].eval(t - self.knots[j])
     }
 
-    /// Mean of the two one-sided limits (`sgn(0) = 0` at a sign switch); MODEL.md 6.
+    /// Mean of the two one-sided limits (`sgn(0) = 0` at a sign switch); docs/model.md §6.
     pub fn eval_mid(&self, tau: f64) -> f64 {
         0.5 * (self.eval(tau) + self.eval_left(tau))
     }
@@ -409,7 +409,7 @@ impl PeriodicFn {
         self.fourier(0).mean
     }
 
-    /// Fourier series up to harmonic `h` (MODEL.md Eq. 5): exact closed-form integrals
+    /// Fourier series up to harmonic `h` (docs/model.md §4, Eq. 5): exact closed-form integrals
     /// on polynomial pieces, Gauss–Legendre quadrature (after `u = sqrt(l)`) on
     /// square-root pieces.
     pub fn fourier(&self, h: usize) -> Series {

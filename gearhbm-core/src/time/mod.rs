@@ -1,5 +1,5 @@
 //! Time-domain reference: periodic steady state of a linear periodic ODE by shooting
-//! (MODEL.md section 7), for a system of any size (the SDOF model and the 6DOF model of
+//! (docs/model.md §7), for a system of any size (the SDOF model and the 6DOF model of
 //! section 9 share it).
 //!
 //! The system is `x'(τ) = A(τ) x + f(τ)`, `x ∈ Rⁿ`, with period 1 in the dimensionless

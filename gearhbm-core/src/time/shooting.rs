@@ -1,5 +1,5 @@
 //! Periodic steady state by shooting over one period, its Floquet multipliers, its
-//! Fourier coefficients, and dense sampling (MODEL.md section 7).
+//! Fourier coefficients, and dense sampling (docs/model.md §7).
 
 use super::floquet::Floquet;
 use super::grid::{self, Grid, Step};
@@ -11,7 +11,7 @@ use core::f64::consts::PI;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex;
 
-/// Fourier coefficients of one output over the period τ ∈ [0, 1) (MODEL.md section 4):
+/// Fourier coefficients of one output over the period τ ∈ [0, 1) (docs/model.md §4):
 ///
 /// ```text
 /// v(τ) = A_0 + Σ_{n=1..H} (A_n cos 2πnτ + B_n sin 2πnτ)
