@@ -123,9 +123,9 @@ pub fn solve_dte(prepared: &PreparedGear, t_c: f64) -> Result<Series> {
 fn to_error(e: FixedError) -> Error {
     match e {
         FixedError::UnsupportedOrder { .. } => Error::invalid("solver.order", format!("{e}")),
-        FixedError::Singular(_) => Error::Singular {
+        FixedError::Singular(s) => Error::Singular {
             what: "K_h (fixed)".into(),
-            rcond: 0.0,
+            rcond: s.rcond,
         },
     }
 }

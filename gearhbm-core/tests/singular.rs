@@ -10,7 +10,8 @@ use gearhbm_core::stiffness::StiffnessInput;
 
 /// Constant stiffness in both pairs, no friction, no damping: `K_h` is diagonal with
 /// `2k − m_e (2πn/t_c)²` in the harmonic-n rows, which vanishes exactly where the mesh
-/// frequency meets `sqrt(2k/m_e)/(2π)`.
+/// frequency meets `sqrt(2k/m_e)/(2π)`. The fixed-order and run-time paths share one LU
+/// and one singularity criterion, so both refuse the same speed.
 #[test]
 fn undamped_resonance_is_refused() {
     let k = 1.0e8;
@@ -45,7 +46,15 @@ fn undamped_resonance_is_refused() {
         )
         .unwrap();
         let e = s.solve(rpm).unwrap_err();
-        assert!(matches!(e, Error::Singular { .. }), "{method:?}: {e}");
+        // one LU and one criterion for both paths: refused by the estimated reciprocal
+        // condition number, not by a path-specific pivot threshold
+        let Error::Singular { rcond, .. } = e else {
+            panic!("{method:?}: {e}")
+        };
+        assert!(
+            rcond < gearhbm_core::hbm::linsolve::MIN_RCOND,
+            "{method:?}: {rcond}"
+        );
         assert!(e.to_string().contains("singular"), "{e}");
         // 1 % off resonance it solves, finitely
         let d = s.solve(rpm * 1.01).unwrap().dte;

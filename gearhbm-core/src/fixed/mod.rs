@@ -152,7 +152,7 @@ impl FixedSolution {
 }
 
 /// Errors of the fixed-order solvers.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum FixedError {
     /// The order is not compiled in.
     #[error(
