@@ -54,6 +54,8 @@ pub fn lu_solve<const D: usize>(
 ///
 /// # Panics
 /// If `a.len() != n²` or `probe.len() != n` (a programming error, not user data).
+// always inlined so that in `lu_solve::<D>` the size is a constant the loops unroll on
+#[inline(always)]
 pub fn lu_solve_rows(
     a: &mut [f64],
     b: &mut [f64],
