@@ -9,10 +9,12 @@ use gearhbm_core::hbm::Order;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 
+use crate::branch::{PyBranch, continuation};
 use crate::error::{OrRaise, case_error, from_case};
 use crate::modes::{PyCriticalSpeeds, PyModes};
 use crate::response::PyResponse;
 use crate::solver_args::{model_kind, overrides};
+use crate::stability_map::{PyStabilityMap, stability_map};
 use crate::sweep::{PySweep, SweepRequest, sweep};
 use crate::values::{table_to_py, to_py, to_table, to_toml};
 
@@ -192,13 +194,7 @@ impl PyCase {
         let kind = model_kind(model)?;
         let harmonics = usize::try_from(harmonics)
             .map_err(|_| crate::error::argument("harmonics", "must be at least 1"))?;
-        let threads = threads
-            .map(|t| {
-                usize::try_from(t).map_err(|_| {
-                    crate::error::argument("threads", "must be at least 1 (or None for all cores)")
-                })
-            })
-            .transpose()?;
+        let threads = threads_arg(threads)?;
         let case = self.case.with_solver(&o).py()?;
         let req = SweepRequest {
             speeds: speeds.as_array().to_vec(),
@@ -208,6 +204,66 @@ impl PyCase {
             threads,
         };
         sweep(py, &case, req)
+    }
+
+    /// The branch of periodic solutions of the backlash model (`[contact] model =
+    /// "backlash"`, docs/contact.md) from the one reached at `from_rpm` (rpm) from the
+    /// linear solution until the speed reaches `to_rpm` (rpm), followed by
+    /// pseudo-arclength continuation through its folds (the speed may turn back, and
+    /// pass beyond `from_rpm`), every point with its Floquet stability: `gearhbm
+    /// continue`. `harmonics` is `H`, the DTE harmonics per point (no more than the
+    /// branch's order). Solver keywords as in `solve`: `method` "galerkin" (nonlinear
+    /// harmonic balance; with the automatic order the branch is recomputed at `N = 16,
+    /// 32, …` until every point settles to `tolerance`) or "time" (shooting, the
+    /// reference branch; needs `order`), `order`, `tolerance`, `max_order`,
+    /// `subharmonic`. `progress`, if given, is called with the fraction (0..1) of the
+    /// way from `from_rpm` to `to_rpm` after every point; an exception it raises (or
+    /// Ctrl-C) stops the continuation and propagates. The GIL is released between
+    /// those calls.
+    #[pyo3(signature = (from_rpm, to_rpm, *, harmonics = 8, progress = None, **solver))]
+    fn continuation(
+        &self,
+        py: Python<'_>,
+        from_rpm: f64,
+        to_rpm: f64,
+        harmonics: i64,
+        progress: Option<Py<PyAny>>,
+        solver: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<PyBranch> {
+        let o = overrides(solver)?;
+        let harmonics = usize::try_from(harmonics)
+            .map_err(|_| crate::error::argument("harmonics", "must be at least 1"))?;
+        let case = self.case.with_solver(&o).py()?;
+        continuation(py, &case, from_rpm, to_rpm, harmonics, progress)
+    }
+
+    /// The largest Floquet multiplier of the SDOF equation (docs/model.md §7) on the
+    /// grid `values` of the case key `key` × pinion `speeds` (rpm), all points in
+    /// parallel with the GIL released: `gearhbm stability-map`. `key` is a dotted
+    /// case-file name or an unambiguous last component (`"damping_ratio"` means
+    /// `mesh.damping_ratio`); `values` are in the key's case-file unit. Keys that cannot
+    /// change the multipliers (bearings, masses, solver and contact keys, the speed, the
+    /// gear torque, the pinion torque unless the stiffness comes from the geometry) are
+    /// refused with the reason. The multipliers come from the time-domain monodromy, so
+    /// no solver keywords apply. `threads` as in `sweep`.
+    #[pyo3(signature = (speeds, key, values, *, threads = None))]
+    fn stability_map(
+        &self,
+        py: Python<'_>,
+        speeds: numpy::PyArrayLike1<'_, f64, numpy::AllowTypeChange>,
+        key: &str,
+        values: numpy::PyArrayLike1<'_, f64, numpy::AllowTypeChange>,
+        threads: Option<i64>,
+    ) -> PyResult<PyStabilityMap> {
+        let threads = threads_arg(threads)?;
+        stability_map(
+            py,
+            &self.case,
+            speeds.as_array().to_vec(),
+            key,
+            values.as_array().to_vec(),
+            threads,
+        )
     }
 
     /// Natural frequencies (Hz) of the line-of-action subsystem and the SDOF one.
@@ -339,6 +395,17 @@ impl From<Case> for PyCase {
     fn from(case: Case) -> Self {
         PyCase { case }
     }
+}
+
+/// `threads=`: a positive thread count, or None for all cores.
+fn threads_arg(threads: Option<i64>) -> PyResult<Option<usize>> {
+    threads
+        .map(|t| {
+            usize::try_from(t).map_err(|_| {
+                crate::error::argument("threads", "must be at least 1 (or None for all cores)")
+            })
+        })
+        .transpose()
 }
 
 fn model_error(case: &Case, e: gearhbm_core::error::Error) -> PyErr {

@@ -3,6 +3,7 @@
 //! library owns the model; this crate converts values and releases the GIL while it
 //! solves.
 
+mod branch;
 mod case;
 mod contact;
 mod error;
@@ -10,6 +11,7 @@ mod modes;
 mod response;
 mod series;
 mod solver_args;
+mod stability_map;
 mod sweep;
 mod values;
 
@@ -34,6 +36,9 @@ fn _gearhbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sweep::PySweep>()?;
     m.add_class::<modes::PyModes>()?;
     m.add_class::<modes::PyCriticalSpeeds>()?;
+    m.add_class::<branch::PyBranch>()?;
+    m.add_class::<stability_map::PyStabilityMap>()?;
+    m.add_class::<stability_map::PyTongue>()?;
     m.add_function(wrap_pyfunction!(resolve_key, m)?)?;
     Ok(())
 }

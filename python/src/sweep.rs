@@ -4,6 +4,7 @@
 use std::sync::{Arc, Mutex};
 
 use gearhbm_case::{Case, ModelKind, Outputs, Response, SweepOptions};
+use gearhbm_core::contact::ContactSummary;
 use gearhbm_core::hbm::Order;
 use gearhbm_core::series::Series;
 use numpy::ndarray::Array2;
@@ -23,16 +24,22 @@ pub fn columns(harmonics: usize, case: &Case) -> usize {
     }
 }
 
-/// Rows of complex phasors, amplitudes and phases of one series per speed.
-struct Block {
-    width: usize,
-    phasor: Vec<Complex64>,
-    amplitude: Vec<f64>,
-    phase: Vec<f64>,
+/// Rows of complex phasors, amplitudes and phases of one series per speed (or per
+/// branch point).
+pub struct Block {
+    /// Harmonics per row.
+    pub width: usize,
+    /// `A_q − i B_q`, row after row.
+    pub phasor: Vec<Complex64>,
+    /// `|x_q|`, row after row.
+    pub amplitude: Vec<f64>,
+    /// `arg(A_q − i B_q)`, rad, row after row.
+    pub phase: Vec<f64>,
 }
 
 impl Block {
-    fn new(width: usize, rows: usize) -> Block {
+    /// Room for `rows` rows of `width` harmonics.
+    pub fn new(width: usize, rows: usize) -> Block {
         Block {
             width,
             phasor: Vec::with_capacity(width * rows),
@@ -43,7 +50,7 @@ impl Block {
 
     /// Harmonics `1..=width` of `s` (`Series::coef` is zero beyond its own: a truncated
     /// order has no higher harmonics).
-    fn push(&mut self, s: &Series) {
+    pub fn push(&mut self, s: &Series) {
         self.phasor.extend(phasors(s, self.width));
         self.amplitude
             .extend((1..=self.width).map(|q| s.amplitude(q)));
@@ -63,6 +70,29 @@ struct Rows {
     dte_mean: Vec<f64>,
     dte: Block,
     bearings: Option<[Block; 4]>,
+    /// `min d(τ)`, `min_deflection < 0`, and the drive, separated, back fractions.
+    contact: ContactColumns,
+}
+
+/// The contact columns of a sweep's rows (the CLI CSV's `min_deflection`,
+/// `contact_loss`, fractions).
+#[derive(Default)]
+struct ContactColumns {
+    min_deflection: Vec<f64>,
+    contact_loss: Vec<bool>,
+    drive: Vec<f64>,
+    separated: Vec<f64>,
+    back: Vec<f64>,
+}
+
+impl ContactColumns {
+    fn push(&mut self, c: &ContactSummary) {
+        self.min_deflection.push(c.min_deflection);
+        self.contact_loss.push(c.contact_loss);
+        self.drive.push(c.drive_fraction);
+        self.separated.push(c.separated_fraction);
+        self.back.push(c.back_fraction);
+    }
 }
 
 impl Rows {
@@ -85,6 +115,7 @@ impl Rows {
                     Block::new(3 * h, n),
                 ]
             }),
+            contact: ContactColumns::default(),
         }
     }
 
@@ -101,6 +132,7 @@ impl Rows {
         self.stable.push(s.stability.as_ref().map(|x| x.stable));
         self.dte_mean.push(s.dte.mean);
         self.dte.push(&s.dte);
+        self.contact.push(&r.contact);
         if let Some(blocks) = &mut self.bearings {
             let b = r
                 .bearings
@@ -124,7 +156,7 @@ fn all<T: Copy>(v: &[Option<T>]) -> Option<Vec<T>> {
 /// speeds on `n` threads instead of the global pool (one per core).
 static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
 
-fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
+pub fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
     if threads == 0 {
         return Err(argument(
             "threads",
@@ -213,6 +245,26 @@ pub struct PySweep {
     /// `|y_g,q|`, m, shape `(S, 3H)`; None without bearings.
     #[pyo3(get)]
     yg_amplitude: Option<Py<PyArray2<f64>>>,
+    /// `min_τ d(τ)` of each speed's solution (`d = δ − e`, the mesh deflection), m,
+    /// shape `(S,)`.
+    #[pyo3(get)]
+    min_deflection: Py<PyArray1<f64>>,
+    /// `min_deflection < 0`, bool `(S,)`: the teeth separate somewhere in the period
+    /// (for the linear model: its answer does not hold at that speed).
+    #[pyo3(get)]
+    contact_loss: Py<PyArray1<bool>>,
+    /// Share of the period on the drive flanks (`d > 0`), 0..1, shape `(S,)`.
+    #[pyo3(get)]
+    drive_fraction: Py<PyArray1<f64>>,
+    /// Share of the period with the teeth separated, 0..1, shape `(S,)`.
+    #[pyo3(get)]
+    separated_fraction: Py<PyArray1<f64>>,
+    /// Share of the period on the back flanks (`d < −b`), 0..1, shape `(S,)`.
+    #[pyo3(get)]
+    back_fraction: Py<PyArray1<f64>>,
+    /// The contact law solved: `"linear"` or `"backlash"`.
+    #[pyo3(get)]
+    contact_model: &'static str,
     /// DTE harmonics per speed `H`.
     #[pyo3(get)]
     harmonics: usize,
@@ -316,6 +368,12 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         yp_amplitude: None,
         xg_amplitude: None,
         yg_amplitude: None,
+        min_deflection: v1(rows.contact.min_deflection),
+        contact_loss: b1(rows.contact.contact_loss),
+        drive_fraction: v1(rows.contact.drive),
+        separated_fraction: v1(rows.contact.separated),
+        back_fraction: v1(rows.contact.back),
+        contact_model: case.contact().name(),
         harmonics: h,
         model: req.model.name(),
         method: options.method.name(),
