@@ -13,6 +13,7 @@ Units are SI (m, N, kg, s) with speeds in rpm and frequencies in Hz. See docs/py
 
 from ._gearhbm import (
     NUMERIC_KEYS,
+    Branch,
     Case,
     CaseError,
     Contact,
@@ -20,13 +21,16 @@ from ._gearhbm import (
     Modes,
     Response,
     Series,
+    StabilityMap,
     Sweep,
+    Tongue,
     __version__,
     resolve_key,
 )
 
 __all__ = [
     "NUMERIC_KEYS",
+    "Branch",
     "Case",
     "CaseError",
     "Contact",
@@ -34,7 +38,9 @@ __all__ = [
     "Modes",
     "Response",
     "Series",
+    "StabilityMap",
     "Sweep",
+    "Tongue",
     "__version__",
     "resolve_key",
 ]

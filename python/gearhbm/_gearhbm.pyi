@@ -6,7 +6,7 @@ subharmonic index ν; with ν = 1 harmonic q is mesh order q).
 """
 
 import os
-from typing import Any, Literal, Mapping, TypedDict, Union, final
+from typing import Any, Callable, Literal, Mapping, TypedDict, Union, final
 
 from typing_extensions import Unpack
 
@@ -22,6 +22,9 @@ __all__ = [
     "Contact",
     "Series",
     "Sweep",
+    "Branch",
+    "StabilityMap",
+    "Tongue",
     "Modes",
     "CriticalSpeeds",
     "resolve_key",
@@ -40,6 +43,10 @@ _FloatArray = npt.NDArray[np.float64]
 _ComplexArray = npt.NDArray[np.complex128]
 _IntArray = npt.NDArray[np.int64]
 _BoolArray = npt.NDArray[np.bool_]
+_Int8Array = npt.NDArray[np.int8]
+_MaskedFloatArray = np.ma.MaskedArray[Any, np.dtype[np.float64]]
+_MaskedBoolArray = np.ma.MaskedArray[Any, np.dtype[np.bool_]]
+_Impact = Literal["none", "single-sided", "double-sided"]
 
 class _Solver(TypedDict, total=False):
     """Overrides of `[solver]` for one call (None or absent: the case's value)."""
@@ -163,7 +170,7 @@ class Contact:
     """Share of the period with the teeth apart."""
     back_fraction: float
     """Share of the period on the back flanks."""
-    impact: Literal["none", "single-sided", "double-sided"]
+    impact: _Impact
 
 @final
 class Sweep:
@@ -203,12 +210,131 @@ class Sweep:
     yp_amplitude: _FloatArray | None
     xg_amplitude: _FloatArray | None
     yg_amplitude: _FloatArray | None
+    min_deflection: _FloatArray
+    """`(S,)`: `min d(τ)` of each speed's solution (`d = δ − e`), m."""
+    contact_loss: _BoolArray
+    """`(S,)`: `min_deflection < 0` (for the linear model: its answer does not hold)."""
+    drive_fraction: _FloatArray
+    """`(S,)`: share of the period on the drive flanks, 0..1."""
+    separated_fraction: _FloatArray
+    """`(S,)`: share of the period with the teeth apart, 0..1."""
+    back_fraction: _FloatArray
+    """`(S,)`: share of the period on the back flanks, 0..1."""
+    contact_model: Literal["linear", "backlash"]
     harmonics: int
     """H."""
     model: _Model
     method: _Method
     subharmonic: int
     def __len__(self) -> int: ...
+
+@final
+class Branch:
+    """A branch of periodic solutions of the backlash model in pinion speed (what
+    `gearhbm continue` prints): P points in arclength order (the speed turns back at
+    each fold), H DTE harmonics per point."""
+
+    method: Literal["galerkin", "time"]
+    order: int
+    """Harmonic order N of every point."""
+    subharmonic: int
+    complete: bool
+    """Whether the branch reached `to_rpm`."""
+    error_estimate: float | None
+    """Largest per-point estimate of the automatic order, relative to |δ_1|; None with
+    an explicit order."""
+    converged: bool | None
+    folds_rpm: _FloatArray
+    """Speeds of the folds (jump speeds), rpm, in branch order."""
+    period_doublings_rpm: _FloatArray
+    """Speeds where a multiplier passes through −1, rpm."""
+    branch_point_rpm: float | None
+    """Where the branch met another and stopped, rpm."""
+    point: _IntArray
+    """`(P,)`: index along the branch."""
+    speed_rpm: _FloatArray
+    """`(P,)`, rpm."""
+    mesh_frequency_hz: _FloatArray
+    """`(P,)`, `z_p n / 60`, Hz."""
+    fundamental_hz: _FloatArray
+    """`(P,)`, `mesh_frequency_hz / subharmonic`, Hz."""
+    stable: _MaskedBoolArray
+    """`(P,)` masked bool: Floquet stability, masked where it could not be computed."""
+    max_floquet_multiplier: _MaskedFloatArray
+    """`(P,)` masked float64: largest multiplier modulus, masked where not computed."""
+    fold: _BoolArray
+    """`(P,)`: True at a located fold."""
+    dte_mean: _FloatArray
+    """`(P,)`, m."""
+    dte: _ComplexArray
+    """`(P, H)` phasors `A_q − i B_q`, m."""
+    dte_amplitude: _FloatArray
+    """`(P, H)`, m."""
+    dte_phase: _FloatArray
+    """`(P, H)`, rad."""
+    min_deflection: _FloatArray
+    """`(P,)`: `min d(τ)`, m."""
+    contact_loss: _BoolArray
+    """`(P,)`: `min_deflection < 0`."""
+    drive_fraction: _FloatArray
+    """`(P,)`: share of the period on the drive flanks, 0..1."""
+    separated_fraction: _FloatArray
+    """`(P,)`: share of the period with the teeth apart, 0..1."""
+    back_fraction: _FloatArray
+    """`(P,)`: share of the period on the back flanks, 0..1."""
+    impact: list[_Impact]
+    """Per point."""
+    harmonics: int
+    """H."""
+    def __len__(self) -> int: ...
+
+@final
+class Tongue:
+    """An instability tongue of a stability map: four-neighbour connected grid points
+    with `max |μ| > 1 + 1e-9`, labelled by the parametric resonance `2 f_n / p`."""
+
+    points: _IntArray
+    """`(T, 2)`: grid points `(value index, speed index)`."""
+    rpm_range: tuple[float, float]
+    """Speeds covered, rpm."""
+    value_range: tuple[float, float]
+    """Values covered, in the key's unit."""
+    peak: float
+    """Largest multiplier modulus in it."""
+    peak_at: tuple[float, float]
+    """`(value, rpm)` of the peak."""
+    resonance_order: int | None
+    """`p` of the nearest resonance `2 f_n / p` (parity fitting the multiplier's
+    sign)."""
+    resonance_rpm: float | None
+    """Pinion speed of that resonance, rpm."""
+    resonance_mesh_hz: float | None
+    """`2 f_n / p`, Hz."""
+    label: str | None
+    """As the plot labels it: `"2f_n"`, `"2f_n/3"`."""
+    def __len__(self) -> int: ...
+
+@final
+class StabilityMap:
+    """`max_k |μ_k|` of the SDOF equation on M values of a key × K speeds (what
+    `gearhbm stability-map` computes)."""
+
+    key: str
+    """The key varied, dotted (`"mesh.damping_ratio"`)."""
+    speed_rpm: _FloatArray
+    """`(K,)`, rpm."""
+    values: _FloatArray
+    """`(M,)`, in the key's case-file unit."""
+    max_floquet_multiplier: _FloatArray
+    """`(M, K)`: row i is `values[i]`, column j `speed_rpm[j]`; above 1 unstable."""
+    sign: _Int8Array
+    """`(M, K)`: sign of the dominant multiplier where real (±1), 0 for a complex pair."""
+    natural_hz: _FloatArray
+    """`(M,)`: SDOF natural frequency per value, Hz."""
+    tongues: list[Tongue]
+    @property
+    def shape(self) -> tuple[int, int]:
+        """`(M, K)`."""
 
 @final
 class Modes:
@@ -317,9 +443,28 @@ class Case:
     def __copy__(self) -> Case: ...
     def __deepcopy__(self, memo: Any) -> Case: ...
 
-    # Coming with the library's nonlinear contact and stability maps (docs/python.md,
-    # "Coming"); the names and shapes below are the plan, not yet implemented:
-    #   def continuation(self, from_rpm: float, to_rpm: float, *, harmonics: int = 8,
-    #                    **solver) -> Branch: ...        # `gearhbm continue`
-    #   def stability_map(self, speeds: ArrayLike, key: str, values: ArrayLike,
-    #                     **solver) -> StabilityMap: ...  # `gearhbm stability-map`
+    def continuation(
+        self,
+        from_rpm: float,
+        to_rpm: float,
+        *,
+        harmonics: int = 8,
+        progress: Callable[[float], object] | None = None,
+        **solver: Unpack[_Solver],
+    ) -> Branch:
+        """The branch of the backlash model from the solution at `from_rpm` (rpm) until
+        the speed reaches `to_rpm` (rpm), through its folds, with stability (`gearhbm
+        continue`). Method "galerkin" (default) or "time" (needs `order`). `progress`
+        gets the fraction of the way after every point; an exception it raises (or
+        Ctrl-C) stops the continuation. Releases the GIL while solving."""
+    def stability_map(
+        self,
+        speeds: npt.ArrayLike,
+        key: str,
+        values: npt.ArrayLike,
+        *,
+        threads: int | None = None,
+    ) -> StabilityMap:
+        """`max |μ|` of the SDOF equation on `values` of `key` (its case-file unit) ×
+        `speeds` (rpm), in parallel with the GIL released (`gearhbm stability-map`).
+        Keys that cannot change the multipliers are refused."""

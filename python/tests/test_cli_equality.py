@@ -26,6 +26,7 @@ SOLVE_KEYS = {
     "mesh_load", "friction_force", "contact",
 }
 BEARING_KEYS = {"xp", "yp", "xg", "yg", "yp_over_xp"}
+CONTACT_FLOATS = ("min_deflection", "drive_fraction", "separated_fraction", "back_fraction")
 
 
 def close(actual, expected, what):
@@ -152,15 +153,18 @@ def padded(values, width):
     return out
 
 
-@pytest.mark.parametrize("flags,kw", [
-    ([], {}),
-    (["--order", "5"], {"order": 5}),
-    (["--stability", "--method", "galerkin", "--order", "20"],
+@pytest.mark.parametrize("name,to,flags,kw", [
+    ("nasa-like", 9000, [], {}),
+    ("nasa-like", 9000, ["--order", "5"], {"order": 5}),
+    ("nasa-like", 9000, ["--stability", "--method", "galerkin", "--order", "20"],
      {"stability": True, "order": 20}),
+    # the backlash law up to the mesh resonance, where the teeth separate (about 9,400 to
+    # 17,600 rpm): the fractions differ from row to row
+    ("nasa-like-backlash", 17000, [], {}),
 ])
-def test_sweep_equals_cli_json(cli, cases_dir, flags, kw):
-    path = cases_dir / "nasa-like.toml"
-    rows = cli.json("sweep", path, "--from", 500, "--to", 9000, "--steps", 7, "--quiet",
+def test_sweep_equals_cli_json(cli, cases_dir, name, to, flags, kw):
+    path = cases_dir / f"{name}.toml"
+    rows = cli.json("sweep", path, "--from", 500, "--to", to, "--steps", 7, "--quiet",
                     *flags)
     speeds = [x["speed_rpm"] for x in rows]
     s = gearhbm.Case.from_toml(path).sweep(speeds, harmonics=6, **kw)
@@ -181,6 +185,16 @@ def test_sweep_equals_cli_json(cli, cases_dir, flags, kw):
     else:
         assert s.stable.tolist() == [x["stable"] for x in rows]
     close(s.dte_mean, [x["dte"]["mean"] for x in rows], "dte_mean")
+    contact = [x["contact"] for x in rows]
+    assert {c["model"] for c in contact} == {s.contact_model}
+    for key in CONTACT_FLOATS:
+        arr = getattr(s, key)
+        assert arr.dtype == np.float64 and arr.shape == (len(rows),), key
+        close(arr, [c[key] for c in contact], key)
+    assert s.contact_loss.dtype == np.bool_
+    assert s.contact_loss.tolist() == [c["contact_loss"] for c in contact]
+    if s.contact_model == "backlash":
+        assert s.separated_fraction.max() > 0 and s.drive_fraction.min() < 1
     for i, x in enumerate(rows):
         d = x["dte"]
         close(s.dte_amplitude[i], padded(d["amplitude"], h), f"dte_amplitude[{i}]")
@@ -193,15 +207,18 @@ def test_sweep_equals_cli_json(cli, cases_dir, flags, kw):
             close(getattr(s, name)[i].real, padded(x[name]["cos"], w), f"{name}[{i}]")
 
 
-@pytest.mark.parametrize("name,flags,kw", [
-    ("nasa-like", ["--harmonics", "5"], {"harmonics": 5}),
-    ("unequal", ["--harmonics", "3", "--stability"], {"harmonics": 3, "stability": True}),
-    ("high-contact", ["--order", "3"], {"order": 3}),
+@pytest.mark.parametrize("name,to,flags,kw", [
+    ("nasa-like", 12000, ["--harmonics", "5"], {"harmonics": 5}),
+    ("unequal", 12000, ["--harmonics", "3", "--stability"],
+     {"harmonics": 3, "stability": True}),
+    ("high-contact", 12000, ["--order", "3"], {"order": 3}),
+    # up to the resonance of the backlash case, where the teeth separate
+    ("nasa-like-backlash", 17000, ["--harmonics", "3"], {"harmonics": 3}),
 ])
-def test_sweep_equals_cli_csv(cli, cases_dir, name, flags, kw):
+def test_sweep_equals_cli_csv(cli, cases_dir, name, to, flags, kw):
     """The CSV's columns, read back, are the Sweep's arrays (and as many of them)."""
     path = cases_dir / f"{name}.toml"
-    text = cli.run("sweep", path, "--from", 800, "--to", 12000, "--steps", 9, "--quiet",
+    text = cli.run("sweep", path, "--from", 800, "--to", to, "--steps", 9, "--quiet",
                    *flags)
     table = list(csv.DictReader(io.StringIO(text)))
     speeds = [float(r["speed_rpm"]) for r in table]
@@ -229,6 +246,18 @@ def test_sweep_equals_cli_csv(cli, cases_dir, name, flags, kw):
         close(s.max_floquet_multiplier, col("max_floquet_multiplier"), "multiplier")
     else:
         assert s.max_floquet_multiplier is None
+    # the contact columns: min_deflection always; the linear model's contact_loss flag,
+    # or the backlash model's fractions in its place
+    close(s.min_deflection, col("min_deflection"), "min_deflection")
+    if s.contact_model == "linear":
+        assert "drive_fraction" not in table[0]
+        assert s.contact_loss.tolist() == [r["contact_loss"] == "1" for r in table]
+    else:
+        assert s.contact_model == "backlash" and "contact_loss" not in table[0]
+        for key in ("drive_fraction", "separated_fraction", "back_fraction"):
+            close(getattr(s, key), col(key), key)
+        assert s.contact_loss.tolist() == [float(r["min_deflection"]) < 0 for r in table]
+        assert s.contact_loss.any() and not s.contact_loss.all()
 
 
 def test_replace_equals_cli_on_edited_file(cli, cases_dir, tmp_path):
