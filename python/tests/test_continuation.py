@@ -89,6 +89,10 @@ def test_branch_crosses_its_folds(branch_and_json):
         assert b.stable[i - 1] != b.stable[i + 1], f"stability unchanged across fold {i}"
     assert s.min() < FROM  # the lower fold lies beyond the start, on the way back
     assert b.contact_loss.any() and b.separated_fraction.max() > 0
+    # the three flanks' shares cover the period (sums of interval lengths: round-off)
+    total = b.drive_fraction + b.separated_fraction + b.back_fraction
+    np.testing.assert_allclose(total, 1.0, rtol=0.0, atol=1e-12)
+    np.testing.assert_array_equal(b.contact_loss, b.min_deflection < 0)
 
 
 @pytest.mark.parametrize("kw,flags", [

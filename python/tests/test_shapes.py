@@ -66,10 +66,17 @@ def test_sweep_arrays(nasa):
     np.testing.assert_allclose(s.mesh_frequency_hz, 28 * speeds / 60.0, rtol=1e-15)
     # libm hypot (the library) and numpy abs may differ in the last bit
     np.testing.assert_allclose(s.dte_amplitude, np.abs(s.dte), rtol=4e-16)
+    for name in ("min_deflection", "drive_fraction", "separated_fraction", "back_fraction"):
+        assert getattr(s, name).dtype == np.float64 and getattr(s, name).shape == (12,)
+    assert s.contact_loss.dtype == np.bool_ and s.contact_loss.shape == (12,)
+    assert s.contact_model == "linear"
+    np.testing.assert_array_equal(s.contact_loss, s.min_deflection < 0)
     # each row is that speed's solve
     r = nasa.solve(float(speeds[3]))
     np.testing.assert_array_equal(s.dte_amplitude[3], r.dte.amplitude[:5])
     assert s.order[3] == r.order
+    assert s.min_deflection[3] == r.contact.min_deflection
+    assert s.drive_fraction[3] == r.contact.drive_fraction
 
 
 def test_sweep_accepts_lists_and_integer_arrays(nasa):
