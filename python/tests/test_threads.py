@@ -7,6 +7,8 @@ import time
 
 import numpy as np
 
+import gearhbm
+
 SPEEDS = np.linspace(500.0, 9000.0, 150)
 
 
@@ -78,3 +80,18 @@ def test_concurrent_sweeps_agree_with_serial_ones(nasa):
         np.testing.assert_array_equal(got.dte, want.dte)
         np.testing.assert_array_equal(got.order, want.order)
         np.testing.assert_array_equal(got.xp, want.xp)
+
+
+def test_python_runs_while_a_continuation_or_a_map_solves(nasa, cases_dir):
+    """`continuation` holds the GIL only between points (for `progress` and Ctrl-C),
+    `stability_map` not at all while it computes."""
+    backlash = gearhbm.Case.from_toml(cases_dir / "nasa-like-backlash.toml")
+    for work in (lambda: backlash.continuation(12000.0, 19000.0, harmonics=2),
+                 lambda: nasa.stability_map(np.linspace(1000.0, 40000.0, 200),
+                                            "damping_ratio", np.linspace(0.0, 0.05, 6),
+                                            threads=1)):
+        box, beats = heartbeat_during(work)
+        duration = box["end"] - box["start"]
+        assert duration > 0.05, "too short to tell"
+        pause = longest_pause(beats, box["start"], box["end"])
+        assert pause < 0.5 * duration, (pause, duration)
