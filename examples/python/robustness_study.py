@@ -67,10 +67,14 @@ def sweep_task(case, speeds, harmonics):
     return s.dte_amplitude, s.order, time.perf_counter() - t, time.process_time() - c
 
 
-def run_study(client, cases, speeds, harmonics=4):
-    """Sweeps every case on the cluster of `client`; returns the DTE amplitudes
-    `(variants, speeds, harmonics)`, the orders `(variants, speeds)` and the wall and
-    CPU seconds of each sweep as measured in the workers `(variants, 2)`."""
+def run_study(client, cases, speeds, harmonics=4, chunk=10):
+    """Sweeps every case on the cluster of `client`, `chunk` variants per task; returns
+    the DTE amplitudes `(variants, speeds, harmonics)`, the orders `(variants, speeds)`
+    and the wall and CPU seconds of each sweep as measured in the workers `(variants, 2)`.
+
+    A task carries several variants because one sweep (about 15 ms) is only a few times
+    Dask's own cost per task (4–7 ms measured, python/benches/dask_partition.py): with
+    one variant per task that overhead is 12–15 % of the work, with ten 3–5 %."""
     if __name__ != "__main__":
         # imported (a test, a notebook): the workers need not have this module, so its
         # functions travel by value, as a script's (__main__) do
@@ -78,15 +82,18 @@ def run_study(client, cases, speeds, harmonics=4):
 
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
 
-    def task(case, speeds, harmonics):
+    def task(group, speeds, harmonics):
         # a local function: Dask pickles it with cloudpickle (by value), together with
         # the module-level functions it calls
-        return sweep_task(case, speeds, harmonics)
+        return [sweep_task(case, speeds, harmonics) for case in group]
 
+    if chunk < 1:
+        raise ValueError(f"chunk = {chunk}: at least one variant per task")
     speeds = np.asarray(speeds, dtype=float)  # a few hundred bytes: sent with each task
-    futures = client.map(task, cases, [speeds] * len(cases),
-                         [harmonics] * len(cases), pure=False)
-    results = client.gather(futures)
+    groups = [cases[i:i + chunk] for i in range(0, len(cases), chunk)]
+    futures = client.map(task, groups, [speeds] * len(groups),
+                         [harmonics] * len(groups), pure=False)
+    results = [r for group in client.gather(futures) for r in group]
     amp = np.stack([r[0] for r in results])
     order = np.stack([r[1] for r in results])
     seconds = np.array([(r[2], r[3]) for r in results])
@@ -104,6 +111,7 @@ def main(argv=None):
     ap.add_argument("--workers", type=int, default=2, help="local workers (no --scheduler)")
     ap.add_argument("--case", default=str(CASE))
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--chunk", type=int, default=10, help="variants per task")
     ap.add_argument("--output", default="robustness.npz")
     a = ap.parse_args(argv)
 
@@ -121,7 +129,7 @@ def main(argv=None):
         client = Client(cluster)
     with client:
         t = time.perf_counter()
-        amp, order, seconds = run_study(client, cases, speeds, a.harmonics)
+        amp, order, seconds = run_study(client, cases, speeds, a.harmonics, a.chunk)
         wall = time.perf_counter() - t
     np.savez(a.output, speed_rpm=speeds, dte_amplitude=amp, order=order,
              **{k.replace(".", "_"): v for k, v in params.items()})

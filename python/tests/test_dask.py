@@ -36,7 +36,9 @@ def test_study_on_a_local_cluster(study, nasa):
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
-            amp, order, seconds = study.run_study(client, cases, speeds, harmonics=3)
+            # chunks of 3: two tasks of unequal size, gathered back in variant order
+            amp, order, seconds = study.run_study(client, cases, speeds, harmonics=3,
+                                                  chunk=3)
             workers = {w for w in client.scheduler_info()["workers"]}
     assert len(workers) == 2
     assert amp.shape == (4, 5, 3) and amp.dtype == np.float64
