@@ -28,6 +28,9 @@ use std::path::Path;
 use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion};
+#[path = "support/contact_reference.rs"]
+mod contact_reference;
+use contact_reference::{error, write_peer_reference};
 use gearhbm::case::Case;
 use gearhbm::core::contact::shooting::{
     BacklashReference, ContactOrbit, OrbitGuess, ShootingBranch, ShootingContinuationOptions,
@@ -76,19 +79,6 @@ fn branch(r: &BacklashReference<'_>) -> ShootingBranch {
     .expect("continuation")
 }
 
-/// `max_{n=1..4} |δ_n − δ_n^ref| / |δ_1^ref|`.
-fn error(o: &ContactOrbit, reference: &ContactOrbit) -> f64 {
-    let scale = reference.dte.amplitude(1);
-    (1..=4)
-        .map(|n| {
-            let (a, b) = o.dte.coef(n);
-            let (ar, br) = reference.dte.coef(n);
-            (a - ar).hypot(b - br)
-        })
-        .fold(0.0, f64::max)
-        / scale
-}
-
 /// One calibrated setting.
 struct Setting {
     target: f64,
@@ -104,7 +94,7 @@ fn probe_error(model: &GearModel, s: &ShootingOptions, probes: &[ContactOrbit]) 
         .iter()
         .map(
             |p| match r.orbit(p.speed_rpm, &OrbitGuess::State(p.x0), 1) {
-                Ok(o) => error(&o, p),
+                Ok(o) => error(&o.dte, p),
                 Err(_) => f64::INFINITY,
             },
         )
@@ -179,45 +169,6 @@ fn calibrate(model: &GearModel, probes: &[ContactOrbit]) -> Vec<Setting> {
     out
 }
 
-/// The reference of the scipy peer: `{"speeds": [{"speed_rpm", "orbits": [{"dte_mean",
-/// "cos": [A_1..A_4], "sin": [B_1..B_4], "separated_fraction", "max_multiplier"}]}]}`.
-fn write_peer_reference(r: &BacklashReference<'_>, b: &ShootingBranch) {
-    let speeds: Vec<serde_json::Value> = (0..=14)
-        .map(|k| {
-            let rpm = FROM + 500.0 * k as f64;
-            let orbits: Vec<serde_json::Value> = b
-                .orbits_at(r, rpm)
-                .expect("orbits")
-                .iter()
-                .filter(|o| o.stability.stable)
-                .map(|o| {
-                    serde_json::json!({
-                        "dte_mean": o.dte.mean,
-                        "cos": (1..=4).map(|n| o.dte.coef(n).0).collect::<Vec<_>>(),
-                        "sin": (1..=4).map(|n| o.dte.coef(n).1).collect::<Vec<_>>(),
-                        "separated_fraction": o.separated_fraction,
-                        "max_multiplier": o.stability.max_multiplier,
-                    })
-                })
-                .collect();
-            serde_json::json!({ "speed_rpm": rpm, "orbits": orbits })
-        })
-        .collect();
-    let json = serde_json::json!({
-        "case": "examples/cases/nasa-like.toml",
-        "backlash": 1e-4,
-        "damping": "contact",
-        "how": "contact::shooting reference, 8 Gauss-Legendre stages, step scale 0.5; every stable period-1 orbit",
-        "speeds": speeds,
-    });
-    let dir = std::env::var("CARGO_TARGET_DIR").unwrap_or_else(|_| "target".into());
-    let path = Path::new(&dir).join("contact_reference.json");
-    match std::fs::write(&path, format!("{json:#}\n")) {
-        Ok(()) => println!("peer reference written to {}", path.display()),
-        Err(e) => println!("could not write {}: {e}", path.display()),
-    }
-}
-
 fn label(s: &ShootingOptions) -> String {
     format!("s{}_x{}", s.stages, s.step_scale)
 }
@@ -237,7 +188,13 @@ fn main() {
         reference_branch.points.len(),
         t.elapsed().as_secs_f64()
     );
-    write_peer_reference(&tight_reference, &reference_branch);
+    write_peer_reference(
+        &tight_reference,
+        &reference_branch,
+        FROM,
+        TO,
+        "contact::shooting reference, 8 Gauss-Legendre stages, step scale 0.5; every stable period-1 orbit",
+    );
     let probes: Vec<ContactOrbit> = reference_branch
         .points
         .iter()
