@@ -28,7 +28,8 @@
 //! It also writes the tight reference's stable orbits at 12,000, 12,500, …, 19,000 rpm
 //! to `$CARGO_TARGET_DIR/contact_reference.json` for `benches/scipy_contact_peer.sh`.
 //!
-//! `BENCH_QUICK=1` shortens every group.
+//! `BENCH_QUICK=1` shortens every group; `BENCH_PROFILE_ORDER=N` only runs the harmonic
+//! balance branch at order `N` (without stability) 20 times, for a profiler.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -251,6 +252,19 @@ fn fold_error(speeds: &[f64], reference: &[f64]) -> f64 {
 
 fn main() {
     let (model, law) = case();
+    if let Some(n) = std::env::var("BENCH_PROFILE_ORDER")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
+        // for `perf record`: only the harmonic balance branch at order n, 20 times
+        let hbm = BacklashHbm::new(&model, law, n, 1).expect("hbm");
+        let t = Instant::now();
+        for _ in 0..20 {
+            black_box(hbm_branch(&hbm, false));
+        }
+        println!("N = {n}: {:.1} ms per branch", t.elapsed().as_secs_f64() * 50.0);
+        return;
+    }
     let tight = shooting(8, 0.25);
     let t = Instant::now();
     let tight_r = reference(&model, law, &tight);

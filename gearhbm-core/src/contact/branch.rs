@@ -397,6 +397,10 @@ pub fn continue_speed_from(
         })
     };
     let mut branch_point = None;
+    // the points as `progress` saw them, so that each point's contact metrics are
+    // computed once
+    let mut seen: Vec<SpeedPoint> = Vec::new();
+    let mut all_seen = true;
     let branch: Branch = {
         let shadow = SpeedProblem::new(hbm, n, delta_scale, from_rpm);
         let mut last_fold: Option<f64> = None;
@@ -411,8 +415,15 @@ pub fn continue_speed_from(
                 last_fold = Some(p.lambda);
             }
             match to_point(&shadow, p) {
-                Ok(sp) => progress(&sp),
-                Err(_) => true,
+                Ok(sp) => {
+                    let go = progress(&sp);
+                    seen.push(sp);
+                    go
+                }
+                Err(_) => {
+                    all_seen = false;
+                    true
+                }
             }
         };
         continue_branch(
@@ -423,11 +434,15 @@ pub fn continue_speed_from(
             &mut wrapped,
         )?
     };
-    let points = branch
-        .points
-        .iter()
-        .map(|p| to_point(&problem, p))
-        .collect::<Result<Vec<_>>>()?;
+    let points = if all_seen && seen.len() == branch.points.len() {
+        seen
+    } else {
+        branch
+            .points
+            .iter()
+            .map(|p| to_point(&problem, p))
+            .collect::<Result<Vec<_>>>()?
+    };
     let mut out = SpeedBranch {
         order: n,
         subharmonic: nu,

@@ -28,7 +28,7 @@ use crate::hbm::HarmonicOperator;
 use crate::hbm::Variant;
 use crate::hbm::galerkin::galerkin_operator;
 use crate::hbm::linsolve::solve_checked;
-use crate::hbm::projection::{multiplication_matrix, times_derivative};
+use crate::hbm::projection::harmonic_matrix;
 use crate::model::GearModel;
 use crate::series::Series;
 
@@ -224,15 +224,26 @@ impl<'a> BacklashHbm<'a> {
         let nu = self.nu as f64;
         let w = core::f64::consts::TAU / (nu * t_c);
         let dim = 2 * n + 1;
-        let mut dw_mat = self.operator.damping.view((0, 0), (dim, dim)).into_owned();
+        // ∂R/∂Ω_f Δ: the linear P[C] D Δ plus θ P[γ] D Δ
+        let mut damping_rate = self.operator.damping.view((0, 0), (dim, dim)) * delta;
         let mut residual = &jac * delta - &sys.rhs;
         let corr = self.correction(n, delta);
         let mut dtheta = DVector::zeros(dim);
         let mut extra_rate = DVector::zeros(dim);
         if corr.active {
-            let mk = multiplication_matrix(n, &|q| corr.stiffness.coef(q));
-            let mc = times_derivative(&multiplication_matrix(n, &|q| corr.damping.coef(q)));
-            let mut cj = &mk + &mc * w;
+            // P[κ] + Ω_f P[γ] D in one pass
+            let mut cj = harmonic_matrix(
+                n,
+                &|q| corr.stiffness.coef(q),
+                &|q| corr.damping.coef(q),
+                w,
+                0.0,
+            );
+            let dte = Series::from_slice(delta.as_slice());
+            let gamma_rate = corr
+                .damping
+                .product(&dte.derivative(), n)
+                .scaled(1.0 / core::f64::consts::TAU);
             extra_rate = DVector::from_vec(corr.force_rate.to_vec());
             dtheta = &cj * delta + DVector::from_vec(corr.force.to_vec()) + &extra_rate / t_c;
             for &(s, jump) in &corr.jumps {
@@ -249,13 +260,13 @@ impl<'a> BacklashHbm<'a> {
                 cj.ger(coef, &psi, &phi, 1.0);
             }
             jac += cj * theta;
-            dw_mat += mc * theta;
+            damping_rate += DVector::from_vec(gamma_rate.to_vec()) * theta;
             residual += &dtheta * theta;
             extra_rate *= theta;
         }
         // ∂R/∂f: Ω_f = 2π f/ν
         let dwdf = core::f64::consts::TAU / nu;
-        let mut d_frequency = &dw_mat * delta * dwdf;
+        let mut d_frequency = damping_rate * dwdf;
         for q in 1..=n {
             let m = 2.0 * self.operator.m_e * w * dwdf * (q * q) as f64;
             d_frequency[2 * q - 1] -= m * delta[2 * q - 1];

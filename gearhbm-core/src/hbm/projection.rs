@@ -19,34 +19,73 @@
 
 use nalgebra::{DMatrix, DVector};
 
-/// Entry `(r, col)` of `P[X]` in the basis `[1, cos ϑ, sin ϑ, …]` from the coefficients
-/// `c[q] = (A_q, B_q)` (the table above); `c` must reach harmonic `m + n`.
-#[inline]
-fn entry(c: &[(f64, f64)], r: usize, col: usize) -> f64 {
-    let harmonic = |i: usize| (i.div_ceil(2), i != 0 && i.is_multiple_of(2));
-    let (m, m_sin) = harmonic(r);
-    let (n, n_sin) = harmonic(col);
-    if m == 0 {
-        return match (n, n_sin) {
-            (0, _) => c[0].0,
-            (_, false) => 0.5 * c[n].0,
-            (_, true) => 0.5 * c[n].1,
-        };
+/// `P[X] + s P[Y] D` (`2H+1` rows for harmonics `0..=H`, `2N+1` columns) from the
+/// coefficients `x[q] = (A_q, B_q)` of `X` and, when given, `(y, s)`; both must reach
+/// harmonic `H + N`. Filled by 2×2 blocks of harmonics `(m, n)`, each from four
+/// coefficients (the table above), so that the index arithmetic is done once per block.
+fn product_matrix(
+    rows: usize,
+    order: usize,
+    x: &[(f64, f64)],
+    y: Option<(&[(f64, f64)], f64)>,
+) -> DMatrix<f64> {
+    // [(A_m, A_n), (A_m, B_n), (B_m, A_n), (B_m, B_n)]; row 0 and column 0 have one
+    // entry per harmonic (the others are left zero)
+    let block = |c: &[(f64, f64)], m: usize, n: usize| -> [f64; 4] {
+        match (m, n) {
+            (0, 0) => [c[0].0, 0.0, 0.0, 0.0],
+            (0, n) => [0.5 * c[n].0, 0.5 * c[n].1, 0.0, 0.0],
+            (m, 0) => [c[m].0, 0.0, c[m].1, 0.0],
+            (m, n) => {
+                let d = m.abs_diff(n);
+                let abar = if d == 0 { 2.0 * c[0].0 } else { c[d].0 };
+                // b_{m−n} with b_{−q} = −b_q
+                let b_diff = if m >= n { c[d].1 } else { -c[d].1 };
+                let (a_sum, b_sum) = c[m + n];
+                [
+                    0.5 * (abar + a_sum),
+                    0.5 * (b_sum - b_diff),
+                    0.5 * (b_sum + b_diff),
+                    0.5 * (abar - a_sum),
+                ]
+            }
+        }
+    };
+    let mut p = DMatrix::zeros(2 * rows + 1, 2 * order + 1);
+    for n in 0..=order {
+        for m in 0..=rows {
+            let mut v = block(x, m, n);
+            if let Some((y, s)) = y
+                && n > 0
+            {
+                // (P[Y] D)[:, A_n] = −n P[Y][:, B_n], (P[Y] D)[:, B_n] = n P[Y][:, A_n]
+                let b = block(y, m, n);
+                let sn = s * n as f64;
+                v[0] -= sn * b[1];
+                v[1] += sn * b[0];
+                v[2] -= sn * b[3];
+                v[3] += sn * b[2];
+            }
+            match (m, n) {
+                (0, 0) => p[(0, 0)] = v[0],
+                (0, n) => {
+                    p[(0, 2 * n - 1)] = v[0];
+                    p[(0, 2 * n)] = v[1];
+                }
+                (m, 0) => {
+                    p[(2 * m - 1, 0)] = v[0];
+                    p[(2 * m, 0)] = v[2];
+                }
+                (m, n) => {
+                    p[(2 * m - 1, 2 * n - 1)] = v[0];
+                    p[(2 * m - 1, 2 * n)] = v[1];
+                    p[(2 * m, 2 * n - 1)] = v[2];
+                    p[(2 * m, 2 * n)] = v[3];
+                }
+            }
+        }
     }
-    if n == 0 {
-        return if m_sin { c[m].1 } else { c[m].0 };
-    }
-    let d = m.abs_diff(n);
-    let abar = if d == 0 { 2.0 * c[0].0 } else { c[d].0 };
-    // b_{m−n} with b_{−q} = −b_q
-    let b_diff = if m >= n { c[d].1 } else { -c[d].1 };
-    let (a_sum, b_sum) = c[m + n];
-    0.5 * match (m_sin, n_sin) {
-        (false, false) => abar + a_sum,
-        (true, false) => b_sum + b_diff,
-        (false, true) => b_sum - b_diff,
-        (true, true) => abar - a_sum,
-    }
+    p
 }
 
 fn coefficients(h: usize, coef: &dyn Fn(usize) -> (f64, f64)) -> alloc::vec::Vec<(f64, f64)> {
@@ -66,8 +105,7 @@ pub fn multiplication_rows(
     order: usize,
     coef: &dyn Fn(usize) -> (f64, f64),
 ) -> DMatrix<f64> {
-    let c = coefficients(rows + order, coef);
-    DMatrix::from_fn(2 * rows + 1, 2 * order + 1, |r, col| entry(&c, r, col))
+    product_matrix(rows, order, &coefficients(rows + order, coef), None)
 }
 
 /// `K_h = P[K] + w P[C] D − m_e w² diag(0, 1, 1, 4, 4, …, N², N²)` of order `N`, in one
@@ -81,23 +119,13 @@ pub fn harmonic_matrix(
 ) -> DMatrix<f64> {
     let kc = coefficients(2 * order, k);
     let cc = coefficients(2 * order, c);
-    DMatrix::from_fn(2 * order + 1, 2 * order + 1, |r, col| {
-        let n = col.div_ceil(2);
-        let mut v = entry(&kc, r, col);
-        if n > 0 {
-            // (P[C] D)[:, A_n] = −n P[C][:, B_n], (P[C] D)[:, B_n] = n P[C][:, A_n]
-            let wn = w * n as f64;
-            v += if col.is_multiple_of(2) {
-                wn * entry(&cc, r, col - 1)
-            } else {
-                -wn * entry(&cc, r, col + 1)
-            };
-            if r == col {
-                v -= m_e * wn * wn;
-            }
-        }
-        v
-    })
+    let mut p = product_matrix(order, order, &kc, Some((&cc, w)));
+    for n in 1..=order {
+        let wn = w * n as f64;
+        p[(2 * n - 1, 2 * n - 1)] -= m_e * wn * wn;
+        p[(2 * n, 2 * n)] -= m_e * wn * wn;
+    }
+    p
 }
 
 /// `P · D`, with `D` the derivative in `ϑ` on the coefficients
@@ -139,14 +167,23 @@ mod tests {
     /// complex convolution, an independent route).
     #[test]
     fn matches_series_product() {
-        let x = Series::from_slice(&[0.7, 0.3, -0.2, 0.5, 0.1, -0.4, 0.25, 0.05, 0.3]);
-        let d = Series::from_slice(&[0.1, 1.0, -0.5, 0.3, 0.8]);
-        let order = 2;
+        for order in [2, 7] {
+            product_matches_convolution(order);
+        }
+    }
+
+    fn product_matches_convolution(order: usize) {
+        // coefficients to harmonic 2N of X and N of δ, no structure to lean on
+        let pseudo = |i: usize, a: f64| libm::sin(a * (i + 1) as f64 + 0.3 * (i * i) as f64);
+        let x = Series::from_slice(&(0..4 * order + 1).map(|i| pseudo(i, 1.3)).collect::<alloc::vec::Vec<_>>());
+        let d = Series::from_slice(&(0..2 * order + 1).map(|i| pseudo(i, 0.7)).collect::<alloc::vec::Vec<_>>());
         let p = multiplication_matrix(order, &|q| x.coef(q));
         let y = &p * DVector::from_vec(d.to_vec());
         let exact = x.product(&d, order).to_vec();
+        // round-off of sums of 2N+1 products of numbers of order one
+        let tol = 2.0 * f64::EPSILON * (2 * order + 1) as f64;
         for (a, b) in y.iter().zip(&exact) {
-            assert!((a - b).abs() < 1e-15, "{a} vs {b}");
+            assert!((a - b).abs() < tol, "{a} vs {b}");
         }
         let dp = times_derivative(&p);
         let yd = &dp * DVector::from_vec(d.to_vec());
@@ -154,16 +191,23 @@ mod tests {
             .product(&d.derivative(), order)
             .scaled(1.0 / core::f64::consts::TAU);
         for (a, b) in yd.iter().zip(&exact_d.to_vec()) {
-            assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+            // the derivative multiplies harmonic q by q ≤ N
+            assert!((a - b).abs() < tol * order as f64, "{a} vs {b}");
         }
     }
 
     /// The fused `K_h` equals the sum of its parts.
     #[test]
     fn harmonic_matrix_is_the_sum_of_its_parts() {
-        let k = Series::from_slice(&[0.7, 0.3, -0.2, 0.5, 0.1, -0.4, 0.25, 0.05, 0.3]);
-        let c = Series::from_slice(&[0.2, -0.1, 0.4, 0.05, 0.3, 0.1, -0.2, 0.15, 0.02]);
-        let (order, w, m) = (2, 1.7, 0.3);
+        let k = Series::from_slice(&[0.7, 0.3, -0.2, 0.5, 0.1, -0.4, 0.25, 0.05, 0.3, 0.2, -0.1, 0.12, 0.3, -0.07, 0.04, 0.1, -0.2, 0.06, 0.01, 0.09, -0.03]);
+        let c = Series::from_slice(&[0.2, -0.1, 0.4, 0.05, 0.3, 0.1, -0.2, 0.15, 0.02, 0.3, 0.11, -0.05, 0.07, 0.2, -0.1, 0.03, 0.05, -0.02, 0.08, 0.01, 0.04]);
+        for order in [2, 5] {
+            fused_equals_parts(order, &k, &c);
+        }
+    }
+
+    fn fused_equals_parts(order: usize, k: &Series, c: &Series) {
+        let (w, m) = (1.7, 0.3);
         let fused = harmonic_matrix(order, &|q| k.coef(q), &|q| c.coef(q), w, m);
         let mut sum = multiplication_matrix(order, &|q| k.coef(q))
             + times_derivative(&multiplication_matrix(order, &|q| c.coef(q))) * w;
@@ -172,7 +216,9 @@ mod tests {
             sum[(2 * q - 1, 2 * q - 1)] -= v;
             sum[(2 * q, 2 * q)] -= v;
         }
-        assert!((fused - sum).abs().max() < 1e-15);
+        // the two round the products w n B in a different order: a few ulps of the largest
+        let scale = sum.abs().max();
+        assert!((fused - sum).abs().max() < 4.0 * f64::EPSILON * scale);
         let rows = multiplication_rows(1, order, &|q| k.coef(q));
         let full = multiplication_rows(3, order, &|q| k.coef(q));
         assert_eq!(rows, full.rows(0, 3).into_owned());
