@@ -122,16 +122,57 @@ impl<'a> Deflection<'a> {
         g
     }
 
+    /// `(s, δ(s), dδ/ds)` on the uniform grid `s_j = j/m` of [`Deflection::grid`] (the
+    /// grid without nodes of `ε`): `cos 2πq s_j` and `sin 2πq s_j` are entry `q j mod m` of
+    /// one table of the `m`-th roots of unity, so the sums over harmonics need no
+    /// trigonometric recurrence (a serial chain per point) and `m` sine–cosine pairs in
+    /// all.
+    fn uniform_samples(&self) -> Vec<(f64, f64, f64)> {
+        let m = (POINTS_PER_WAVE * self.dte.harmonics()).max(MIN_POINTS);
+        let (cos, sin): (Vec<f64>, Vec<f64>) = (0..m)
+            .map(|j| {
+                let x = core::f64::consts::TAU * j as f64 / m as f64;
+                (libm::cos(x), libm::sin(x))
+            })
+            .unzip();
+        let mut v = alloc::vec![self.dte.mean; m];
+        let mut dv = alloc::vec![0.0; m];
+        for (i, (&a, &b)) in self.dte.cos.iter().zip(&self.dte.sin).enumerate() {
+            // q < m, so one subtraction keeps the index in range
+            let q = i + 1;
+            let w = core::f64::consts::TAU * q as f64;
+            let mut k = 0;
+            for (vj, dvj) in v.iter_mut().zip(dv.iter_mut()) {
+                let (c, sn) = (cos[k], sin[k]);
+                *vj += a * c + b * sn;
+                *dvj += w * (b * c - a * sn);
+                k += q;
+                if k >= m {
+                    k -= m;
+                }
+            }
+        }
+        let mut out: Vec<(f64, f64, f64)> = (0..m)
+            .map(|j| (j as f64 / m as f64, v[j], dv[j]))
+            .collect();
+        // s = 1 is s = 0 again
+        out.push((1.0, v[0], dv[0]));
+        out
+    }
+
     /// Every grid interval with `d` at both ends and `d′` just inside both ends.
     fn scan(&self) -> Vec<Scan> {
-        let g = self.grid();
-        let pts: Vec<(f64, f64, f64)> = g
-            .iter()
-            .map(|&s| {
-                let (v, dv) = self.dte_and_slope(s);
-                (s, v - self.eps_at(s), dv)
-            })
-            .collect();
+        let pts: Vec<(f64, f64, f64)> = if self.eps_knots.is_empty() {
+            self.uniform_samples()
+        } else {
+            self.grid()
+                .iter()
+                .map(|&s| {
+                    let (v, dv) = self.dte_and_slope(s);
+                    (s, v - self.eps_at(s), dv)
+                })
+                .collect()
+        };
         pts.windows(2)
             .map(|w| {
                 let ((a, da, va), (b, db, vb)) = (w[0], w[1]);
@@ -343,6 +384,28 @@ mod tests {
     use super::*;
 
     /// `d = m + A cos 2πs`: roots and minimum in closed form.
+    /// The table route of the uniform grid equals the pointwise recurrence.
+    #[test]
+    fn uniform_samples_match_pointwise() {
+        let h = 37;
+        let coef: Vec<f64> = (0..2 * h + 1)
+            .map(|i| libm::sin(0.9 * i as f64 + 0.2 * (i * i) as f64) / (1 + i) as f64)
+            .collect();
+        let dte = Series::from_slice(&coef);
+        let d = Deflection::new(&dte, 1, None);
+        let pts = d.uniform_samples();
+        assert_eq!(pts.len(), 4 * h + 1);
+        let grid = d.grid();
+        assert_eq!(grid.len(), pts.len());
+        for (&(s, v, dv), &g) in pts.iter().zip(&grid) {
+            assert_eq!(s, g);
+            let (v0, dv0) = d.dte_and_slope(s);
+            // round-off of sums of 2H+1 terms of order one (the slope's times 2πH)
+            assert!((v - v0).abs() < 1e-13, "{s}: {v} vs {v0}");
+            assert!((dv - dv0).abs() < 1e-13 * 6.3 * h as f64, "{s}: {dv} vs {dv0}");
+        }
+    }
+
     #[test]
     fn cosine_roots_states_and_minimum() {
         let mut dte = Series::zeros(3);
