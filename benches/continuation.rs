@@ -104,7 +104,11 @@ fn label(s: &ShootingOptions) -> String {
     format!("shoot_s{}_x{}", s.stages, s.step_scale)
 }
 
-fn reference<'m>(model: &'m GearModel, law: Backlash, s: &ShootingOptions) -> BacklashReference<'m> {
+fn reference<'m>(
+    model: &'m GearModel,
+    law: Backlash,
+    s: &ShootingOptions,
+) -> BacklashReference<'m> {
     BacklashReference::new(model, law, s.clone(), OrbitOptions::default()).expect("reference")
 }
 
@@ -155,7 +159,11 @@ fn stable_orbit(
         .filter(|o| o.stability.stable)
         .collect();
     stable.sort_by(|a, b| a.dte.amplitude(1).total_cmp(&b.dte.amplitude(1)));
-    let o = if upper { stable.pop() } else { stable.into_iter().next() };
+    let o = if upper {
+        stable.pop()
+    } else {
+        stable.into_iter().next()
+    };
     o.expect("a stable orbit at the probe speed")
 }
 
@@ -184,25 +192,26 @@ fn delta_of(s: &Series, n: usize) -> DVector<f64> {
 fn hbm_point(hbm: &BacklashHbm<'_>, rpm: f64, start: &DVector<f64>) -> Option<DVector<f64>> {
     let n = hbm.max_order();
     let t_c = hbm.model().mesh_period_rpm(rpm);
-    hbm.solve_from(n, t_c, &resize(start, n)).ok().map(|s| s.delta)
+    hbm.solve_from(n, t_c, &resize(start, n))
+        .ok()
+        .map(|s| s.delta)
 }
 
 /// The order-`n` solution at the probe and its start (the order-`n` solution 50 rpm
 /// above it, reached from the reference there).
 fn hbm_probe(hbm: &BacklashHbm<'_>, p: &Probe) -> Option<(DVector<f64>, DVector<f64>)> {
     let n = hbm.max_order();
-    let start = hbm_point(
-        hbm,
-        p.neighbour.speed_rpm,
-        &delta_of(&p.neighbour.dte, n),
-    )?;
+    let start = hbm_point(hbm, p.neighbour.speed_rpm, &delta_of(&p.neighbour.dte, n))?;
     let sol = hbm_point(hbm, p.reference.speed_rpm, &start)?;
     Some((sol, start))
 }
 
 /// The first index from which every entry is within `target`.
 fn first_within(errors: &[f64], target: f64) -> Option<usize> {
-    let k = errors.iter().rposition(|&e| !(e <= target)).map_or(0, |k| k + 1);
+    let k = errors
+        .iter()
+        .rposition(|&e| !(e <= target))
+        .map_or(0, |k| k + 1);
     (k < errors.len()).then_some(k)
 }
 
@@ -262,7 +271,10 @@ fn main() {
         for _ in 0..20 {
             black_box(hbm_branch(&hbm, false));
         }
-        println!("N = {n}: {:.1} ms per branch", t.elapsed().as_secs_f64() * 50.0);
+        println!(
+            "N = {n}: {:.1} ms per branch",
+            t.elapsed().as_secs_f64() * 50.0
+        );
         return;
     }
     let tight = shooting(8, 0.25);
@@ -308,7 +320,8 @@ fn main() {
         let e: Vec<f64> = probes
             .iter()
             .map(|p| {
-                hbm_probe(&hbm, p).map_or(f64::INFINITY, |(d, _)| error(&to_series(&d), &p.reference))
+                hbm_probe(&hbm, p)
+                    .map_or(f64::INFINITY, |(d, _)| error(&to_series(&d), &p.reference))
             })
             .collect();
         let worst = e.iter().copied().fold(0.0, f64::max);
@@ -344,9 +357,11 @@ fn main() {
         let mut best: Option<(ShootingOptions, f64, f64)> = None;
         for (stages, e) in &shoot_errors {
             // the coarsest scale with every finer one within the target
-            let Some(k) = e.iter().position(|&x| !(x <= target)).map_or(Some(e.len()), |k| {
-                if k == 0 { None } else { Some(k) }
-            }) else {
+            let Some(k) = e
+                .iter()
+                .position(|&x| !(x <= target))
+                .map_or(Some(e.len()), |k| if k == 0 { None } else { Some(k) })
+            else {
                 continue;
             };
             let s = shooting(*stages, SCALES[k - 1]);

@@ -152,9 +152,8 @@ impl<'a> Deflection<'a> {
                 }
             }
         }
-        let mut out: Vec<(f64, f64, f64)> = (0..m)
-            .map(|j| (j as f64 / m as f64, v[j], dv[j]))
-            .collect();
+        let mut out: Vec<(f64, f64, f64)> =
+            (0..m).map(|j| (j as f64 / m as f64, v[j], dv[j])).collect();
         // s = 1 is s = 0 again
         out.push((1.0, v[0], dv[0]));
         out
@@ -402,7 +401,10 @@ mod tests {
             let (v0, dv0) = d.dte_and_slope(s);
             // round-off of sums of 2H+1 terms of order one (the slope's times 2πH)
             assert!((v - v0).abs() < 1e-13, "{s}: {v} vs {v0}");
-            assert!((dv - dv0).abs() < 1e-13 * 6.3 * h as f64, "{s}: {dv} vs {dv0}");
+            assert!(
+                (dv - dv0).abs() < 1e-13 * 6.3 * h as f64,
+                "{s}: {dv} vs {dv0}"
+            );
         }
     }
 

@@ -175,8 +175,16 @@ mod tests {
     fn product_matches_convolution(order: usize) {
         // coefficients to harmonic 2N of X and N of δ, no structure to lean on
         let pseudo = |i: usize, a: f64| libm::sin(a * (i + 1) as f64 + 0.3 * (i * i) as f64);
-        let x = Series::from_slice(&(0..4 * order + 1).map(|i| pseudo(i, 1.3)).collect::<alloc::vec::Vec<_>>());
-        let d = Series::from_slice(&(0..2 * order + 1).map(|i| pseudo(i, 0.7)).collect::<alloc::vec::Vec<_>>());
+        let x = Series::from_slice(
+            &(0..4 * order + 1)
+                .map(|i| pseudo(i, 1.3))
+                .collect::<alloc::vec::Vec<_>>(),
+        );
+        let d = Series::from_slice(
+            &(0..2 * order + 1)
+                .map(|i| pseudo(i, 0.7))
+                .collect::<alloc::vec::Vec<_>>(),
+        );
         let p = multiplication_matrix(order, &|q| x.coef(q));
         let y = &p * DVector::from_vec(d.to_vec());
         let exact = x.product(&d, order).to_vec();
@@ -199,8 +207,14 @@ mod tests {
     /// The fused `K_h` equals the sum of its parts.
     #[test]
     fn harmonic_matrix_is_the_sum_of_its_parts() {
-        let k = Series::from_slice(&[0.7, 0.3, -0.2, 0.5, 0.1, -0.4, 0.25, 0.05, 0.3, 0.2, -0.1, 0.12, 0.3, -0.07, 0.04, 0.1, -0.2, 0.06, 0.01, 0.09, -0.03]);
-        let c = Series::from_slice(&[0.2, -0.1, 0.4, 0.05, 0.3, 0.1, -0.2, 0.15, 0.02, 0.3, 0.11, -0.05, 0.07, 0.2, -0.1, 0.03, 0.05, -0.02, 0.08, 0.01, 0.04]);
+        let k = Series::from_slice(&[
+            0.7, 0.3, -0.2, 0.5, 0.1, -0.4, 0.25, 0.05, 0.3, 0.2, -0.1, 0.12, 0.3, -0.07, 0.04,
+            0.1, -0.2, 0.06, 0.01, 0.09, -0.03,
+        ]);
+        let c = Series::from_slice(&[
+            0.2, -0.1, 0.4, 0.05, 0.3, 0.1, -0.2, 0.15, 0.02, 0.3, 0.11, -0.05, 0.07, 0.2, -0.1,
+            0.03, 0.05, -0.02, 0.08, 0.01, 0.04,
+        ]);
         for order in [2, 5] {
             fused_equals_parts(order, &k, &c);
         }
