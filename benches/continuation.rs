@@ -206,11 +206,16 @@ fn hbm_probe(hbm: &BacklashHbm<'_>, p: &Probe) -> Option<(DVector<f64>, DVector<
     Some((sol, start))
 }
 
+/// `e ≤ target`, false for NaN (an error that could not be measured).
+fn within(e: f64, target: f64) -> bool {
+    e <= target
+}
+
 /// The first index from which every entry is within `target`.
 fn first_within(errors: &[f64], target: f64) -> Option<usize> {
     let k = errors
         .iter()
-        .rposition(|&e| !(e <= target))
+        .rposition(|&e| !within(e, target))
         .map_or(0, |k| k + 1);
     (k < errors.len()).then_some(k)
 }
@@ -359,7 +364,7 @@ fn main() {
             // the coarsest scale with every finer one within the target
             let Some(k) = e
                 .iter()
-                .position(|&x| !(x <= target))
+                .position(|&x| !within(x, target))
                 .map_or(Some(e.len()), |k| if k == 0 { None } else { Some(k) })
             else {
                 continue;
