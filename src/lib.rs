@@ -44,7 +44,7 @@ pub use gearhbm_macros as macros;
 
 /// What most programs need: the case, its options and results.
 pub mod prelude {
-    pub use gearhbm_case::{Case, CaseError, Outputs, SolverOverrides, SweepOptions};
+    pub use gearhbm_case::{Case, CaseError, Outputs, SolverOverrides, SweepOptions, SweepRoute};
     pub use gearhbm_core::hbm::{Method, Order, SolverOptions, Variant};
     pub use gearhbm_core::response::{ModelKind, Response};
     pub use gearhbm_core::series::Series;

@@ -47,7 +47,7 @@ pub use branch::{Branch, BranchPoint};
 pub use case::Case;
 pub use error::{CaseError, Result};
 pub use keys::{NUMERIC_KEYS, resolve as resolve_key};
-pub use run::{Outputs, SweepOptions};
+pub use run::{Outputs, SweepOptions, SweepRoute};
 pub use solver_section::{OrderValue, SolverOverrides, SolverSection, method_named, variant_named};
 pub use stability_map::{MAX_RESONANCE_ORDER, NEUTRAL, StabilityMap, Tongue};
 

@@ -3,11 +3,12 @@
 
 use gearhbm_core::contact::ContactModel;
 use gearhbm_core::error::Error;
-use gearhbm_core::hbm::Order;
+use gearhbm_core::hbm::{Method, Order};
 use gearhbm_core::modes::{CriticalSpeed, Modes, critical_speeds, modes};
 use gearhbm_core::response::{ModelKind, Responder, Response};
 use gearhbm_core::solution::Solution;
 use gearhbm_core::solver::Solver;
+use gearhbm_core::sweep::SweepPlan;
 use rayon::prelude::*;
 
 use crate::case::Case;
@@ -23,6 +24,20 @@ pub enum Outputs {
     All,
 }
 
+/// How [`Case::sweep`] solves its speeds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SweepRoute {
+    /// The whole-sweep machinery where it applies (the linear model, SDOF, methods
+    /// galerkin and collocation: [`gearhbm_core::sweep`], one eigendecomposition per
+    /// harmonic order where that is cheaper than the solves it replaces, checked against
+    /// direct solves and falling back to them), else as [`SweepRoute::Direct`]. The
+    /// results equal the direct route's to round-off (docs/performance.md "Sweeps").
+    #[default]
+    Fastest,
+    /// Every speed solved as [`Case::solve`] solves it.
+    Direct,
+}
+
 /// Options of [`Case::sweep`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct SweepOptions {
@@ -33,6 +48,8 @@ pub struct SweepOptions {
     /// SDOF (harmonic balance or shooting per the solver options) or the 6DOF model
     /// (shooting; needs bearings and method `time` with an explicit order).
     pub model: ModelKind,
+    /// How the speeds are solved.
+    pub route: SweepRoute,
 }
 
 impl Default for SweepOptions {
@@ -41,6 +58,7 @@ impl Default for SweepOptions {
             stability: false,
             outputs: Outputs::All,
             model: ModelKind::Sdof,
+            route: SweepRoute::Fastest,
         }
     }
 }
@@ -119,6 +137,7 @@ impl Case {
                 stability: true,
                 outputs: Outputs::All,
                 model: ModelKind::SixDof,
+                route: SweepRoute::Direct,
             },
             |r| {
                 v.push(r);
@@ -140,9 +159,10 @@ impl Case {
         Ok(v)
     }
 
-    /// Solves every speed (in parallel, chunk by chunk) and hands each response to
-    /// `sink` in the order of `speeds`. The first error stops the sweep; `sink`'s own
-    /// error is returned as [`CaseError::Sink`].
+    /// Solves every speed (in parallel, chunk by chunk, by [`SweepOptions::route`]) and
+    /// hands each response to `sink` in the order of `speeds`. The first error stops the
+    /// sweep; `sink`'s own error is returned as [`CaseError::Sink`]. The result does not
+    /// depend on the number of threads (bit for bit).
     pub fn sweep_each(
         &self,
         speeds: &[f64],
@@ -167,14 +187,18 @@ impl Case {
             self.solver()?;
         }
         let engine = self.engine()?;
+        let plan = self.plan(&engine, speeds, options)?;
+        let loads = options.outputs == Outputs::All || options.model == ModelKind::SixDof;
         let mut responder: Option<Responder<'_>> = None;
         for chunk in speeds.chunks(CHUNK) {
             let solved: Vec<Solved> = chunk
                 .par_iter()
-                .map(|&rpm| solve_one(&engine, bearings, rpm, options))
+                .map(|&rpm| match &plan {
+                    Some(p) => planned(p, &engine, rpm, options.stability),
+                    None => solve_one(&engine, bearings, rpm, options),
+                })
                 .collect::<Result<_>>()?;
             let order = solved.iter().map(Solved::order).max().unwrap_or(1);
-            let loads = options.outputs == Outputs::All || options.model == ModelKind::SixDof;
             if responder
                 .as_ref()
                 .is_none_or(|r| loads && r.max_order() < order)
@@ -193,20 +217,57 @@ impl Case {
             let Some(responder) = &responder else {
                 continue;
             };
-            for s in solved {
-                let rpm = s.speed_rpm();
-                let err = |source| CaseError::Solve { rpm, source };
-                let r = match s {
-                    Solved::Sdof(sol, contact) if loads => responder.respond(sol, contact),
-                    Solved::Sdof(sol, contact) => responder.dte_only(sol, contact),
-                    Solved::SixDof(x) => responder.respond_sixdof(*x),
-                }
-                .map_err(err)?;
-                r.check_finite().map_err(err)?;
+            let responses: Vec<Response> = solved
+                .into_par_iter()
+                .map(|s| {
+                    let rpm = s.speed_rpm();
+                    let err = |source| CaseError::Solve { rpm, source };
+                    let r = match s {
+                        Solved::Sdof(sol, contact) if loads => responder.respond(sol, contact),
+                        Solved::Sdof(sol, contact) => responder.dte_only(sol, contact),
+                        Solved::SixDof(x) => responder.respond_sixdof(*x),
+                    }
+                    .map_err(err)?;
+                    r.check_finite().map_err(err)?;
+                    Ok(r)
+                })
+                .collect::<Result<_>>()?;
+            for r in responses {
                 sink(r).map_err(CaseError::Sink)?;
             }
         }
         Ok(())
+    }
+
+    /// The whole-sweep plan over `speeds` where [`SweepRoute::Fastest`] applies: the
+    /// linear SDOF model by galerkin or collocation.
+    fn plan<'s>(
+        &'s self,
+        engine: &Engine<'s>,
+        speeds: &[f64],
+        options: &SweepOptions,
+    ) -> Result<Option<SweepPlan<'s>>> {
+        let Engine::Linear(solver) = engine else {
+            return Ok(None);
+        };
+        let o = solver.options();
+        if options.route == SweepRoute::Direct
+            || options.model != ModelKind::Sdof
+            || !matches!(o.method, Method::Galerkin | Method::Collocation)
+        {
+            return Ok(None);
+        }
+        let whole = gearhbm_core::sweep::SweepOptions {
+            // every harmonic of the solution: the loads, bearings and contact metrics
+            // are derived from it as for a direct solve
+            harmonics: usize::MAX,
+            loads: false,
+            parallel: true,
+            route: gearhbm_core::sweep::Route::Cheapest,
+        };
+        SweepPlan::new(self.model(), o, speeds, &whole)
+            .map(Some)
+            .map_err(|e| self.model_error(e))
     }
 
     /// Natural frequencies of the line-of-action subsystem (docs/model.md §8).
@@ -264,6 +325,18 @@ fn solve_one(
             Ok(Solved::Sdof(sol, contact))
         }
     }
+}
+
+/// One speed of a plan, with the Floquet multipliers when asked (as
+/// [`Solver::solve_with_stability`] adds them).
+fn planned(plan: &SweepPlan<'_>, engine: &Engine<'_>, rpm: f64, stability: bool) -> Result<Solved> {
+    let err = |source| CaseError::Solve { rpm, source };
+    let mut sol = plan.point(rpm).map_err(err)?.solution;
+    if stability && sol.stability.is_none() {
+        sol.stability = Some(engine.linear().map_err(err)?.stability(rpm).map_err(err)?);
+    }
+    sol.check_finite().map_err(err)?;
+    Ok(Solved::Sdof(sol, None))
 }
 
 /// The largest order the engine can return.

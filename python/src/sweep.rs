@@ -254,6 +254,7 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         // the loads only where the bearing motion needs them (as the CLI's CSV)
         outputs: if bearings { Outputs::All } else { Outputs::Dte },
         model: req.model,
+        ..SweepOptions::default()
     };
     let pool = req.threads.map(pool).transpose()?;
     let speeds = req.speeds;

@@ -126,6 +126,7 @@ pub fn run(a: &SweepArgs) -> Result<String> {
             Outputs::Dte
         },
         model: a.model.into(),
+        ..SweepOptions::default()
     };
     let mut out = TextOut::new(if print { a.output.as_deref() } else { None })?;
     let mut first = true;

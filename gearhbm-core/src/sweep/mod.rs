@@ -50,6 +50,11 @@ use pencil::{Functional, Pencil, Residues};
 /// and far above the round-off of a well-conditioned decomposition (about 1e-13).
 pub const CHECK_TOLERANCE: f64 = 1e-8;
 
+/// Largest [`SweepOptions::harmonics`] with loads: the loads of an order-`N` solution
+/// have `2N` harmonics and the friction forces `3N`, so more than `3 ×` the largest order
+/// are zero rows.
+pub const MAX_LOAD_HARMONICS: usize = 3 * crate::limits::MAX_ORDER;
+
 /// Cost model of the choice per order between one eigendecomposition and a solve per
 /// speed, in seconds (measured on the development machine, `benches/sweep.rs` and
 /// `benches/iterative.rs`; only their ratios matter): the decomposition of the `4N × 4N`
@@ -61,8 +66,10 @@ const ITERATIVE_SECONDS_PER_ORDER: f64 = 1.2e-5;
 /// What a sweep returns besides `δ`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SweepOptions {
-    /// ϑ-harmonics `H` of `δ`, the loads and the friction forces returned (harmonics of
-    /// the fundamental `1/(ν t_c)`; with `ν = 1` mesh orders).
+    /// ϑ-harmonics `H` of the loads and the friction forces returned (harmonics of the
+    /// fundamental `1/(ν t_c)`; with `ν = 1` mesh orders); `δ` of order `N` gets
+    /// `min(H, N)` of them, so `usize::MAX` without `loads` returns every harmonic of the
+    /// solution (as [`Solver::solve`] does). At most [`MAX_LOAD_HARMONICS`] with `loads`.
     pub harmonics: usize,
     /// Whether the per-pair mesh loads and friction forces are returned.
     pub loads: bool,
@@ -99,7 +106,7 @@ impl Default for SweepOptions {
 /// One speed of a sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepPoint {
-    /// The solution; its `dte` holds harmonics `0..=H` of the order-`N` solution
+    /// The solution; its `dte` holds harmonics `0..=min(H, N)` of the order-`N` solution
     /// (`order` is `N`).
     pub solution: Solution,
     /// Mesh load `N_i` of each pair, N, harmonics `0..=H` (empty without `loads`).
@@ -188,76 +195,172 @@ struct Context<'a> {
     expected: Vec<usize>,
 }
 
+/// A sweep prepared for a list of speeds: the decompositions those speeds will use (by
+/// the cost model, from the whole list), checked against direct solves at its lowest,
+/// middle and highest speed. [`SweepPlan::point`] then solves any one speed, so a long
+/// sweep can be evaluated chunk by chunk without holding all of it; every speed's result
+/// depends only on the plan, not on which speeds were evaluated with it or in what order.
+pub struct SweepPlan<'a> {
+    route: PlanRoute<'a>,
+    parallel: bool,
+}
+
+enum PlanRoute<'a> {
+    /// Galerkin and collocation: pole–residue sums per order (or solves per speed).
+    Orders(Box<Context<'a>>),
+    /// Fixed and time: a solve per speed, loads from [`LoadSeries`].
+    PerSpeed(Box<PerSpeed<'a>>),
+}
+
+/// The fixed and time methods, solved per speed.
+struct PerSpeed<'a> {
+    solver: Solver<'a>,
+    loads: Option<LoadSeries>,
+    harmonics: usize,
+}
+
+impl<'a> SweepPlan<'a> {
+    /// Prepares a sweep of `model` with `options` (any method; Galerkin and collocation
+    /// by pole–residue sums, the automatic order included; fixed and time per speed) over
+    /// `speeds` (rpm): checks the options and speeds, and builds the decompositions the
+    /// speeds will use (side by side with [`SweepOptions::parallel`]).
+    pub fn new(
+        model: &'a GearModel,
+        options: &SolverOptions,
+        speeds: &[f64],
+        sweep: &SweepOptions,
+    ) -> Result<Self> {
+        options.validate()?;
+        for &rpm in speeds {
+            check_speed("speed_rpm", rpm)?;
+        }
+        if sweep.loads && sweep.harmonics > MAX_LOAD_HARMONICS {
+            return Err(Error::invalid(
+                "harmonics",
+                alloc::format!(
+                    "{} harmonics of the loads: the loads of the largest order have at most {MAX_LOAD_HARMONICS}",
+                    sweep.harmonics
+                ),
+            ));
+        }
+        let layout = Layout {
+            spec: OutputSpec {
+                harmonics: sweep.harmonics,
+                loads: sweep.loads,
+            },
+            pairs: model.pairs.len(),
+        };
+        let parallel = sweep.parallel;
+        if let Method::Fixed | Method::Time = options.method {
+            let solver = Solver::new(model, *options)?;
+            let n = match options.order {
+                Order::Given(n) => n,
+                Order::Auto { max_order, .. } => max_order,
+            };
+            let loads = if sweep.loads {
+                Some(LoadSeries::new(model, n)?)
+            } else {
+                None
+            };
+            let per_speed = PerSpeed {
+                solver,
+                loads,
+                harmonics: sweep.harmonics,
+            };
+            return Ok(SweepPlan {
+                route: PlanRoute::PerSpeed(Box::new(per_speed)),
+                parallel,
+            });
+        }
+        let exact = match options.order {
+            Order::Auto { .. } => Some(ExactSeries::new(model)?),
+            Order::Given(_) => None,
+        };
+        let possible = possible_orders(options);
+        let expected = expected_speeds(model, options, speeds, &possible);
+        let ctx = Context {
+            model,
+            options: *options,
+            layout,
+            route: sweep.route,
+            exact,
+            checks: check_speeds(speeds),
+            levels: possible.iter().map(|&n| (n, OnceLock::new())).collect(),
+            expected,
+        };
+        // the decompositions the speeds will use, built side by side (largest first)
+        let mut wanted: Vec<usize> = ctx
+            .levels
+            .iter()
+            .zip(&ctx.expected)
+            .filter(|(slot, e)| **e > 0 && ctx.worth_poles(slot.0, **e))
+            .map(|(slot, _)| slot.0)
+            .collect();
+        wanted.reverse();
+        let build = |n: &usize| ctx.level(*n).map(|_| ());
+        if parallel {
+            wanted.par_iter().try_for_each(build)?;
+        } else {
+            wanted.iter().try_for_each(build)?;
+        }
+        Ok(SweepPlan {
+            route: PlanRoute::Orders(Box::new(ctx)),
+            parallel,
+        })
+    }
+
+    /// One speed (rpm).
+    pub fn point(&self, rpm: f64) -> Result<SweepPoint> {
+        check_speed("speed_rpm", rpm)?;
+        match &self.route {
+            PlanRoute::Orders(ctx) => ctx.point(rpm),
+            PlanRoute::PerSpeed(p) => p.point(rpm),
+        }
+    }
+
+    /// Every speed of `speeds`, in order (in parallel with [`SweepOptions::parallel`]).
+    pub fn points(&self, speeds: &[f64]) -> Result<Vec<SweepPoint>> {
+        let run = |rpm: &f64| self.point(*rpm);
+        if self.parallel {
+            speeds.par_iter().map(run).collect()
+        } else {
+            speeds.iter().map(run).collect()
+        }
+    }
+
+    /// How each order was evaluated (the orders used so far, ascending; none for fixed
+    /// and time).
+    pub fn orders(&self) -> Vec<OrderReport> {
+        match &self.route {
+            PlanRoute::Orders(ctx) => ctx
+                .levels
+                .iter()
+                .filter_map(|(_, cell)| match cell.get() {
+                    Some(Ok(l)) => Some(l.report.clone()),
+                    _ => None,
+                })
+                .collect(),
+            PlanRoute::PerSpeed(_) => Vec::new(),
+        }
+    }
+}
+
 /// Solves `model` at every speed of `speeds` (rpm) with `options` (any method; Galerkin
 /// and collocation by pole–residue sums, the automatic order included; fixed and time per
 /// speed), returning `δ` and, with [`SweepOptions::loads`], the loads and friction forces
-/// to harmonic `H`.
+/// to harmonic `H`: [`SweepPlan::new`] and [`SweepPlan::points`].
 pub fn sweep(
     model: &GearModel,
     options: &SolverOptions,
     speeds: &[f64],
     sweep: &SweepOptions,
 ) -> Result<Sweep> {
-    options.validate()?;
-    for &rpm in speeds {
-        check_speed("speed_rpm", rpm)?;
-    }
-    let layout = Layout {
-        spec: OutputSpec {
-            harmonics: sweep.harmonics,
-            loads: sweep.loads,
-        },
-        pairs: model.pairs.len(),
-    };
-    match options.method {
-        Method::Galerkin | Method::Collocation => {}
-        Method::Fixed | Method::Time => return per_speed(model, options, speeds, sweep, &layout),
-    }
-    let exact = match options.order {
-        Order::Auto { .. } => Some(ExactSeries::new(model)?),
-        Order::Given(_) => None,
-    };
-    let possible = possible_orders(options);
-    let expected = expected_speeds(model, options, speeds, &possible);
-    let ctx = Context {
-        model,
-        options: *options,
-        layout,
-        route: sweep.route,
-        exact,
-        checks: check_speeds(speeds),
-        levels: possible.iter().map(|&n| (n, OnceLock::new())).collect(),
-        expected,
-    };
-    // the decompositions the speeds will use, built side by side (largest first)
-    let mut wanted: Vec<usize> = ctx
-        .levels
-        .iter()
-        .zip(&ctx.expected)
-        .filter(|(slot, e)| **e > 0 && ctx.worth_poles(slot.0, **e))
-        .map(|(slot, _)| slot.0)
-        .collect();
-    wanted.reverse();
-    if sweep.parallel {
-        wanted
-            .par_iter()
-            .try_for_each(|&n| ctx.level(n).map(|_| ()))?;
-    }
-    let run = |rpm: &f64| ctx.point(*rpm);
-    let points: Vec<SweepPoint> = if sweep.parallel {
-        speeds.par_iter().map(run).collect::<Result<_>>()?
-    } else {
-        speeds.iter().map(run).collect::<Result<_>>()?
-    };
-    let orders = ctx
-        .levels
-        .iter()
-        .filter_map(|(_, cell)| match cell.get() {
-            Some(Ok(l)) => Some(l.report.clone()),
-            _ => None,
-        })
-        .collect();
-    Ok(Sweep { points, orders })
+    let plan = SweepPlan::new(model, options, speeds, sweep)?;
+    let points = plan.points(speeds)?;
+    Ok(Sweep {
+        points,
+        orders: plan.orders(),
+    })
 }
 
 /// The lowest, the middle and the highest speed.
@@ -432,14 +535,10 @@ impl Context<'_> {
                 return Some(f64::INFINITY);
             };
             pencil.evaluate(outputs, w, &gamma, &mut got);
-            let b = self.layout.block();
             for j in 0..self.layout.series() {
-                let rows = j * b..(j + 1) * b;
-                let scale = want.rows(rows.start, b).amax();
-                let diff = rows
-                    .clone()
-                    .map(|r| (got[r] - want[r]).abs())
-                    .fold(0.0, f64::max);
+                let rows = self.layout.series_rows(level.report.order, j);
+                let scale = rows.clone().map(|r| want[r].abs()).fold(0.0, f64::max);
+                let diff = rows.map(|r| (got[r] - want[r]).abs()).fold(0.0, f64::max);
                 let e = if scale > 0.0 { diff / scale } else { diff };
                 let e = if e.is_finite() { e } else { f64::INFINITY };
                 worst = Some(worst.map_or(e, |x: f64| x.max(e)));
@@ -500,10 +599,7 @@ impl Context<'_> {
                         let low = find(prev)
                             .ok_or_else(|| Error::invalid("solver.order", "order not evaluated"))?
                             .outputs(w);
-                        top.iter()
-                            .zip(&low)
-                            .map(|(x, y)| (1.0 + f) * x - f * y)
-                            .collect()
+                        self.layout.extrapolate((a.order, &top), (prev, &low), f)
                     }
                 };
                 (a.order, values, Some(a))
@@ -516,7 +612,7 @@ impl Context<'_> {
             });
         }
         let l = &self.layout;
-        let series = |j: usize| l.series_at(&values, j);
+        let series = |j: usize| l.series_at(order, &values, j);
         let pairs = if l.spec.loads { l.pairs } else { 0 };
         Ok(SweepPoint {
             solution: Solution {
@@ -590,28 +686,12 @@ fn direct(op: &HarmonicOperator, t_c: f64) -> Result<DVector<f64>> {
     crate::hbm::linsolve::solve_checked(s.matrix, &s.rhs, "K_h")
 }
 
-/// Fixed and time: one solve per speed, loads from [`LoadSeries`].
-fn per_speed(
-    model: &GearModel,
-    options: &SolverOptions,
-    speeds: &[f64],
-    sweep: &SweepOptions,
-    layout: &Layout,
-) -> Result<Sweep> {
-    let solver = Solver::new(model, *options)?;
-    let n = match options.order {
-        Order::Given(n) => n,
-        Order::Auto { max_order, .. } => max_order,
-    };
-    let loads = if layout.spec.loads {
-        Some(LoadSeries::new(model, n)?)
-    } else {
-        None
-    };
-    let h = layout.spec.harmonics;
-    let run = |rpm: &f64| -> Result<SweepPoint> {
-        let sol = solver.solve(*rpm)?;
-        let (l, f) = match &loads {
+impl PerSpeed<'_> {
+    /// One speed: the solve, and the loads from [`LoadSeries`], truncated to `H`.
+    fn point(&self, rpm: f64) -> Result<SweepPoint> {
+        let sol = self.solver.solve(rpm)?;
+        let h = self.harmonics;
+        let (l, f) = match &self.loads {
             Some(ls) => (
                 ls.mesh_loads(&sol).iter().map(|s| s.truncated(h)).collect(),
                 ls.friction_forces(&sol)
@@ -622,20 +702,12 @@ fn per_speed(
             None => (Vec::new(), Vec::new()),
         };
         let mut solution = sol;
-        solution.dte = solution.dte.truncated(h);
+        let keep = h.min(solution.dte.harmonics());
+        solution.dte = solution.dte.truncated(keep);
         Ok(SweepPoint {
             solution,
             loads: l,
             friction: f,
         })
-    };
-    let points: Vec<SweepPoint> = if sweep.parallel {
-        speeds.par_iter().map(run).collect::<Result<_>>()?
-    } else {
-        speeds.iter().map(run).collect::<Result<_>>()?
-    };
-    Ok(Sweep {
-        points,
-        orders: Vec::new(),
-    })
+    }
 }

@@ -9,7 +9,7 @@
 //! `2H+1` rows of the projection of docs/model.md §5.
 
 use alloc::vec::Vec;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
 use super::pencil::Functional;
 use crate::error::Result;
@@ -22,14 +22,14 @@ use crate::series::Series;
 /// Which outputs, in ϑ-harmonics `0..=harmonics`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct OutputSpec {
-    /// Harmonics `H` of every output.
+    /// Harmonics `H` of every output; `δ` of order `N` gets `min(H, N)` (it has no more).
     pub harmonics: usize,
     /// Whether the mesh loads and friction forces are included.
     pub loads: bool,
 }
 
-/// The layout of the stacked output rows: `Δ` (`2H+1` rows), then per pair its load,
-/// then per pair its friction force (`2H+1` rows each).
+/// The layout of the stacked output rows at order `N`: `Δ` (`2 min(H, N) + 1` rows), then
+/// per pair its load, then per pair its friction force (`2H+1` rows each).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Layout {
     /// The spec.
@@ -39,9 +39,14 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// Rows of one series.
+    /// Rows of one load or friction series.
     pub fn block(&self) -> usize {
         2 * self.spec.harmonics + 1
+    }
+
+    /// Rows of `δ` at order `order`.
+    pub fn dte_rows(&self, order: usize) -> usize {
+        2 * self.spec.harmonics.min(order) + 1
     }
 
     /// Number of series: `Δ`, and with loads `2 × pairs` more.
@@ -53,15 +58,41 @@ impl Layout {
         }
     }
 
-    /// Total rows.
-    pub fn rows(&self) -> usize {
-        self.block() * self.series()
+    /// The rows of series `j` at order `order`.
+    pub fn series_rows(&self, order: usize, j: usize) -> core::ops::Range<usize> {
+        let d = self.dte_rows(order);
+        if j == 0 {
+            0..d
+        } else {
+            let b = self.block();
+            d + (j - 1) * b..d + j * b
+        }
     }
 
-    /// Series `j` of the stacked rows `v`.
-    pub fn series_at(&self, v: &[f64], j: usize) -> Series {
-        let b = self.block();
-        Series::from_slice(&v[j * b..(j + 1) * b])
+    /// Series `j` of the stacked rows `v` of order `order`.
+    pub fn series_at(&self, order: usize, v: &[f64], j: usize) -> Series {
+        Series::from_slice(&v[self.series_rows(order, j)])
+    }
+
+    /// `(1 + f) top − f low` of the stacked rows of two orders (`low`'s `δ` zero-padded
+    /// to `top`'s harmonics): the Richardson extrapolation of every output at once.
+    pub fn extrapolate(
+        &self,
+        (top_order, top): (usize, &[f64]),
+        (low_order, low): (usize, &[f64]),
+        f: f64,
+    ) -> Vec<f64> {
+        let mut out: Vec<f64> = top.iter().map(|x| (1.0 + f) * x).collect();
+        for j in 0..self.series() {
+            let (t, l) = (
+                self.series_rows(top_order, j),
+                self.series_rows(low_order, j),
+            );
+            for (o, y) in out[t].iter_mut().zip(&low[l]) {
+                *o -= f * y;
+            }
+        }
+        out
     }
 }
 
@@ -103,14 +134,7 @@ pub fn functional(
     nu: usize,
 ) -> Result<Functional> {
     let h = layout.spec.harmonics;
-    let d = 2 * order + 1;
-    let b = layout.block();
-    let mut f = Functional {
-        g0: DMatrix::from_fn(b, d, |r, c| if r == c { 1.0 } else { 0.0 }),
-        g1: DMatrix::zeros(b, d),
-        c0: DVector::zeros(b),
-        c1: DVector::zeros(b),
-    };
+    let mut f = Functional::unknowns(layout.dte_rows(order), order);
     if layout.spec.loads {
         let eps = model.static_error.as_ref();
         let mut friction = Vec::new();

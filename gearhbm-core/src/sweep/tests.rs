@@ -150,3 +150,49 @@ fn parallel_is_bit_identical() {
     }
     assert_eq!(a.orders, b.orders);
 }
+
+/// Every harmonic of `δ` (`harmonics = usize::MAX`, no loads) is what `Solver::solve`
+/// returns, to the round-off of a well-conditioned decomposition (1e-9 as above), and a
+/// plan evaluated in chunks gives the whole sweep's points bit for bit.
+#[test]
+fn full_dte_in_chunks_equals_solver() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let speeds = crate::solver::speed_grid(2500.0, 9000.0, 9);
+    let options = SweepOptions {
+        harmonics: usize::MAX,
+        loads: false,
+        parallel: false,
+        route: Route::Poles,
+    };
+    let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
+    let whole = plan.points(&speeds).unwrap();
+    let solver = Solver::new(&model, SolverOptions::default()).unwrap();
+    for (p, &rpm) in whole.iter().zip(&speeds) {
+        let d = solver.solve(rpm).unwrap();
+        assert_eq!(p.solution.dte.harmonics(), d.dte.harmonics(), "{rpm} rpm");
+        assert_eq!(p.solution.order, d.order);
+        let e = rel(&p.solution.dte, &d.dte);
+        assert!(e < 1e-9, "{rpm} rpm: {e:e}");
+        assert!(p.loads.is_empty() && p.friction.is_empty());
+    }
+    assert!(plan.orders().iter().all(|o| o.poles), "{:?}", plan.orders());
+    let chunked: Vec<SweepPoint> = speeds
+        .chunks(4)
+        .flat_map(|c| plan.points(c).unwrap())
+        .collect();
+    assert!(chunked == whole);
+}
+
+/// Loads of more harmonics than any order has are refused, naming the option.
+#[test]
+fn too_many_load_harmonics_are_refused() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let options = SweepOptions {
+        harmonics: usize::MAX,
+        ..SweepOptions::default()
+    };
+    let e = SweepPlan::new(&model, &SolverOptions::default(), &[1000.0], &options)
+        .err()
+        .unwrap();
+    assert!(e.to_string().contains("harmonics"), "{e}");
+}
