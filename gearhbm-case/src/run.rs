@@ -9,6 +9,7 @@ use gearhbm_core::response::{ModelKind, Responder, Response};
 use gearhbm_core::solution::Solution;
 use gearhbm_core::solver::Solver;
 use gearhbm_core::sweep::SweepPlan;
+use gearhbm_core::sweep::resonance::{Resonance, resonances};
 use rayon::prelude::*;
 
 use crate::case::Case;
@@ -273,6 +274,15 @@ impl Case {
     /// Natural frequencies of the line-of-action subsystem (docs/model.md §8).
     pub fn modes(&self) -> Result<Modes> {
         modes(self.model(), self.bearings()).map_err(|e| self.model_error(e))
+    }
+
+    /// The resonances of the SDOF model between `from_rpm` and `to_rpm` from the poles of
+    /// the harmonic pencil at the case's subharmonic index `ν` (`ν = 2` adds the
+    /// half-order ones): [`gearhbm_core::sweep::resonance::resonances`]. The contact law
+    /// does not enter (the poles are those of the linear model, in full contact).
+    pub fn resonances(&self, from_rpm: f64, to_rpm: f64) -> Result<Vec<Resonance>> {
+        resonances(self.model(), from_rpm, to_rpm, self.options().subharmonic)
+            .map_err(|e| self.model_error(e))
     }
 
     /// Critical speeds of mesh orders `1..=orders` with bands of `±margin` (relative).

@@ -18,6 +18,7 @@ pub mod model_arg;
 pub mod modes;
 pub mod output;
 pub mod progress;
+pub mod resonances;
 pub mod solve;
 pub mod stability_map;
 pub mod sweep;
@@ -55,6 +56,10 @@ enum Command {
     /// Natural frequencies (Eq. 17) and critical speeds, as JSON.
     #[command(after_help = EXIT_CODES)]
     Modes(modes::ModesArgs),
+    /// Resonances over a speed range from the poles of the harmonic pencil (speed, mesh
+    /// harmonic, natural frequency, modal damping ratio, pole).
+    #[command(after_help = EXIT_CODES)]
+    Resonances(resonances::ResonancesArgs),
     /// Mesh harmonics over a pinion torque range, the stiffness recomputed per torque from
     /// the gear geometry ([mesh.stiffness] kind = "geometry"); CSV.
     #[command(after_help = EXIT_CODES)]
@@ -83,6 +88,7 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Sweep(a) => sweep::run(a),
         Command::Kh(a) => kh::run(a),
         Command::Modes(a) => modes::run(a),
+        Command::Resonances(a) => resonances::run(a),
         Command::TorqueSweep(a) => torque_sweep::run(a),
         Command::MeshTable(a) => mesh_table::run(a),
         Command::StabilityMap(a) => stability_map::run(a),

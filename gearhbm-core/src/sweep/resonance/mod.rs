@@ -49,34 +49,69 @@ pub struct Resonance {
 }
 
 /// The resonances of a decomposed pencil with fundamental in `[w_lo, w_hi]` (rad/s), as
-/// `(pole index, harmonic)`, harmonic at most `N/2`.
-pub fn resolved_poles(pencil: &Pencil, w_lo: f64, w_hi: f64) -> Vec<(usize, usize)> {
+/// `(pole index, harmonic)`, harmonic at most `N/2`; `omega` is the natural frequency of
+/// the mean stiffness, rad/s (the harmonic of a pole is the one nearest `omega/|λ|`).
+pub fn resolved_poles(pencil: &Pencil, w_lo: f64, w_hi: f64, omega: f64) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     for k in pencil.kept() {
         let l = pencil.poles[k];
         if l.re <= 0.0 || l.norm() < w_lo || l.norm() > w_hi {
             continue;
         }
-        let phi = pencil.mode(k);
-        let mut best = (0usize, -1.0f64);
-        for q in 1..=pencil.order {
-            let e = phi[2 * q - 2].norm_sqr() + phi[2 * q - 1].norm_sqr();
-            if e > best.1 {
-                best = (q, e);
-            }
-        }
-        if best.0 >= 1 && 2 * best.0 <= pencil.order {
-            out.push((k, best.0));
+        let q = harmonic_of(
+            pencil.mode(k),
+            pencil.order,
+            pencil.subharmonic.max(1),
+            omega / l.norm(),
+        );
+        if q >= 1 && 2 * q <= pencil.order {
+            out.push((k, q));
         }
     }
     out
+}
+
+/// The ϑ-harmonic `q` of pole `λ` with mode `φ` (cos/sin pairs of harmonics
+/// `1..=order`): among the harmonics the mode holds, the one nearest `ω/|λ|`, `ω` the
+/// natural frequency of the mean stiffness (rad/s).
+///
+/// The periodic stiffness couples harmonic `q` only to `q ± kν` (mesh harmonics), so a
+/// mode holds one class of harmonics mod `ν`, that of its largest one. Which of them is
+/// "the" harmonic is not told by the largest one alone: at low speeds the sidebands
+/// `q ± ν` are themselves near resonance (`(q ± 1)/q` close to 1) and exceed harmonic
+/// `q` (measured on nasa-like: at 1,573 rpm the 10th harmonic's resonance is largest on
+/// harmonic 9, below 400 rpm the energy centroid is one harmonic low). `q|λ|` is the
+/// natural frequency shifted by the stiffness variation (measured −0.5 % on nasa-like), so
+/// the nearest `q` is right while that shift is below `1/(2q)`: up to `q ≈ 100` there.
+fn harmonic_of(phi: &[Complex64], order: usize, nu: usize, omega_over_pole: f64) -> usize {
+    let energy = |q: usize| phi[2 * q - 2].norm_sqr() + phi[2 * q - 1].norm_sqr();
+    let mut best = (0usize, -1.0f64);
+    for q in 1..=order {
+        let e = energy(q);
+        if e > best.1 {
+            best = (q, e);
+        }
+    }
+    if best.0 == 0 {
+        return 0;
+    }
+    let class = best.0 % nu;
+    (1..=order)
+        .filter(|q| q % nu == class)
+        .min_by(|a, b| {
+            (*a as f64 - omega_over_pole)
+                .abs()
+                .total_cmp(&(*b as f64 - omega_over_pole).abs())
+        })
+        .unwrap_or(best.0)
 }
 
 /// The resonances of `model` between `from_rpm` and `to_rpm` from the Galerkin pencil
 /// (variant E) with subharmonic index `nu` (1: mesh harmonics; 2: also the half-order
 /// ones), at an order that resolves every harmonic whose resonance lies at or above
 /// `from_rpm` (twice the natural-frequency harmonic there), at most
-/// [`MAX_RESONANCE_ORDER`]. Sorted by speed.
+/// [`MAX_RESONANCE_ORDER`] (a lower `from_rpm` is refused, naming `from`). Sorted by
+/// speed.
 pub fn resonances(
     model: &GearModel,
     from_rpm: f64,
@@ -93,10 +128,26 @@ pub fn resonances(
     }
     let t_lo = model.mesh_period_rpm(from_rpm);
     let h = natural_harmonic(model.mean_mesh_stiffness(), model.m_e, t_lo) * nu as f64;
-    let order = ((2.0 * h).ceil() as usize + 2)
+    let need = (2.0 * h).ceil() + 2.0;
+    if need > MAX_RESONANCE_ORDER as f64 {
+        // below this speed the harmonic of the natural frequency exceeds N/2 at the
+        // largest order, so its resonances would be missed, not reported
+        let lowest = from_rpm * need / (MAX_RESONANCE_ORDER as f64 - 2.0);
+        return Err(Error::invalid(
+            "from",
+            alloc::format!(
+                "{from_rpm} rpm needs harmonic {:.0} of the fundamental, more than the {} an order of {MAX_RESONANCE_ORDER} resolves; give at least {:.0} rpm",
+                h,
+                MAX_RESONANCE_ORDER / 2 - 1,
+                lowest.ceil()
+            ),
+        ));
+    }
+    let order = (need as usize)
         .max(8 * nu)
         .next_power_of_two()
         .min(MAX_RESONANCE_ORDER);
+    let omega = libm::sqrt(model.mean_mesh_stiffness() / model.m_e);
     let op = ExactSeries::new(model)?.operator(order, nu)?;
     let pencil = Pencil::new(&op)?;
     // fundamental w = 2π/(ν t_c), t_c ∝ 1/rpm
@@ -105,7 +156,7 @@ pub fn resonances(
         let t_c = core::f64::consts::TAU / (nu as f64 * w);
         model.mesh_period_rpm(1.0) / t_c
     };
-    let mut out: Vec<Resonance> = resolved_poles(&pencil, w_of(from_rpm), w_of(to_rpm))
+    let mut out: Vec<Resonance> = resolved_poles(&pencil, w_of(from_rpm), w_of(to_rpm), omega)
         .into_iter()
         .map(|(k, q)| {
             let l = pencil.poles[k];

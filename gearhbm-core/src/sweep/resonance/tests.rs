@@ -35,7 +35,7 @@ fn time_invariant_poles_are_the_natural_frequency_over_q() {
     let (m, k, zeta): (f64, f64, f64) = (0.057, 1.2e8, 0.05);
     let omega = (k / m).sqrt();
     let p = mathieu(16, 1, m, 2.0 * zeta * (k * m).sqrt(), k, 0.0);
-    let found = resolved_poles(&p, 0.0, f64::INFINITY);
+    let found = resolved_poles(&p, 0.0, f64::INFINITY, omega);
     assert_eq!(found.len(), 8, "harmonics 1..=N/2 once each");
     for (idx, q) in found {
         let l = p.poles[idx];
@@ -56,7 +56,7 @@ fn time_invariant_poles_are_the_natural_frequency_over_q() {
 fn principal_parametric_tongue_of_the_mathieu_equation() {
     let (m, k, eps) = (1.0, 1.0, 0.1);
     let p = mathieu(16, 2, m, 0.0, k, eps);
-    let mut edges: Vec<f64> = resolved_poles(&p, 0.5, 1.5)
+    let mut edges: Vec<f64> = resolved_poles(&p, 0.5, 1.5, (k / m).sqrt())
         .into_iter()
         .filter(|&(_, q)| q == 1)
         .map(|(i, _)| {
