@@ -117,6 +117,22 @@ fn sweep_plot_svg_and_csv_match_the_solver() {
             assert!((amp - sol.dte.amplitude(n)).abs() <= 1e-12 * amp.abs().max(1e-30));
         }
     }
+    // the resonances from the poles inside the swept speeds, each on the curve of its
+    // mesh harmonic (1-4 drawn here) or on the largest drawn amplitude, labelled q×
+    let marked = series(&rows, "a", "resonances (poles), q×");
+    let want: Vec<_> = c
+        .resonances(1000.0, 9000.0)
+        .unwrap()
+        .into_iter()
+        .filter(|r| r.mesh_harmonic >= 1.0)
+        .collect();
+    assert_eq!(marked.len(), want.len(), "{marked:?} {want:?}");
+    assert!(want.iter().any(|r| r.mesh_harmonic == 2.0));
+    for ((rpm, amp), r) in marked.iter().zip(&want) {
+        assert_eq!(*rpm, r.speed_rpm);
+        assert!(*amp > 0.0);
+    }
+    assert!(texts.iter().any(|t| t == "2×"), "resonance label {texts:?}");
     // without --output the figure and its CSV are the output: nothing on stdout, the
     // files named on stderr
     assert!(
@@ -148,6 +164,7 @@ fn sweep_plot_png_and_log_linear_switch() {
             c.model(),
             c.bearings(),
             &sols,
+            &c.resonances(1000.0, 3000.0).unwrap(),
             scale,
         )
         .unwrap();

@@ -215,6 +215,24 @@ pub(super) fn plot_csv_path(plot: Option<&Path>, output: Option<&Path>) -> Resul
     Ok(Some(csv))
 }
 
+/// The resonances within the swept speeds, for the plot: from the lowest speed whose
+/// resonances the pencil resolves
+/// ([`gearhbm_core::sweep::resonance::lowest_rpm`]; none below it are marked).
+fn resonances_within(
+    case: &Case,
+    sols: &[Solution],
+) -> Result<Vec<gearhbm_core::sweep::resonance::Resonance>> {
+    let (lo, hi) = sols.iter().fold((f64::INFINITY, 0.0_f64), |(l, h), s| {
+        (l.min(s.speed_rpm), h.max(s.speed_rpm))
+    });
+    let nu = case.options().subharmonic;
+    let lo = lo.max(gearhbm_core::sweep::resonance::lowest_rpm(case.model(), nu));
+    if sols.is_empty() || lo > hi {
+        return Ok(Vec::new());
+    }
+    Ok(case.resonances(lo, hi)?)
+}
+
 /// The figure (SVG, or PNG when FILE ends in `.png`) and its CSV, rendered in memory.
 fn plot_files(
     a: &SweepArgs,
@@ -228,6 +246,7 @@ fn plot_files(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .ok_or_else(|| CliError::flag("--plot", format!("{}: not a file name", path.display())))?;
+    let resonances = resonances_within(case, sols)?;
     let fig = plot::sweep::figure_of(
         &stem,
         &plot::case_name(&a.case),
@@ -235,6 +254,7 @@ fn plot_files(
         case.model(),
         case.bearings(),
         sols,
+        &resonances,
         scale,
     )?;
     let png = path

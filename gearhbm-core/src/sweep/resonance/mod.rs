@@ -106,6 +106,18 @@ fn harmonic_of(phi: &[Complex64], order: usize, nu: usize, omega_over_pole: f64)
         .unwrap_or(best.0)
 }
 
+/// The lowest speed (rpm) from which [`resonances`] resolves every resonance: where twice
+/// the natural-frequency harmonic, plus two, reaches [`MAX_RESONANCE_ORDER`].
+pub fn lowest_rpm(model: &GearModel, nu: usize) -> f64 {
+    // h = ν t_c f_n with t_c ∝ 1/rpm; 2h + 2 = MAX at the lowest speed
+    let h_at_1 = natural_harmonic(
+        model.mean_mesh_stiffness(),
+        model.m_e,
+        model.mesh_period_rpm(1.0),
+    ) * nu as f64;
+    2.0 * h_at_1 / (MAX_RESONANCE_ORDER as f64 - 2.0)
+}
+
 /// The resonances of `model` between `from_rpm` and `to_rpm` from the Galerkin pencil
 /// (variant E) with subharmonic index `nu` (1: mesh harmonics; 2: also the half-order
 /// ones), at an order that resolves every harmonic whose resonance lies at or above
@@ -132,14 +144,12 @@ pub fn resonances(
     if need > MAX_RESONANCE_ORDER as f64 {
         // below this speed the harmonic of the natural frequency exceeds N/2 at the
         // largest order, so its resonances would be missed, not reported
-        let lowest = from_rpm * need / (MAX_RESONANCE_ORDER as f64 - 2.0);
         return Err(Error::invalid(
             "from",
             alloc::format!(
-                "{from_rpm} rpm needs harmonic {:.0} of the fundamental, more than the {} an order of {MAX_RESONANCE_ORDER} resolves; give at least {:.0} rpm",
-                h,
+                "{from_rpm} rpm needs harmonic {h:.0} of the fundamental, more than the {} an order of {MAX_RESONANCE_ORDER} resolves; give at least {:.0} rpm",
                 MAX_RESONANCE_ORDER / 2 - 1,
-                lowest.ceil()
+                lowest_rpm(model, nu).ceil()
             ),
         ));
     }
