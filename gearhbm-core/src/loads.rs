@@ -41,8 +41,16 @@ fn sub(s: &Series, p: i64, nu: usize) -> Complex64 {
 /// `(f d)_q = Σ_n f_{q−n} d_n`, exact when `f` is known to harmonic `(h + N)/ν`.
 fn modulate(f: &Series, d: &Series, nu: usize, h: usize) -> Series {
     let nd = d.harmonics() as i64;
-    let z: Vec<Complex64> = (0..=h as i64)
-        .map(|q| (-nd..=nd).map(|n| sub(f, q - n, nu) * d.complex(n)).sum())
+    // the complex coefficients looked up once (the convolution is O(h N) per speed, the
+    // largest part of a sweep's responses), then summed in the same order as term by term
+    let fz: Vec<Complex64> = (-nd..=h as i64 + nd).map(|p| sub(f, p, nu)).collect();
+    let dz: Vec<Complex64> = (-nd..=nd).map(|n| d.complex(n)).collect();
+    let z: Vec<Complex64> = (0..=h)
+        .map(|q| {
+            // fz[q − n + nd] for n = −nd..=nd, i.e. fz[q + 2nd] down to fz[q]
+            let window = &fz[q..=q + 2 * nd as usize];
+            window.iter().rev().zip(&dz).map(|(a, b)| a * b).sum()
+        })
         .collect();
     Series::from_complex(&z)
 }
