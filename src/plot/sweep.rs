@@ -118,7 +118,7 @@ pub fn mark_resonances(p: &mut Panel, sols: &[Solution], resonances: &[Resonance
         .filter(|r| r.speed_rpm >= lo && r.speed_rpm <= hi)
     {
         let y = at(r.speed_rpm, r.mesh_harmonic);
-        if !(y > 0.0) {
+        if !y.is_finite() || y <= 0.0 {
             continue;
         }
         points.push((r.speed_rpm, y));
