@@ -38,6 +38,7 @@ mod keys;
 mod numbers;
 mod run;
 mod solver_section;
+mod speed_run;
 mod stability_map;
 mod stiffness;
 mod tables;

@@ -16,6 +16,7 @@ use crate::error::{Error, Result};
 use crate::hbm::auto::{change_estimate, natural_harmonic, orders};
 use crate::hbm::{Method, Order, SolverOptions, Variant};
 use crate::model::{GearModel, check_speed};
+use crate::series::Series;
 use crate::solution::{Solution, Stability};
 use crate::time::ShootingOptions;
 
@@ -27,6 +28,9 @@ pub enum Start {
     /// Newton failed; the homotopy `θ: 0 → 1` from the linear model to the backlash
     /// model (pseudo-arclength, through its folds) reached `θ = 1`.
     Homotopy,
+    /// Newton from a given start ([`BacklashSolver::solve_from`], e.g. the solution at
+    /// the previous speed of a run) converged.
+    Given,
 }
 
 /// One speed of the backlash model.
@@ -39,7 +43,8 @@ pub struct BacklashSolution {
     pub contact: ContactSummary,
     /// Newton iterations at the last order.
     pub iterations: usize,
-    /// How the lowest order was reached from the linear solution.
+    /// How the lowest order was reached (from the linear solution, or from a given
+    /// start).
     pub start: Start,
 }
 
@@ -96,13 +101,35 @@ impl<'a> BacklashSolver<'a> {
 
     /// The periodic response at pinion speed `rpm`, without stability.
     pub fn solve(&self, rpm: f64) -> Result<BacklashSolution> {
+        self.solve_start(rpm, None)
+    }
+
+    /// The periodic response at `rpm` that Newton reaches from `start` (harmonics of the
+    /// period `ν t_c`, m, padded with zeros or truncated to the order) instead of from
+    /// the linear solution: where several periodic solutions coexist, the one nearest
+    /// `start` — what a slow run in speed follows from the solution at the previous
+    /// speed. With the automatic order the lowest order starts from `start`, each higher
+    /// one from the order below. No homotopy: an [`Error::Convergence`] (or
+    /// [`Error::Singular`]) when Newton fails from `start`.
+    pub fn solve_from(&self, rpm: f64, start: &Series) -> Result<BacklashSolution> {
+        self.solve_start(rpm, Some(start))
+    }
+
+    /// [`BacklashSolver::solve_from`] with the Floquet multipliers along the orbit.
+    pub fn solve_from_with_stability(&self, rpm: f64, start: &Series) -> Result<BacklashSolution> {
+        let mut s = self.solve_from(rpm, start)?;
+        s.solution.stability = Some(self.stability(&s.solution)?);
+        Ok(s)
+    }
+
+    fn solve_start(&self, rpm: f64, given: Option<&Series>) -> Result<BacklashSolution> {
         check_speed("speed_rpm", rpm)?;
         let model = self.hbm.model();
         let t_c = model.mesh_period_rpm(rpm);
         let nu = self.hbm.subharmonic();
         let (delta, n, iterations, start, estimate) = match self.order {
             Order::Given(n) => {
-                let (s, start) = self.reach_from_linear(n, t_c)?;
+                let (s, start) = self.reach(n, t_c, given)?;
                 (s.delta, n, s.iterations, start, None)
             }
             Order::Auto {
@@ -119,7 +146,7 @@ impl<'a> BacklashSolver<'a> {
                 for &n in &list {
                     let s = match &prev {
                         None => {
-                            let (s, st) = self.reach_from_linear(n, t_c)?;
+                            let (s, st) = self.reach(n, t_c, given)?;
                             start = st;
                             s
                         }
@@ -184,8 +211,13 @@ impl<'a> BacklashSolver<'a> {
         )
     }
 
-    /// Newton from the linear solution at order `n`, else the homotopy.
-    fn reach_from_linear(&self, n: usize, t_c: f64) -> Result<(NewtonSolution, Start)> {
+    /// Newton from `given` at order `n`; without it, Newton from the linear solution,
+    /// else the homotopy.
+    fn reach(&self, n: usize, t_c: f64, given: Option<&Series>) -> Result<(NewtonSolution, Start)> {
+        if let Some(g) = given {
+            let guess = resize(&DVector::from_vec(g.to_vec()), n);
+            return Ok((self.hbm.solve_from(n, t_c, &guess)?, Start::Given));
+        }
         match self.hbm.solve(n, t_c) {
             Ok(s) => Ok((s, Start::Newton)),
             Err(Error::Convergence { .. }) | Err(Error::Singular { .. }) => {

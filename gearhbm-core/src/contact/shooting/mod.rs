@@ -26,6 +26,7 @@
 
 mod continuation;
 mod orbit;
+mod settle;
 mod system;
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,56 @@
+//! The stable periodic orbit a transient settles on: what a gear pair does when the
+//! orbit it was on ceases to exist (past a fold, on run-up or run-down) or is unstable.
+
+use super::{BacklashReference, ContactOrbit, OrbitGuess};
+use crate::error::{Error, Result};
+
+/// Periods `ν t_c` integrated between two attempts to close the orbit by Newton.
+const CHUNK: usize = 8;
+/// The transient's state must be this close to the stable orbit Newton reaches from it
+/// (in the scaled state `(δ/x_s, δ′/(2π x_s))`, `x_s = F_e/k_m`), so that the orbit is
+/// the one the motion tends to and not one Newton found elsewhere. At the multipliers of
+/// the cases in docs/contact.md (|μ| ≤ 0.8) this costs a few more chunks at most.
+const NEAR: f64 = 1e-2;
+
+impl BacklashReference<'_> {
+    /// The stable orbit of period `periods` (`ν`) mesh cycles that the motion from
+    /// `from` settles on at `rpm`: the flow is integrated `8ν` mesh cycles at a time
+    /// (contact switches as events, docs/contact-reference.md); after each chunk Newton
+    /// closes an orbit from the current state, which is accepted when it is stable and
+    /// within 1e-2 of that state (scaled by the mean static deflection). An
+    /// [`Error::Convergence`] after `max_cycles` mesh cycles without one: the motion is
+    /// of another period, not periodic, or still far from settled.
+    pub fn settle(
+        &self,
+        rpm: f64,
+        from: &OrbitGuess,
+        periods: usize,
+        max_cycles: usize,
+    ) -> Result<ContactOrbit> {
+        if periods == 0 {
+            return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
+        }
+        let mut x = self.guess_state(rpm, from, periods)?;
+        let x_s = self.model.f_e / self.model.mean_mesh_stiffness();
+        let scale = [x_s, core::f64::consts::TAU * x_s];
+        let mut cycles = 0;
+        while cycles < max_cycles {
+            x = self.monodromy(rpm, x, CHUNK * periods)?.x_end;
+            cycles += CHUNK * periods;
+            if let Ok(o) = self.orbit(rpm, &OrbitGuess::State(x), periods) {
+                let distance = (0..2)
+                    .map(|i| (o.x0[i] - x[i]).abs() / scale[i])
+                    .fold(0.0, f64::max);
+                if o.stability.stable && distance <= NEAR {
+                    return Ok(o);
+                }
+            }
+        }
+        Err(Error::convergence(
+            "transient",
+            alloc::format!(
+                "no stable orbit of period {periods} mesh cycles reached at {rpm} rpm within {max_cycles} cycles (the motion may be of another period, or not periodic)"
+            ),
+        ))
+    }
+}
