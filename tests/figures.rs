@@ -243,7 +243,7 @@ fn figure4_csv_is_the_solver_output() {
     let default = *c.options();
     let pb = indicatif::ProgressBar::hidden();
     let d = fig4::compute(c.model(), &default, (2000.0, 6000.0), 3, 2, &pb).unwrap();
-    let f = fig4::figure4("nasa-like", c.model(), &d).unwrap();
+    let f = fig4::figure4("nasa-like", c.model(), &d, None).unwrap();
     let doc = roxmltree::Document::parse(&f.svg).unwrap();
     // 4 panels × (HBM line + legend line)
     assert_eq!(polylines(&doc, "#1F5FB4").len(), 8);

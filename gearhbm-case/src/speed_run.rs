@@ -106,7 +106,10 @@ impl Case {
     /// run-up stays on the lower branch up to its fold and jumps there, the run-down
     /// stays on the resonant branch down to the other fold.
     pub fn run_up_down(&self, speeds: &[f64]) -> Result<(Vec<Response>, Vec<Response>)> {
-        if let Some(w) = speeds.windows(2).find(|w| !(w[1] > w[0])) {
+        if let Some(w) = speeds
+            .windows(2)
+            .find(|w| w[1].partial_cmp(&w[0]) != Some(core::cmp::Ordering::Greater))
+        {
             return Err(self.model_error(Error::invalid(
                 "speeds",
                 format!(

@@ -6,12 +6,15 @@ use std::path::PathBuf;
 
 use clap::Args;
 use gearhbm_case::Case;
+use gearhbm_core::contact::ContactModel;
 
 use super::args::SolverArgs;
 use super::error::{CliError, Result};
 use super::progress::progress;
 use crate::plot::fig7_10::{Axis, figure_bearing};
-use crate::plot::{self, Figure, Skipped, accuracy, fig1, fig3, fig4, fig5b, fig6, section4};
+use crate::plot::{
+    self, Figure, Skipped, accuracy, backlash, fig1, fig3, fig4, fig5b, fig6, run_up_down, section4,
+};
 
 /// Why the bearing figures (Figs. 5b, 6–10) are not drawn for a case without bearings.
 pub const NO_BEARINGS: &str =
@@ -63,6 +66,11 @@ pub struct FiguresArgs {
     /// tip relief).
     #[arg(long, num_args = 2, value_names = ["CASE_A", "CASE_B"])]
     pub fig11: Option<Vec<PathBuf>>,
+    /// Total backlash b_l along the line of action, m: Fig. 4 gains the backlash model's
+    /// response and the run-up/run-down figure is drawn (as for a case with [contact]
+    /// model = "backlash", whose backlash this replaces).
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
+    pub backlash: Option<f64>,
     #[command(flatten)]
     pub solver: SolverArgs,
 }
@@ -72,6 +80,31 @@ pub struct FiguresArgs {
 /// speed) and 6DOF markers (about 30 ms per speed and stiffness ratio), each bounded to a
 /// minute or two on the reference machine.
 const MAX_STEPS: [usize; 3] = [100_000, 10_000, 2_000];
+
+/// The figure of a case with backlash, for the list of skipped ones.
+pub const RUN_FIGURE: &str = "run-up/run-down (backlash model)";
+
+/// Why the run-up/run-down figure is not drawn for the linear model.
+pub const NO_BACKLASH: &str =
+    "the case has no [contact] model = \"backlash\" (or give --backlash B)";
+
+/// Why the backlash figures have nothing to add where the linear solution keeps contact.
+pub const NO_CONTACT_LOSS: &str = "the linear solution keeps contact over the whole speed range of Fig. 4, where the backlash model's response is the linear one";
+
+/// `case` with `--backlash B` applied: `[contact] model = "backlash"`, `backlash = B`.
+fn with_backlash(case: Case, b: Option<f64>) -> Result<Case> {
+    let Some(b) = b else { return Ok(case) };
+    if !(b.is_finite() && b > 0.0) {
+        return Err(CliError::flag(
+            "--backlash",
+            format!("must be a finite positive length in m, got {b}"),
+        ));
+    }
+    Ok(case.with_all([
+        ("contact.model", toml::Value::String("backlash".into())),
+        ("contact.backlash", toml::Value::Float(b)),
+    ])?)
+}
 
 /// Computes every figure this build can draw.
 pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
@@ -91,7 +124,7 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
         }
     }
     let overrides = a.solver.overrides();
-    let case = a.solver.apply(&Case::load(&a.case)?)?;
+    let case = with_backlash(a.solver.apply(&Case::load(&a.case)?)?, a.backlash)?;
     let name = plot::case_name(&a.case);
     let default = *case.options();
     let rpm = case.speed(None)?;
@@ -119,7 +152,35 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     pb.set_message("Fig. 4: speed sweep");
     let range = fig4::speed_range(model);
     let d4 = fig4::compute(model, &default, range, a.steps, a.time_steps, &pb)?;
-    let f4 = fig4::figure4(&name, model, &d4)?;
+    let mut skipped = Vec::new();
+    let response = match case.contact() {
+        ContactModel::Linear => {
+            skipped.push(Skipped {
+                figure: RUN_FIGURE,
+                reason: NO_BACKLASH,
+            });
+            None
+        }
+        ContactModel::Backlash(_) => {
+            pb.set_message("Fig. 4: backlash branch and runs");
+            let r = backlash::compute(
+                &case,
+                &d4.linear_contact(),
+                range,
+                a.steps,
+                plot::method_label(&default),
+                &mut |_| true,
+            )?;
+            if r.is_none() {
+                skipped.push(Skipped {
+                    figure: RUN_FIGURE,
+                    reason: NO_CONTACT_LOSS,
+                });
+            }
+            r
+        }
+    };
+    let f4 = fig4::figure4(&name, model, &d4, response.as_ref())?;
 
     let mut studies = Vec::new();
     for &r in &accuracy_speeds {
@@ -132,7 +193,9 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     }
     let fa = accuracy::figure_accuracy(&name, &studies)?;
     let mut figs = vec![f1, f3, f4, fa];
-    let mut skipped = Vec::new();
+    if let Some(r) = &response {
+        figs.push(run_up_down::figure_run_up_down(&name, r, &d4.default)?);
+    }
     match case.bearings() {
         Some(b) => {
             figs.push(fig5b::figure5b(&name, model, b, fig5b::RANGE, FIG5B_STEPS)?);

@@ -1,6 +1,8 @@
 //! Fig. 4: mesh orders 1–4 of the DTE against pinion speed, the harmonic balance as lines
 //! (the default method, and the paper's five-term truncated one) and the time-domain
-//! reference as markers.
+//! reference as markers; shaded where the linear solution loses contact (and so does not
+//! hold), and for a case with backlash the backlash model's branch through its folds
+//! beside the linear curves (docs/contact.md).
 
 use gearhbm_core::hbm::{Method, SolverOptions, Variant};
 use gearhbm_core::model::GearModel;
@@ -9,6 +11,7 @@ use gearhbm_core::solver::{Solver, speed_grid};
 use indicatif::ProgressBar;
 use rayon::prelude::*;
 
+use super::backlash::{self, BacklashResponse};
 use super::critical::{critical_speeds, sdof_critical_speed};
 use super::style::{self, Curve, LegendAt, Mark, Marker, Panel, Stroke};
 use super::{Figure, figure, method_label};
@@ -28,6 +31,8 @@ pub fn speed_range(model: &GearModel) -> (f64, f64) {
 /// Every speed's solution for each of the three methods.
 pub struct Fig4Data {
     pub default: Vec<Solution>,
+    /// Per speed of `default`: whether the linear solution loses contact.
+    pub contact_loss: Vec<bool>,
     pub default_label: String,
     pub five: Vec<Solution>,
     pub time: Vec<Solution>,
@@ -56,8 +61,13 @@ pub fn compute(
             })
             .collect::<Result<Vec<_>, String>>()
     };
+    let default_sols = sweep(*default, steps, None)?;
     Ok(Fig4Data {
-        default: sweep(*default, steps, None)?,
+        contact_loss: default_sols
+            .iter()
+            .map(|s| backlash::contact_loss(model, s))
+            .collect::<Result<_, _>>()?,
+        default: default_sols,
         default_label: method_label(default),
         five: sweep(
             SolverOptions::given(Method::Fixed, 5, Variant::Truncated),
@@ -78,8 +88,27 @@ fn amplitudes(sols: &[Solution], n: usize) -> Vec<(f64, f64)> {
         .collect()
 }
 
-pub fn figure4(case: &str, model: &GearModel, d: &Fig4Data) -> Result<Figure, String> {
+impl Fig4Data {
+    /// `(rpm, contact lost)` of the linear solution at every speed of the lines.
+    pub fn linear_contact(&self) -> Vec<(f64, bool)> {
+        self.default
+            .iter()
+            .zip(&self.contact_loss)
+            .map(|(s, &l)| (s.speed_rpm, l))
+            .collect()
+    }
+}
+
+/// Fig. 4; with `backlash`, the backlash model's branch too.
+pub fn figure4(
+    case: &str,
+    model: &GearModel,
+    d: &Fig4Data,
+    backlash: Option<&BacklashResponse>,
+) -> Result<Figure, String> {
     let crit = critical_speeds(model, None, ORDERS);
+    let speeds: Vec<f64> = d.default.iter().map(|s| s.speed_rpm).collect();
+    let lost = backlash::loss_ranges(&speeds, &d.contact_loss);
     let panels: Vec<Panel> = (1..=ORDERS)
         .map(|n| {
             let id = ["a", "b", "c", "d"][n - 1];
@@ -87,7 +116,8 @@ pub fn figure4(case: &str, model: &GearModel, d: &Fig4Data) -> Result<Figure, St
                 .x("pinion speed (rpm)", "speed_rpm", 1.0)
                 .y(&format!("|δ{}| (µm)", subscript(n)), "dte_amplitude_m", 1e6);
             p.legend = LegendAt::UpperRight;
-            p.headroom = 0.6;
+            p.headroom = if backlash.is_some() { 1.0 } else { 0.6 };
+            p.bands = backlash::bands(&lost);
             p.curves.push(
                 Curve::line(
                     d.default_label.as_str(),
@@ -111,6 +141,23 @@ pub fn figure4(case: &str, model: &GearModel, d: &Fig4Data) -> Result<Figure, St
                 style::RED,
                 Marker::Cross,
             ));
+            // the data of the shaded band: the linear solution where it loses contact
+            let invalid: Vec<(f64, f64)> = amplitudes(&d.default, n)
+                .into_iter()
+                .zip(&d.contact_loss)
+                .filter(|(_, l)| **l)
+                .map(|(xy, _)| xy)
+                .collect();
+            if !invalid.is_empty() {
+                p.curves.push(
+                    Curve::line(
+                        format!("{} contact loss", d.default_label),
+                        invalid,
+                        backlash::INVALID,
+                    )
+                    .data_only(),
+                );
+            }
             p.marks = crit
                 .iter()
                 .map(|c| Mark {
@@ -118,13 +165,35 @@ pub fn figure4(case: &str, model: &GearModel, d: &Fig4Data) -> Result<Figure, St
                     label: format!("n = {}", c.order),
                 })
                 .collect();
+            if let Some(b) = backlash {
+                let legend = format!(
+                    "backlash {} ({})",
+                    backlash::backlash_label(b.backlash),
+                    b.method
+                );
+                let nu = b.branch.subharmonic;
+                p.curves.extend(backlash::branch_curves(
+                    &b.branch,
+                    "backlash branch",
+                    &legend,
+                    style::GREEN,
+                    &|pt| pt.dte.amplitude(n * nu),
+                ));
+                p.marks.extend(backlash::fold_marks(&b.branch));
+            }
             p
         })
         .collect();
     let f_ns = crit.first().map_or(0.0, |c| c.natural_hz);
-    let title = format!(
-        "{case}: Fig. 4, DTE mesh harmonics against speed (grey: mesh order n meets f_NS = {f_ns:.0} Hz)"
-    );
+    let title = match backlash {
+        None => format!(
+            "{case}: Fig. 4, DTE mesh harmonics against speed (grey: mesh order n meets f_NS = {f_ns:.0} Hz)"
+        ),
+        Some(b) => format!(
+            "{case}: Fig. 4, DTE mesh harmonics against speed, linear and with backlash {} (grey: order n meets f_NS = {f_ns:.0} Hz)",
+            backlash::backlash_label(b.backlash).trim_start_matches("b_l = ")
+        ),
+    };
     figure(
         "fig4_mesh_orders",
         &title,

@@ -8,6 +8,7 @@
 //! conversion with a bundled font.
 
 pub mod accuracy;
+pub mod backlash;
 pub mod contour;
 pub mod critical;
 pub mod fig1;
@@ -18,6 +19,7 @@ pub mod fig5b;
 pub mod fig6;
 pub mod fig7_10;
 pub mod png;
+pub mod run_up_down;
 pub mod section4;
 pub mod stability_map;
 pub mod style;

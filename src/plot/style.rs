@@ -92,6 +92,8 @@ pub struct Curve {
     pub legend_marker: Option<Marker>,
     /// Legend text instead of `label` (which names the series in the CSV).
     pub legend_text: Option<String>,
+    /// Drawn (false for the data behind a [`Band`], which the CSV holds).
+    pub drawn: bool,
 }
 
 impl Curve {
@@ -106,6 +108,7 @@ impl Curve {
             in_csv: true,
             legend_marker: None,
             legend_text: None,
+            drawn: true,
         }
     }
 
@@ -130,6 +133,7 @@ impl Curve {
             in_csv: true,
             legend_marker: None,
             legend_text: None,
+            drawn: true,
         }
     }
 
@@ -142,6 +146,13 @@ impl Curve {
     pub fn joining(mut self) -> Self {
         self.listed = false;
         self.in_csv = false;
+        self
+    }
+
+    /// Written to the CSV, neither drawn nor listed: the data a [`Band`] is drawn from.
+    pub fn data_only(mut self) -> Self {
+        self.listed = false;
+        self.drawn = false;
         self
     }
 
@@ -183,6 +194,16 @@ pub struct Mark {
     pub label: String,
 }
 
+/// A shaded range of x (SI) from the bottom to the top of the plotting area, under
+/// everything else; a non-empty label gets a legend entry (a filled square).
+#[derive(Clone, Debug)]
+pub struct Band {
+    pub from: f64,
+    pub to: f64,
+    pub color: RGBColor,
+    pub label: String,
+}
+
 /// Colour of unlabelled marks.
 const FAINT: RGBColor = RGBColor(215, 215, 215);
 
@@ -214,6 +235,8 @@ pub struct Panel {
     pub y_range: Option<(f64, f64)>,
     pub curves: Vec<Curve>,
     pub marks: Vec<Mark>,
+    /// Shaded x ranges.
+    pub bands: Vec<Band>,
     pub top_axis: Option<TopAxis>,
     pub legend: LegendAt,
     /// Free space above the data (linear y from the data), as a fraction of the data's
@@ -266,6 +289,7 @@ impl Panel {
             y_range: None,
             curves: Vec::new(),
             marks: Vec::new(),
+            bands: Vec::new(),
             top_axis: None,
             legend: LegendAt::UpperRight,
             headroom: 0.0,
@@ -550,6 +574,19 @@ where
     if let Some(h) = &p.heat {
         first.push_str(&frame.heat(h, p.x_unit, p.y_unit));
     }
+    for band in &p.bands {
+        first.push_str(&frame.band(band, p.x_unit));
+        if !band.label.is_empty() {
+            let color = band.color;
+            chart
+                .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())
+                .map_err(err)?
+                .label(band.label.as_str())
+                .legend(move |(lx, ly)| {
+                    Rectangle::new([(lx + 6, ly - 7), (lx + 22, ly + 7)], color.filled())
+                });
+        }
+    }
     placeholder("frame", first)?;
 
     // marks first, under the data
@@ -585,7 +622,7 @@ where
             .map_err(err)?;
     }
 
-    for c in &p.curves {
+    for c in p.curves.iter().filter(|c| c.drawn) {
         let pts = p.shown(c);
         let color = c.color;
         let w = c.width;
@@ -698,7 +735,7 @@ fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     p: &Panel,
 ) -> Result<(), String> {
-    if !p.curves.iter().any(|c| c.listed) {
+    if !p.curves.iter().any(|c| c.listed) && p.bands.iter().all(|b| b.label.is_empty()) {
         // nothing to list: no empty box
         return Ok(());
     }
@@ -718,7 +755,8 @@ fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
                 .curves
                 .iter()
                 .filter(|c| c.listed)
-                .map(|c| c.label.chars().count())
+                .map(|c| c.legend_text.as_ref().unwrap_or(&c.label).chars().count())
+                .chain(p.bands.iter().map(|b| b.label.chars().count()))
                 .max()
                 .unwrap_or(0);
             let width = (chars as f64 * 0.6 * f64::from(LEGEND)) as i32 + 60;
@@ -932,6 +970,21 @@ impl Frame {
             out.push_str("</g>\n");
         }
         out
+    }
+
+    /// The rectangle of `b` over the plotting area's height, clipped to it.
+    fn band(&self, b: &Band, xu: f64) -> String {
+        let (x0, _) = self.pixel(b.from * xu, self.y.0);
+        let (x1, _) = self.pixel(b.to * xu, self.y.0);
+        let (y0, y1) = (self.py.0.min(self.py.1), self.py.0.max(self.py.1));
+        format!(
+            "<rect x=\"{:.2}\" y=\"{y0:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"{}\" clip-path=\"url(#{})\"/>\n",
+            x0.min(x1),
+            (x1 - x0).abs(),
+            y1 - y0,
+            hex(b.color),
+            self.clip
+        )
     }
 
     fn notes(&self, notes: &[Note], xu: f64, yu: f64) -> String {
