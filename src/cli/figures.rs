@@ -84,10 +84,6 @@ const MAX_STEPS: [usize; 3] = [100_000, 10_000, 2_000];
 /// The figure of a case with backlash, for the list of skipped ones.
 pub const RUN_FIGURE: &str = "run-up/run-down (backlash model)";
 
-/// Why the run-up/run-down figure is not drawn for the linear model.
-pub const NO_BACKLASH: &str =
-    "the case has no [contact] model = \"backlash\" (or give --backlash B)";
-
 /// Why the backlash figures have nothing to add where the linear solution keeps contact.
 pub const NO_CONTACT_LOSS: &str = "the linear solution keeps contact over the whole speed range of Fig. 4, where the backlash model's response is the linear one";
 
@@ -104,6 +100,56 @@ fn with_backlash(case: Case, b: Option<f64>) -> Result<Case> {
         ("contact.model", toml::Value::String("backlash".into())),
         ("contact.backlash", toml::Value::Float(b)),
     ])?)
+}
+
+/// The run-up/run-down figure of [`figure4_and_runs`].
+pub enum Runs {
+    /// Drawn (the case has the backlash model and the linear solution loses contact).
+    Drawn(Figure),
+    /// The case has the linear model.
+    NotAsked,
+    /// The backlash model, but the linear solution keeps contact over Fig. 4's range
+    /// ([`NO_CONTACT_LOSS`]).
+    NoContactLoss,
+}
+
+/// Fig. 4 of `case` (`steps` speeds of the lines, `time_steps` of the time-domain
+/// markers, over [`fig4::speed_range`]); for `[contact] model =
+/// "backlash"` with the backlash model's branch beside the linear curves, and the
+/// run-up/run-down figure.
+pub fn figure4_and_runs(
+    case: &Case,
+    name: &str,
+    steps: usize,
+    time_steps: usize,
+    pb: &indicatif::ProgressBar,
+) -> Result<(Figure, Runs)> {
+    let model = case.model();
+    let default = *case.options();
+    pb.set_message("Fig. 4: speed sweep");
+    let range = fig4::speed_range(model);
+    let d4 = fig4::compute(model, &default, range, steps, time_steps, pb)?;
+    let response = match case.contact() {
+        ContactModel::Linear => None,
+        ContactModel::Backlash(_) => {
+            pb.set_message("Fig. 4: backlash branch, run-up and run-down");
+            backlash::compute(
+                case,
+                &d4.linear_contact(),
+                range,
+                steps,
+                plot::method_label(&default),
+                &mut |_| true,
+            )?
+        }
+    };
+    let f4 = fig4::figure4(name, model, &d4, response.as_ref())?;
+    let runs = match (&response, case.contact()) {
+        (Some(r), _) => Runs::Drawn(run_up_down::figure_run_up_down(name, r, &d4.default)?),
+        (None, ContactModel::Linear) => Runs::NotAsked,
+        (None, ContactModel::Backlash(_)) => Runs::NoContactLoss,
+    };
+    Ok((f4, runs))
 }
 
 /// Computes every figure this build can draw.
@@ -149,38 +195,20 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     pb.inc(1);
     let f3 = fig3::figure3(&name, &d3)?;
 
-    pb.set_message("Fig. 4: speed sweep");
     let range = fig4::speed_range(model);
-    let d4 = fig4::compute(model, &default, range, a.steps, a.time_steps, &pb)?;
+    let (f4, runs) = figure4_and_runs(&case, &name, a.steps, a.time_steps, &pb)?;
     let mut skipped = Vec::new();
-    let response = match case.contact() {
-        ContactModel::Linear => {
+    let runs = match runs {
+        Runs::Drawn(f) => Some(f),
+        Runs::NotAsked => None,
+        Runs::NoContactLoss => {
             skipped.push(Skipped {
                 figure: RUN_FIGURE,
-                reason: NO_BACKLASH,
+                reason: NO_CONTACT_LOSS,
             });
             None
         }
-        ContactModel::Backlash(_) => {
-            pb.set_message("Fig. 4: backlash branch and runs");
-            let r = backlash::compute(
-                &case,
-                &d4.linear_contact(),
-                range,
-                a.steps,
-                plot::method_label(&default),
-                &mut |_| true,
-            )?;
-            if r.is_none() {
-                skipped.push(Skipped {
-                    figure: RUN_FIGURE,
-                    reason: NO_CONTACT_LOSS,
-                });
-            }
-            r
-        }
     };
-    let f4 = fig4::figure4(&name, model, &d4, response.as_ref())?;
 
     let mut studies = Vec::new();
     for &r in &accuracy_speeds {
@@ -193,9 +221,7 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     }
     let fa = accuracy::figure_accuracy(&name, &studies)?;
     let mut figs = vec![f1, f3, f4, fa];
-    if let Some(r) = &response {
-        figs.push(run_up_down::figure_run_up_down(&name, r, &d4.default)?);
-    }
+    figs.extend(runs);
     match case.bearings() {
         Some(b) => {
             figs.push(fig5b::figure5b(&name, model, b, fig5b::RANGE, FIG5B_STEPS)?);

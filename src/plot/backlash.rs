@@ -3,14 +3,14 @@
 //! ([`Case::continue_branch`]), the runs up and down in speed ([`Case::run_up_down`]),
 //! and where the linear solution loses contact and so does not hold.
 
-use gearhbm_case::{Branch, BranchPoint, Case, Response};
+use gearhbm_case::{Branch, Case, Response};
 use gearhbm_core::contact::{ContactModel, ContactSummary};
 use gearhbm_core::model::GearModel;
 use gearhbm_core::solution::Solution;
 use gearhbm_core::solver::speed_grid;
 use plotters::style::RGBColor;
 
-use super::style::{self, Band, Curve, Mark, Stroke};
+use super::style::Band;
 
 /// The shade of the speeds where the linear solution loses contact.
 pub const INVALID: RGBColor = RGBColor(0xf6, 0xd8, 0xd8);
@@ -143,83 +143,4 @@ pub fn backlash_label(b: f64) -> String {
     } else {
         "b_l = ∞".into()
     }
-}
-
-/// Stable or not (a point whose multipliers could not be computed counts as not shown
-/// stable).
-fn stable(p: &BranchPoint) -> bool {
-    p.stability.as_ref().is_some_and(|s| s.stable)
-}
-
-/// The branch as lines of `value(point)` against speed, split where the stability
-/// changes (each piece starts at the last point of the one before, so the lines join):
-/// stable pieces solid in `color`, the others dashed in its darker shade. CSV series
-/// `"{name} piece k (stable|unstable)"`; the first stable and the first unstable piece
-/// are listed in the legend as `"{legend}, stable|unstable"`.
-pub fn branch_curves(
-    branch: &Branch,
-    name: &str,
-    legend: &str,
-    color: RGBColor,
-    value: &dyn Fn(&BranchPoint) -> f64,
-) -> Vec<Curve> {
-    let mut pieces: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
-    for (i, p) in branch.points.iter().enumerate() {
-        let s = stable(p);
-        let xy = (p.speed_rpm, value(p));
-        match pieces.last_mut() {
-            Some((ls, pts)) if *ls == s => pts.push(xy),
-            _ => {
-                let mut pts = Vec::new();
-                if i > 0 {
-                    let q = &branch.points[i - 1];
-                    pts.push((q.speed_rpm, value(q)));
-                }
-                pts.push(xy);
-                pieces.push((s, pts));
-            }
-        }
-    }
-    let (mut listed_stable, mut listed_unstable) = (false, false);
-    pieces
-        .into_iter()
-        .enumerate()
-        .map(|(k, (s, pts))| {
-            let word = if s { "stable" } else { "unstable" };
-            let label = format!("{name} piece {} ({word})", k + 1);
-            let c = if s {
-                Curve::line(label, pts, color).width(2)
-            } else {
-                Curve::line(label, pts, style::shade(color, 1))
-                    .stroked(Stroke::Dashed)
-                    .width(2)
-            };
-            let first = if s {
-                !std::mem::replace(&mut listed_stable, true)
-            } else {
-                !std::mem::replace(&mut listed_unstable, true)
-            };
-            if first {
-                let text = format!("{legend}, {word}");
-                Curve {
-                    legend_text: Some(text),
-                    ..c
-                }
-            } else {
-                c.unlisted()
-            }
-        })
-        .collect()
-}
-
-/// Vertical marks at the branch's folds, labelled with their speeds.
-pub fn fold_marks(branch: &Branch) -> Vec<Mark> {
-    branch
-        .folds
-        .iter()
-        .map(|&x| Mark {
-            x,
-            label: format!("fold {x:.0}"),
-        })
-        .collect()
 }

@@ -2,22 +2,23 @@
 //! against speed — stable stretches solid, unstable dashed — beside the linear model's
 //! curve, with the fold speeds marked (docs/contact.md).
 
-use gearhbm_case::{Branch, Case, Response};
+use gearhbm_case::{Branch, BranchPoint, Case, Response};
+use plotters::style::RGBColor;
 
 use super::critical::mesh_hz_per_rpm;
 use super::style::{self, Curve, LegendAt, Mark, Panel, Scale, Stroke, TopAxis};
 use super::{Figure, figure};
 
-/// A stretch of equal stability (`None`: not computed) and its `(speed, |δ_q|)` points.
+/// A stretch of equal stability (`None`: not computed) and its `(speed, value)` points.
 type Stretch = (Option<bool>, Vec<(f64, f64)>);
 
 /// Stretches of equal stability along the branch, each sharing its end point with the
 /// next so the drawn line is continuous.
-fn stretches(b: &Branch, harmonic: usize) -> Vec<Stretch> {
+fn stretches(b: &Branch, value: &dyn Fn(&BranchPoint) -> f64) -> Vec<Stretch> {
     let mut out: Vec<Stretch> = Vec::new();
     for p in &b.points {
         let s = p.stability.as_ref().map(|s| s.stable);
-        let xy = (p.speed_rpm, p.dte.amplitude(harmonic));
+        let xy = (p.speed_rpm, value(p));
         match out.last_mut() {
             Some((last, pts)) if *last == s => pts.push(xy),
             Some((_, pts)) => {
@@ -28,6 +29,75 @@ fn stretches(b: &Branch, harmonic: usize) -> Vec<Stretch> {
         }
     }
     out
+}
+
+/// Colours of a branch's stretches: stable (solid), unstable (dashed) and stability not
+/// computed (dash-dot). A dashed line's colour must be unique to its stroke within the
+/// figure (style::dash), so none of them may be another curve's.
+#[derive(Clone, Copy, Debug)]
+pub struct Colors {
+    pub stable: RGBColor,
+    pub unstable: RGBColor,
+    pub unknown: RGBColor,
+}
+
+/// The colours of `continue --plot`.
+pub const CONTINUE_COLORS: Colors = Colors {
+    stable: style::BLUE,
+    unstable: style::RED,
+    unknown: style::ORANGE,
+};
+
+/// The branch as lines of `value(point)` against speed (rpm), `width` px wide: one
+/// curve per stretch of equal stability, stable solid, unstable dashed, not computed
+/// dash-dot, named `"{name}, stable"`, `"{name}, unstable"`, `"{name}, stability
+/// unknown"` (the CSV series; stretches of one kind share it, in branch order), each
+/// kind listed in the legend once.
+pub fn curves(
+    b: &Branch,
+    name: &str,
+    colors: &Colors,
+    width: u32,
+    value: &dyn Fn(&BranchPoint) -> f64,
+) -> Vec<Curve> {
+    let mut listed = (false, false, false);
+    let mut out = Vec::new();
+    for (s, pts) in stretches(b, value) {
+        let (word, color, stroke, seen) = match s {
+            Some(true) => ("stable", colors.stable, Stroke::Solid, &mut listed.0),
+            Some(false) => ("unstable", colors.unstable, Stroke::Dashed, &mut listed.1),
+            None => (
+                "stability unknown",
+                colors.unknown,
+                Stroke::DashDot,
+                &mut listed.2,
+            ),
+        };
+        let mut c = Curve::line(format!("{name}, {word}"), pts, color)
+            .stroked(stroke)
+            .width(width);
+        if *seen {
+            c = c.unlisted();
+        }
+        *seen = true;
+        out.push(c);
+    }
+    out
+}
+
+/// Vertical marks at the branch's folds and period doublings, labelled with their speeds.
+pub fn marks(b: &Branch) -> Vec<Mark> {
+    b.folds
+        .iter()
+        .map(|f| Mark {
+            x: *f,
+            label: format!("fold {f:.0}"),
+        })
+        .chain(b.period_doublings.iter().map(|f| Mark {
+            x: *f,
+            label: format!("PD {f:.0}"),
+        }))
+        .collect()
 }
 
 /// The branch figure: `linear` holds the linear model's responses over the speeds the
@@ -68,47 +138,11 @@ pub fn figure_of(
             .stroked(Stroke::Dotted)
             .width(2),
     );
-    let mut listed = (false, false, false);
-    for (s, pts) in stretches(b, nu) {
-        let (label, color, stroke, seen) = match s {
-            Some(true) => (
-                "backlash, stable",
-                style::BLUE,
-                Stroke::Solid,
-                &mut listed.0,
-            ),
-            Some(false) => (
-                "backlash, unstable",
-                style::RED,
-                Stroke::Dashed,
-                &mut listed.1,
-            ),
-            None => (
-                "backlash, stability unknown",
-                style::ORANGE,
-                Stroke::DashDot,
-                &mut listed.2,
-            ),
-        };
-        let mut c = Curve::line(label, pts, color).stroked(stroke).width(3);
-        if *seen {
-            c = c.unlisted();
-        }
-        *seen = true;
-        p.curves.push(c);
-    }
-    p.marks = b
-        .folds
-        .iter()
-        .map(|f| Mark {
-            x: *f,
-            label: format!("fold {f:.0}"),
-        })
-        .chain(b.period_doublings.iter().map(|f| Mark {
-            x: *f,
-            label: format!("PD {f:.0}"),
-        }))
-        .collect();
+    p.curves
+        .extend(curves(b, "backlash", &CONTINUE_COLORS, 3, &|pt| {
+            pt.dte.amplitude(nu)
+        }));
+    p.marks = marks(b);
     p.top_axis = Some(TopAxis {
         factor: mesh_hz_per_rpm(case.model()),
         label: "mesh frequency (Hz)".into(),

@@ -12,6 +12,7 @@ use indicatif::ProgressBar;
 use rayon::prelude::*;
 
 use super::backlash::{self, BacklashResponse};
+use super::branch::{self, Colors};
 use super::critical::{critical_speeds, sdof_critical_speed};
 use super::style::{self, Curve, LegendAt, Mark, Marker, Panel, Stroke};
 use super::{Figure, figure, method_label};
@@ -27,6 +28,13 @@ pub fn speed_range(model: &GearModel) -> (f64, f64) {
     let from = ((to / 40.0 / 100.0).round() * 100.0).max(100.0);
     (from, to)
 }
+
+/// The backlash branch's colours, apart from the linear curves'.
+const BRANCH_COLORS: Colors = Colors {
+    stable: style::GREEN,
+    unstable: style::ORANGE,
+    unknown: style::PURPLE,
+};
 
 /// Every speed's solution for each of the three methods.
 pub struct Fig4Data {
@@ -166,20 +174,13 @@ pub fn figure4(
                 })
                 .collect();
             if let Some(b) = backlash {
-                let legend = format!(
-                    "backlash {} ({})",
-                    backlash::backlash_label(b.backlash),
-                    b.method
-                );
-                let nu = b.branch.subharmonic;
-                p.curves.extend(backlash::branch_curves(
-                    &b.branch,
-                    "backlash branch",
-                    &legend,
-                    style::GREEN,
-                    &|pt| pt.dte.amplitude(n * nu),
-                ));
-                p.marks.extend(backlash::fold_marks(&b.branch));
+                let name = format!("backlash {}", backlash::backlash_label(b.backlash));
+                let nu = b.branch.subharmonic.max(1);
+                p.curves
+                    .extend(branch::curves(&b.branch, &name, &BRANCH_COLORS, 2, &|pt| {
+                        pt.dte.amplitude(n * nu)
+                    }));
+                p.marks.extend(branch::marks(&b.branch));
             }
             p
         })

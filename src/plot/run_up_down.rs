@@ -7,13 +7,22 @@
 
 use gearhbm_case::Response;
 use gearhbm_core::solution::Solution;
+use plotters::style::RGBColor;
 
 use super::backlash::{self, BacklashResponse};
-use super::style::{self, Curve, LegendAt, Marker, Panel, Stroke};
+use super::branch::{self, Colors};
+use super::style::{self, Curve, LegendAt, Mark, Panel, Stroke};
 use super::{Figure, figure};
 
 /// File stem.
 pub const STEM: &str = "fig_run_up_down";
+
+/// The branch in greys beneath the runs' colours.
+const BRANCH_COLORS: Colors = Colors {
+    stable: style::GREY,
+    unstable: RGBColor(0x50, 0x50, 0x50),
+    unknown: style::BROWN,
+};
 
 fn run_points(run: &[Response], value: &dyn Fn(&Response) -> f64) -> Vec<(f64, f64)> {
     run.iter()
@@ -32,8 +41,85 @@ struct Quantity<'f> {
     linear: Option<&'f dyn Fn(&Solution) -> f64>,
 }
 
-/// The two runs as markers joined in run order (the join across a jump is the jump),
-/// the branch beneath (stable solid, unstable dashed), the linear solution dotted.
+/// The runs differ at a speed where they are on different responses: by more than this
+/// share of the larger `|δ₁|`. Where one stable response exists both runs converge to
+/// it to the solver's tolerance (far below), so only coexisting responses pass.
+const DIFFERENT: f64 = 1e-3;
+
+/// A jump of a run between two neighbouring speeds of its grid, rpm: `from` on the old
+/// response, `to` on the new one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jump {
+    pub from: f64,
+    pub to: f64,
+}
+
+/// The jumps of the run-up and of the run-down (in run order), found from the runs
+/// alone: each stretch of grid speeds where the two runs are on different responses
+/// ([`DIFFERENT`]) is a hysteresis range; the run-up leaves it by a jump after its
+/// highest speed, the run-down after its lowest.
+pub fn jumps(b: &BacklashResponse) -> (Vec<Jump>, Vec<Jump>) {
+    let amp = |r: &Response| r.solution.dte.amplitude(r.solution.subharmonic.max(1));
+    let n = b.up.len();
+    // the run-down is the run-up's grid in reverse
+    let differ: Vec<bool> =
+        b.up.iter()
+            .zip(b.down.iter().rev())
+            .map(|(u, d)| {
+                let (a, c) = (amp(u), amp(d));
+                u.solution.speed_rpm == d.solution.speed_rpm && (a - c).abs() > DIFFERENT * a.max(c)
+            })
+            .collect();
+    let speed = |i: usize| b.up[i].solution.speed_rpm;
+    let (mut up, mut down) = (Vec::new(), Vec::new());
+    let mut i = 0;
+    while i < differ.len() {
+        if !differ[i] {
+            i += 1;
+            continue;
+        }
+        let mut j = i;
+        while j + 1 < differ.len() && differ[j + 1] {
+            j += 1;
+        }
+        if j + 1 < n {
+            up.push(Jump {
+                from: speed(j),
+                to: speed(j + 1),
+            });
+        }
+        if i > 0 {
+            down.push(Jump {
+                from: speed(i),
+                to: speed(i - 1),
+            });
+        }
+        i = j + 1;
+    }
+    down.reverse();
+    (up, down)
+}
+
+/// The marks of the figure, ascending in speed (their labels alternate in height): the
+/// folds of the branch and each jump at the first speed on the new response.
+fn marks(b: &BacklashResponse) -> Vec<Mark> {
+    let (up, down) = jumps(b);
+    let mut m = branch::marks(&b.branch);
+    m.extend(up.iter().map(|j| Mark {
+        x: j.to,
+        label: format!("run-up jump {:.0}", j.to),
+    }));
+    m.extend(down.iter().map(|j| Mark {
+        x: j.to,
+        label: format!("run-down jump {:.0}", j.to),
+    }));
+    m.sort_by(|a, c| a.x.total_cmp(&c.x));
+    m
+}
+
+/// The two runs as lines through their speeds in run order (the segment across a jump
+/// is the jump), the run-down dashed so the run-up shows beneath it where they agree,
+/// over the branch (stable solid, unstable dashed) and the linear solution dotted.
 fn panel(
     id: &str,
     title: &str,
@@ -44,16 +130,16 @@ fn panel(
     let mut p = Panel::new(id, title)
         .x("pinion speed (rpm)", "speed_rpm", 1.0)
         .y(q.label, q.csv, q.unit);
-    p.legend = LegendAt::UpperLeft;
+    p.legend = LegendAt::UpperRight;
     p.headroom = 0.55;
     let lo = b.up.first().map_or(0.0, |r| r.solution.speed_rpm);
     let hi = b.up.last().map_or(1.0, |r| r.solution.speed_rpm);
     p.x_range = Some((lo, hi));
-    p.curves.extend(backlash::branch_curves(
+    p.curves.extend(branch::curves(
         &b.branch,
-        "branch",
         "branch (continuation)",
-        style::GREY,
+        &BRANCH_COLORS,
+        2,
         q.branch,
     ));
     if let Some(f) = q.linear {
@@ -68,16 +154,14 @@ fn panel(
                 .width(2),
         );
     }
-    for (name, run, color, marker) in [
-        ("run-up", &b.up, style::RED, Marker::Triangle),
-        ("run-down", &b.down, style::BLUE, Marker::Circle),
-    ] {
-        let pts = run_points(run, q.run);
-        p.curves
-            .push(Curve::line(name, pts.clone(), color).width(1).joining());
-        p.curves.push(Curve::markers(name, pts, color, marker));
-    }
-    p.marks = backlash::fold_marks(&b.branch);
+    p.curves
+        .push(Curve::line("run-up", run_points(&b.up, q.run), style::RED).width(3));
+    p.curves.push(
+        Curve::line("run-down", run_points(&b.down, q.run), style::BLUE)
+            .stroked(Stroke::Dashed)
+            .width(3),
+    );
+    p.marks = marks(b);
     p
 }
 
@@ -87,7 +171,7 @@ pub fn figure_run_up_down(
     b: &BacklashResponse,
     linear: &[Solution],
 ) -> Result<Figure, String> {
-    let nu = b.branch.subharmonic;
+    let nu = b.branch.subharmonic.max(1);
     let a = panel(
         "a",
         "(a) mesh order 1",

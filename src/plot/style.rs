@@ -760,9 +760,9 @@ fn legend<'a, DB: DrawingBackend + 'a, X: Ranged, Y: Ranged>(
                 .max()
                 .unwrap_or(0);
             let width = (chars as f64 * 0.6 * f64::from(LEGEND)) as i32 + 60;
-            SeriesLabelPosition::Coordinate(w as i32 - width - 12, 44)
+            SeriesLabelPosition::Coordinate(w as i32 - width - 12, 56)
         }
-        (LegendAt::UpperLeft, false) => SeriesLabelPosition::Coordinate(12, 44),
+        (LegendAt::UpperLeft, false) => SeriesLabelPosition::Coordinate(12, 56),
         _ => at,
     };
     chart
