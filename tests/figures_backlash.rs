@@ -46,15 +46,18 @@ fn out_dir(tag: &str) -> PathBuf {
 
 #[test]
 fn bad_backlash_flags_are_refused_and_nothing_is_written() {
+    // clap takes `-1e-4` after a space for a flag (its negative-number test knows no
+    // exponents); `--backlash=-1e-4` reaches the check
     for (tag, v) in [
-        ("zero", "0"),
-        ("negative", "-1e-4"),
-        ("inf", "inf"),
-        ("nan", "NaN"),
+        ("zero", "--backlash=0"),
+        ("negative", "--backlash=-1e-4"),
+        ("negative-decimal", "--backlash=-0.0001"),
+        ("inf", "--backlash=inf"),
+        ("nan", "--backlash=NaN"),
     ] {
         let dir = out_dir(tag);
         let out = bin()
-            .args(["figures", LINEAR, "--quiet", "--backlash", v, "--out"])
+            .args(["figures", LINEAR, "--quiet", v, "--out"])
             .arg(&dir)
             .output()
             .unwrap();
