@@ -1,7 +1,7 @@
 //! The committed figures in docs/figures/ are current: regenerating them (with
 //! docs/figures/regenerate.sh's settings) gives the committed CSVs exactly. Figs. 1 and 5b
-//! are checked in every build (no solves); Fig. 11 and the stability map, which solve
-//! hundreds of cases, in release builds only. A failure means: run
+//! are checked in every build (no solves); Fig. 11, the stability map and the backlash
+//! figures (docs/figures/backlash/), which solve hundreds of cases, in release builds only. A failure means: run
 //! `sh docs/figures/regenerate.sh` and commit the result.
 
 use std::path::Path;
@@ -67,4 +67,22 @@ fn stability_map_is_current() {
     let map = c.stability_map(&speeds, "damping_ratio", &values).unwrap();
     let csv = gearhbm::cli::stability_map::map_csv(&map).unwrap();
     assert_current("stability_nasa_like.csv", &csv);
+}
+
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "a continuation and two runs of 160 speeds of the backlash model: run with --release"
+)]
+fn backlash_figures_are_current() {
+    let c = Case::load("examples/cases/nasa-like-backlash.toml").unwrap();
+    let pb = indicatif::ProgressBar::hidden();
+    // regenerate.sh's settings: the default --steps 160 and --time-steps 40
+    let (f4, runs) =
+        gearhbm::cli::figures::figure4_and_runs(&c, "nasa-like-backlash", 160, 40, &pb).unwrap();
+    assert_current("backlash/fig4_mesh_orders.csv", &f4.csv);
+    let gearhbm::cli::figures::Runs::Drawn(runs) = runs else {
+        panic!("nasa-like-backlash loses contact: the run-up/run-down figure is drawn")
+    };
+    assert_current("backlash/fig_run_up_down.csv", &runs.csv);
 }
