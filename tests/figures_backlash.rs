@@ -229,3 +229,57 @@ fn backlash_figures_agree_with_solve_continue_and_the_folds() {
     assert!(near(&down) > 1.5 * near(&up), "hysteresis at {mid} rpm");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// With damping enough that the linear solution keeps contact everywhere, the backlash
+/// model's response is the linear one: Fig. 4 is drawn without a branch and the
+/// run-up/run-down figure is listed as skipped.
+#[test]
+fn without_contact_loss_the_run_figure_is_skipped() {
+    let text = std::fs::read_to_string(LINEAR).unwrap();
+    let from = "damping_ratio = 0.05";
+    assert!(text.contains(from), "test bug: {from:?} not in {LINEAR}");
+    // at ζ = 0.25 the mesh resonance of nasa-like peaks at 5.9 µm of |δ₁| (14,100 rpm)
+    // about a mean DTE of 12.8 µm: min d stays above 7 µm (sweep, measured)
+    let case = support::write_case(
+        "figures-backlash",
+        "damped",
+        &text.replacen(from, "damping_ratio = 0.25", 1),
+    );
+    let dir = out_dir("damped");
+    let out = bin()
+        .arg("figures")
+        .arg(&case)
+        .args([
+            "--backlash=1e-4",
+            "--steps",
+            "20",
+            "--time-steps",
+            "2",
+            "--sixdof-steps",
+            "2",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains(
+            "skipped run-up/run-down (backlash model): the linear solution keeps contact"
+        ),
+        "{text}"
+    );
+    assert!(!dir.join("fig_run_up_down.svg").exists());
+    let f4 = rows(&dir.join("fig4_mesh_orders.csv"));
+    assert!(
+        f4.iter()
+            .all(|r| !r.1.starts_with("backlash") && !r.1.ends_with("contact loss"))
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

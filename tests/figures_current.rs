@@ -81,7 +81,7 @@ fn backlash_figures_are_current() {
     let (f4, runs) =
         gearhbm::cli::figures::figure4_and_runs(&c, "nasa-like-backlash", 160, 40, &pb).unwrap();
     assert_current("backlash/fig4_mesh_orders.csv", &f4.csv);
-    let gearhbm::cli::figures::Runs::Drawn(runs) = runs else {
+    let gearhbm::cli::figures::RunFigure::Drawn(runs) = runs else {
         panic!("nasa-like-backlash loses contact: the run-up/run-down figure is drawn")
     };
     assert_current("backlash/fig_run_up_down.csv", &runs.csv);

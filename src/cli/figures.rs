@@ -103,7 +103,7 @@ fn with_backlash(case: Case, b: Option<f64>) -> Result<Case> {
 }
 
 /// The run-up/run-down figure of [`figure4_and_runs`].
-pub enum Runs {
+pub enum RunFigure {
     /// Drawn (the case has the backlash model and the linear solution loses contact).
     Drawn(Figure),
     /// The case has the linear model.
@@ -111,6 +111,8 @@ pub enum Runs {
     /// The backlash model, but the linear solution keeps contact over Fig. 4's range
     /// ([`NO_CONTACT_LOSS`]).
     NoContactLoss,
+    /// A run failed (Fig. 4 has the branch all the same): why.
+    Failed(String),
 }
 
 /// Fig. 4 of `case` (`steps` speeds of the lines, `time_steps` of the time-domain
@@ -123,7 +125,7 @@ pub fn figure4_and_runs(
     steps: usize,
     time_steps: usize,
     pb: &indicatif::ProgressBar,
-) -> Result<(Figure, Runs)> {
+) -> Result<(Figure, RunFigure)> {
     let model = case.model();
     let default = *case.options();
     pb.set_message("Fig. 4: speed sweep");
@@ -145,9 +147,14 @@ pub fn figure4_and_runs(
     };
     let f4 = fig4::figure4(name, model, &d4, response.as_ref())?;
     let runs = match (&response, case.contact()) {
-        (Some(r), _) => Runs::Drawn(run_up_down::figure_run_up_down(name, r, &d4.default)?),
-        (None, ContactModel::Linear) => Runs::NotAsked,
-        (None, ContactModel::Backlash(_)) => Runs::NoContactLoss,
+        (Some(r), _) => match &r.runs {
+            Ok(runs) => {
+                RunFigure::Drawn(run_up_down::figure_run_up_down(name, r, runs, &d4.default)?)
+            }
+            Err(e) => RunFigure::Failed(e.clone()),
+        },
+        (None, ContactModel::Linear) => RunFigure::NotAsked,
+        (None, ContactModel::Backlash(_)) => RunFigure::NoContactLoss,
     };
     Ok((f4, runs))
 }
@@ -199,12 +206,19 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     let (f4, runs) = figure4_and_runs(&case, &name, a.steps, a.time_steps, &pb)?;
     let mut skipped = Vec::new();
     let runs = match runs {
-        Runs::Drawn(f) => Some(f),
-        Runs::NotAsked => None,
-        Runs::NoContactLoss => {
+        RunFigure::Drawn(f) => Some(f),
+        RunFigure::NotAsked => None,
+        RunFigure::NoContactLoss => {
             skipped.push(Skipped {
                 figure: RUN_FIGURE,
-                reason: NO_CONTACT_LOSS,
+                reason: NO_CONTACT_LOSS.into(),
+            });
+            None
+        }
+        RunFigure::Failed(e) => {
+            skipped.push(Skipped {
+                figure: RUN_FIGURE,
+                reason: format!("the run in speed failed (Fig. 4 has the branch): {e}"),
             });
             None
         }
@@ -243,7 +257,7 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
         }
         None => skipped.extend(BEARING_FIGURES.iter().map(|&figure| Skipped {
             figure,
-            reason: NO_BEARINGS,
+            reason: NO_BEARINGS.into(),
         })),
     }
     if let Some(cases) = &a.fig11 {

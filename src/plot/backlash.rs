@@ -28,6 +28,14 @@ pub struct BacklashResponse {
     /// The branch from below the first contact-loss speed of the linear solution to the
     /// end of the range.
     pub branch: Branch,
+    /// The runs up and down, or why they failed (e.g. no stable periodic response at a
+    /// speed: quasi-periodic or chaotic motion), which leaves the branch drawable.
+    pub runs: Result<Runs, String>,
+}
+
+/// A run-up and the run-down after it ([`Case::run_up_down`]) over one grid of speeds.
+#[derive(Clone, Debug)]
+pub struct Runs {
     /// The run-up, ascending speeds.
     pub up: Vec<Response>,
     /// The run-down, in the order it was run (descending speeds).
@@ -125,13 +133,15 @@ pub fn compute(
         .fold(from, f64::min);
     let start = (lowest - 0.1 * (range.1 - lowest)).max(range.0);
     let speeds = speed_grid(start, range.1, steps);
-    let (up, down) = case.run_up_down(&speeds).map_err(|e| e.to_string())?;
+    let runs = case
+        .run_up_down(&speeds)
+        .map(|(up, down)| Runs { up, down })
+        .map_err(|e| e.to_string());
     Ok(Some(BacklashResponse {
         backlash: law.backlash,
         method,
         branch,
-        up,
-        down,
+        runs,
     }))
 }
 

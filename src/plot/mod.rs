@@ -48,7 +48,7 @@ pub struct Figure {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Skipped {
     pub figure: &'static str,
-    pub reason: &'static str,
+    pub reason: String,
 }
 
 /// Lays `panels` out in a `rows × cols` grid under an overall `title` and renders SVG.

@@ -9,7 +9,7 @@ use gearhbm_case::Response;
 use gearhbm_core::solution::Solution;
 use plotters::style::RGBColor;
 
-use super::backlash::{self, BacklashResponse};
+use super::backlash::{self, BacklashResponse, Runs};
 use super::branch::{self, Colors};
 use super::style::{self, Curve, LegendAt, Mark, Panel, Stroke};
 use super::{Figure, figure};
@@ -58,7 +58,7 @@ pub struct Jump {
 /// alone: each stretch of grid speeds where the two runs are on different responses
 /// ([`DIFFERENT`]) is a hysteresis range; the run-up leaves it by a jump after its
 /// highest speed, the run-down after its lowest.
-pub fn jumps(b: &BacklashResponse) -> (Vec<Jump>, Vec<Jump>) {
+pub fn jumps(b: &Runs) -> (Vec<Jump>, Vec<Jump>) {
     let amp = |r: &Response| r.solution.dte.amplitude(r.solution.subharmonic.max(1));
     let n = b.up.len();
     // the run-down is the run-up's grid in reverse
@@ -102,8 +102,8 @@ pub fn jumps(b: &BacklashResponse) -> (Vec<Jump>, Vec<Jump>) {
 
 /// The marks of the figure, ascending in speed (their labels alternate in height): the
 /// folds of the branch and each jump at the first speed on the new response.
-fn marks(b: &BacklashResponse) -> Vec<Mark> {
-    let (up, down) = jumps(b);
+fn marks(b: &BacklashResponse, runs: &Runs) -> Vec<Mark> {
+    let (up, down) = jumps(runs);
     let mut m = branch::marks(&b.branch);
     m.extend(up.iter().map(|j| Mark {
         x: j.to,
@@ -124,6 +124,7 @@ fn panel(
     id: &str,
     title: &str,
     b: &BacklashResponse,
+    runs: &Runs,
     linear: &[Solution],
     q: &Quantity<'_>,
 ) -> Panel {
@@ -132,8 +133,8 @@ fn panel(
         .y(q.label, q.csv, q.unit);
     p.legend = LegendAt::UpperRight;
     p.headroom = 0.55;
-    let lo = b.up.first().map_or(0.0, |r| r.solution.speed_rpm);
-    let hi = b.up.last().map_or(1.0, |r| r.solution.speed_rpm);
+    let lo = runs.up.first().map_or(0.0, |r| r.solution.speed_rpm);
+    let hi = runs.up.last().map_or(1.0, |r| r.solution.speed_rpm);
     p.x_range = Some((lo, hi));
     p.curves.extend(branch::curves(
         &b.branch,
@@ -155,13 +156,13 @@ fn panel(
         );
     }
     p.curves
-        .push(Curve::line("run-up", run_points(&b.up, q.run), style::RED).width(3));
+        .push(Curve::line("run-up", run_points(&runs.up, q.run), style::RED).width(3));
     p.curves.push(
-        Curve::line("run-down", run_points(&b.down, q.run), style::BLUE)
+        Curve::line("run-down", run_points(&runs.down, q.run), style::BLUE)
             .stroked(Stroke::Dashed)
             .width(3),
     );
-    p.marks = marks(b);
+    p.marks = marks(b, runs);
     p
 }
 
@@ -169,6 +170,7 @@ fn panel(
 pub fn figure_run_up_down(
     case: &str,
     b: &BacklashResponse,
+    runs: &Runs,
     linear: &[Solution],
 ) -> Result<Figure, String> {
     let nu = b.branch.subharmonic.max(1);
@@ -176,6 +178,7 @@ pub fn figure_run_up_down(
         "a",
         "(a) mesh order 1",
         b,
+        runs,
         linear,
         &Quantity {
             label: "|δ₁| (µm)",
@@ -190,6 +193,7 @@ pub fn figure_run_up_down(
         "b",
         "(b) share of the period with the teeth apart",
         b,
+        runs,
         linear,
         &Quantity {
             label: "separated + back-flank share of the period",
