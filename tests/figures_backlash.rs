@@ -152,8 +152,8 @@ fn backlash_figures_agree_with_solve_continue_and_the_folds() {
         );
     }
 
-    // the branch of Fig. 4 is the one `continue` computes from a tenth below the first
-    // speed with contact loss (docs/figures.md) to the end of the range
+    // the branch of Fig. 4 is the one `continue` computes from the first speed with
+    // contact loss divided by 1.1 (docs/figures.md) to the end of the range
     let branch: Vec<(f64, f64)> = series(&f4, "a", |s| s.starts_with("backlash b_l")).collect();
     assert!(branch.len() > 20, "{} branch points", branch.len());
     let to = *lines.last().unwrap();

@@ -101,10 +101,10 @@ pub fn bands(ranges: &[(f64, f64)]) -> Vec<Band> {
 
 /// The backlash response of `case` (whose `[contact]` is the backlash model) over
 /// `range` (rpm), given the linear solution's contact loss at the grid speeds
-/// `linear`: the branch from a tenth below the first speed with contact loss (or the
+/// `linear`: the branch from the first speed with contact loss divided by 1.1 (or the
 /// start of the range) to the end of the range, and runs up and down through `steps`
 /// speeds from a tenth of the branch's span below its lowest speed to the end of the
-/// range. `None` where the linear solution keeps contact over the whole range (the
+/// range (a failed run is kept as [`BacklashResponse::runs`]'s error). `None` where the linear solution keeps contact over the whole range (the
 /// backlash response connected to it is then the linear one). `progress` sees the
 /// fraction of the branch done.
 pub fn compute(
