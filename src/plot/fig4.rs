@@ -124,7 +124,12 @@ pub fn figure4(
                 .x("pinion speed (rpm)", "speed_rpm", 1.0)
                 .y(&format!("|δ{}| (µm)", subscript(n)), "dte_amplitude_m", 1e6);
             p.legend = LegendAt::UpperRight;
-            p.headroom = if backlash.is_some() { 1.0 } else { 0.6 };
+            // room for the legend: a row more with the band, two with the branch
+            p.headroom = match (backlash.is_some(), lost.is_empty()) {
+                (true, _) => 1.0,
+                (false, false) => 0.8,
+                (false, true) => 0.6,
+            };
             p.bands = backlash::bands(&lost);
             p.curves.push(
                 Curve::line(
