@@ -6,12 +6,15 @@ use std::path::PathBuf;
 
 use clap::Args;
 use gearhbm_case::Case;
+use gearhbm_core::contact::ContactModel;
 
 use super::args::SolverArgs;
 use super::error::{CliError, Result};
 use super::progress::progress;
 use crate::plot::fig7_10::{Axis, figure_bearing};
-use crate::plot::{self, Figure, Skipped, accuracy, fig1, fig3, fig4, fig5b, fig6, section4};
+use crate::plot::{
+    self, Figure, Skipped, accuracy, backlash, fig1, fig3, fig4, fig5b, fig6, run_up_down, section4,
+};
 
 /// Why the bearing figures (Figs. 5b, 6–10) are not drawn for a case without bearings.
 pub const NO_BEARINGS: &str =
@@ -63,6 +66,11 @@ pub struct FiguresArgs {
     /// tip relief).
     #[arg(long, num_args = 2, value_names = ["CASE_A", "CASE_B"])]
     pub fig11: Option<Vec<PathBuf>>,
+    /// Total backlash b_l along the line of action, m: Fig. 4 gains the backlash model's
+    /// response and the run-up/run-down figure is drawn (as for a case with [contact]
+    /// model = "backlash", whose backlash this replaces).
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
+    pub backlash: Option<f64>,
     #[command(flatten)]
     pub solver: SolverArgs,
 }
@@ -72,6 +80,84 @@ pub struct FiguresArgs {
 /// speed) and 6DOF markers (about 30 ms per speed and stiffness ratio), each bounded to a
 /// minute or two on the reference machine.
 const MAX_STEPS: [usize; 3] = [100_000, 10_000, 2_000];
+
+/// The figure of a case with backlash, for the list of skipped ones.
+pub const RUN_FIGURE: &str = "run-up/run-down (backlash model)";
+
+/// Why the backlash figures have nothing to add where the linear solution keeps contact.
+pub const NO_CONTACT_LOSS: &str = "the linear solution keeps contact over the whole speed range of Fig. 4, where the backlash model's response is the linear one";
+
+/// `case` with `--backlash B` applied: `[contact] model = "backlash"`, `backlash = B`.
+fn with_backlash(case: Case, b: Option<f64>) -> Result<Case> {
+    let Some(b) = b else { return Ok(case) };
+    if !(b.is_finite() && b > 0.0) {
+        return Err(CliError::flag(
+            "--backlash",
+            format!("must be a finite positive length in m, got {b}"),
+        ));
+    }
+    Ok(case.with_all([
+        ("contact.model", toml::Value::String("backlash".into())),
+        ("contact.backlash", toml::Value::Float(b)),
+    ])?)
+}
+
+/// The run-up/run-down figure of [`figure4_and_runs`].
+pub enum RunFigure {
+    /// Drawn (the case has the backlash model and the linear solution loses contact).
+    Drawn(Figure),
+    /// The case has the linear model.
+    NotAsked,
+    /// The backlash model, but the linear solution keeps contact over Fig. 4's range
+    /// ([`NO_CONTACT_LOSS`]).
+    NoContactLoss,
+    /// A run failed (Fig. 4 has the branch all the same): why.
+    Failed(String),
+}
+
+/// Fig. 4 of `case` (`steps` speeds of the lines, `time_steps` of the time-domain
+/// markers, over [`fig4::speed_range`]); for `[contact] model =
+/// "backlash"` with the backlash model's branch beside the linear curves, and the
+/// run-up/run-down figure.
+pub fn figure4_and_runs(
+    case: &Case,
+    name: &str,
+    steps: usize,
+    time_steps: usize,
+    pb: &indicatif::ProgressBar,
+) -> Result<(Figure, RunFigure)> {
+    let model = case.model();
+    let default = *case.options();
+    pb.set_message("Fig. 4: speed sweep");
+    let range = fig4::speed_range(model);
+    let d4 = fig4::compute(model, &default, range, steps, time_steps, pb)?;
+    let response = match case.contact() {
+        ContactModel::Linear => None,
+        ContactModel::Backlash(_) => {
+            pb.set_message("Fig. 4: backlash branch, run-up and run-down");
+            backlash::compute(
+                case,
+                &d4.linear_contact(),
+                range,
+                steps,
+                plot::method_label(&default),
+                &mut |_| true,
+            )?
+        }
+    };
+    let f4 = fig4::figure4(name, model, &d4, response.as_ref())?;
+    let runs = match (&response, case.contact()) {
+        (Some(r), _) => match &r.runs {
+            Ok(runs) => {
+                RunFigure::Drawn(run_up_down::figure_run_up_down(name, r, runs, &d4.default)?)
+            }
+            Err(e) => RunFigure::Failed(e.clone()),
+        },
+        (None, ContactModel::Linear) => RunFigure::NotAsked,
+        (None, ContactModel::Backlash(_)) => RunFigure::NoContactLoss,
+    };
+    Ok((f4, runs))
+}
 
 /// Computes every figure this build can draw.
 pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
@@ -91,7 +177,7 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
         }
     }
     let overrides = a.solver.overrides();
-    let case = a.solver.apply(&Case::load(&a.case)?)?;
+    let case = with_backlash(a.solver.apply(&Case::load(&a.case)?)?, a.backlash)?;
     let name = plot::case_name(&a.case);
     let default = *case.options();
     let rpm = case.speed(None)?;
@@ -116,10 +202,27 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     pb.inc(1);
     let f3 = fig3::figure3(&name, &d3)?;
 
-    pb.set_message("Fig. 4: speed sweep");
     let range = fig4::speed_range(model);
-    let d4 = fig4::compute(model, &default, range, a.steps, a.time_steps, &pb)?;
-    let f4 = fig4::figure4(&name, model, &d4)?;
+    let (f4, runs) = figure4_and_runs(&case, &name, a.steps, a.time_steps, &pb)?;
+    let mut skipped = Vec::new();
+    let runs = match runs {
+        RunFigure::Drawn(f) => Some(f),
+        RunFigure::NotAsked => None,
+        RunFigure::NoContactLoss => {
+            skipped.push(Skipped {
+                figure: RUN_FIGURE,
+                reason: NO_CONTACT_LOSS.into(),
+            });
+            None
+        }
+        RunFigure::Failed(e) => {
+            skipped.push(Skipped {
+                figure: RUN_FIGURE,
+                reason: format!("the run in speed failed (Fig. 4 has the branch): {e}"),
+            });
+            None
+        }
+    };
 
     let mut studies = Vec::new();
     for &r in &accuracy_speeds {
@@ -132,7 +235,7 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     }
     let fa = accuracy::figure_accuracy(&name, &studies)?;
     let mut figs = vec![f1, f3, f4, fa];
-    let mut skipped = Vec::new();
+    figs.extend(runs);
     match case.bearings() {
         Some(b) => {
             figs.push(fig5b::figure5b(&name, model, b, fig5b::RANGE, FIG5B_STEPS)?);
@@ -154,7 +257,7 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
         }
         None => skipped.extend(BEARING_FIGURES.iter().map(|&figure| Skipped {
             figure,
-            reason: NO_BEARINGS,
+            reason: NO_BEARINGS.into(),
         })),
     }
     if let Some(cases) = &a.fig11 {

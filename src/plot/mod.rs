@@ -8,6 +8,7 @@
 //! conversion with a bundled font.
 
 pub mod accuracy;
+pub mod backlash;
 pub mod branch;
 pub mod contour;
 pub mod critical;
@@ -19,6 +20,7 @@ pub mod fig5b;
 pub mod fig6;
 pub mod fig7_10;
 pub mod png;
+pub mod run_up_down;
 pub mod section4;
 pub mod stability_map;
 pub mod style;
@@ -46,7 +48,7 @@ pub struct Figure {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Skipped {
     pub figure: &'static str,
-    pub reason: &'static str,
+    pub reason: String,
 }
 
 /// Lays `panels` out in a `rows × cols` grid under an overall `title` and renders SVG.
