@@ -73,9 +73,13 @@ def test_sweep_arrays(nasa):
     np.testing.assert_array_equal(s.contact_loss, s.min_deflection < 0)
     # each row is that speed's solve
     r = nasa.solve(float(speeds[3]))
-    np.testing.assert_array_equal(s.dte_amplitude[3], r.dte.amplitude[:5])
+    # the sweep takes the pole-residue route, a solve the direct one: the library checks
+    # them against each other to 1e-8 of |delta_1| (gearhbm_core::sweep::CHECK_TOLERANCE;
+    # measured 4e-14 on nasa-like), so equal to that, not bit for bit
     assert s.order[3] == r.order
-    assert s.min_deflection[3] == r.contact.min_deflection
+    np.testing.assert_allclose(s.dte_amplitude[3], r.dte.amplitude[:5], rtol=0,
+                               atol=1e-8 * r.dte.amplitude[0])
+    assert abs(s.min_deflection[3] - r.contact.min_deflection) <= 1e-8 * r.dte.amplitude[0]
     assert s.drive_fraction[3] == r.contact.drive_fraction
 
 

@@ -44,7 +44,10 @@ def test_python_runs_while_a_sweep_solves(nasa):
     sweep's start and end: one pause would span the whole sweep. Released, the pauses
     are scheduler time slices (milliseconds); half the sweep's duration separates the
     two cases by a wide margin on a loaded machine too."""
-    box, beats = heartbeat_during(lambda: nasa.sweep(SPEEDS, threads=1))
+    # four passes over the speeds: one pass (pole-residue sums) can take under 50 ms
+    box, beats = heartbeat_during(
+        lambda: [nasa.sweep(SPEEDS, threads=1) for _ in range(4)][-1]
+    )
     duration = box["end"] - box["start"]
     assert duration > 0.05, "the sweep is too short to tell"
     assert len(box["result"]) == len(SPEEDS)
