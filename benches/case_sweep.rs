@@ -2,12 +2,15 @@
 //! the Python `Case.sweep` call) on `examples/cases/nasa-like.toml`, side by side in one
 //! run (see `benches/README.md`). Every side returns every output of a response: the DTE
 //! (all harmonics of its order, of which the CLI prints 8), the mesh loads and friction
-//! forces of every pair, the four bearing displacements, the contact summary.
+//! forces of every pair, the four bearing displacements, the contact summary. The
+//! `…_csv8` sides compute what `gearhbm sweep`'s CSV prints at its default
+//! `--harmonics 8`: the loads and `x` to 16, the friction and `y` to 24 harmonics
+//! (`Outputs::Truncated { harmonics: 8 }`, the same numbers bit for bit).
 //!
 //! Groups:
-//! - `case_sweep_10k_500_6000/{default,time8}`: 10⁴ speeds 500–6,000 rpm, the default
-//!   (automatic order, pole–residue sums where cheaper) against `method = "time"`,
-//!   `order = 8`;
+//! - `case_sweep_10k_500_6000/{default,time8,default_csv8,time8_csv8}`: 10⁴ speeds
+//!   500–6,000 rpm, the default (automatic order, pole–residue sums where cheaper)
+//!   against `method = "time"`, `order = 8`;
 //! - `case_sweep_10k_100_20000/{default,time8}`: 10⁴ speeds 100–20,000 rpm;
 //! - `threads_2000/{1,2}`: the default over 2,000 speeds 500–6,000 rpm in a rayon pool of
 //!   1 and of 2 threads (the results are bit-identical, gearhbm-case/tests/sweep_route.rs).
@@ -19,7 +22,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, Throughput};
-use gearhbm::case::{Case, OrderValue, SolverOverrides, SweepOptions};
+use gearhbm::case::{Case, OrderValue, Outputs, SolverOverrides, SweepOptions};
 use gearhbm::core::hbm::Method;
 use gearhbm::core::solver::speed_grid;
 
@@ -30,8 +33,15 @@ fn quick() -> bool {
 }
 
 fn sweep(case: &Case, speeds: &[f64]) -> usize {
-    let r = case.sweep(speeds, &SweepOptions::default()).expect("sweep");
-    r.len()
+    sweep_of(case, speeds, Outputs::All)
+}
+
+fn sweep_of(case: &Case, speeds: &[f64], outputs: Outputs) -> usize {
+    let options = SweepOptions {
+        outputs,
+        ..SweepOptions::default()
+    };
+    case.sweep(speeds, &options).expect("sweep").len()
 }
 
 fn ranges(c: &mut Criterion, default: &Case, time8: &Case) {
@@ -47,6 +57,13 @@ fn ranges(c: &mut Criterion, default: &Case, time8: &Case) {
         g.measurement_time(Duration::from_secs(if quick() { 2 } else { 20 }));
         g.bench_function("default", |b| b.iter(|| sweep(default, black_box(&speeds))));
         g.bench_function("time8", |b| b.iter(|| sweep(time8, black_box(&speeds))));
+        let csv8 = Outputs::Truncated { harmonics: 8 };
+        g.bench_function("default_csv8", |b| {
+            b.iter(|| sweep_of(default, black_box(&speeds), csv8))
+        });
+        g.bench_function("time8_csv8", |b| {
+            b.iter(|| sweep_of(time8, black_box(&speeds), csv8))
+        });
         g.finish();
     }
 }

@@ -23,6 +23,15 @@ pub enum Outputs {
     Dte,
     /// The DTE, mesh loads, friction forces and (with bearings) bearing motion.
     All,
+    /// The DTE, and the loads and bearing motion of the linear model only to the
+    /// harmonics a table of `harmonics` DTE harmonics prints: loads and `x` to `2H`,
+    /// friction and `y` to `3H` (`H = min(harmonics, N)`), equal bit for bit to those of
+    /// [`Outputs::All`] and much cheaper at the high orders low speeds need
+    /// ([`Responder::respond_to`]).
+    Truncated {
+        /// `H`.
+        harmonics: usize,
+    },
 }
 
 /// How [`Case::sweep`] solves its speeds.
@@ -189,7 +198,11 @@ impl Case {
         }
         let engine = self.engine()?;
         let plan = self.plan(&engine, speeds, options)?;
-        let loads = options.outputs == Outputs::All || options.model == ModelKind::SixDof;
+        let loads = options.outputs != Outputs::Dte || options.model == ModelKind::SixDof;
+        let truncated = match options.outputs {
+            Outputs::Truncated { harmonics } => harmonics,
+            Outputs::All | Outputs::Dte => usize::MAX,
+        };
         let mut responder: Option<Responder<'_>> = None;
         for chunk in speeds.chunks(CHUNK) {
             let solved: Vec<Solved> = chunk
@@ -224,7 +237,9 @@ impl Case {
                     let rpm = s.speed_rpm();
                     let err = |source| CaseError::Solve { rpm, source };
                     let r = match s {
-                        Solved::Sdof(sol, contact) if loads => responder.respond(sol, contact),
+                        Solved::Sdof(sol, contact) if loads => {
+                            responder.respond_to(sol, contact, truncated)
+                        }
                         Solved::Sdof(sol, contact) => responder.dte_only(sol, contact),
                         Solved::SixDof(x) => responder.respond_sixdof(*x),
                     }

@@ -215,3 +215,55 @@ fn thread_count_does_not_change_the_result() {
     let (one, two) = (on(1), on(2));
     assert!(one == two);
 }
+
+/// `Outputs::Truncated { harmonics: H }` (what a CSV of H harmonics needs) keeps the
+/// loads and `x` to 2H and the friction and `y` to 3H harmonics, each equal bit for bit
+/// to the same harmonic of the whole responses (every harmonic of the products is its
+/// own sum, computed in the same order): on nasa-like with its bearings, at the
+/// automatic order (N = 16–64 over these speeds) and with ν = 2.
+#[test]
+fn truncated_outputs_are_the_first_harmonics_of_the_whole_ones() {
+    let speeds = [700.0, 2500.0, 9000.0];
+    for (case, h) in [
+        (nasa(), 5),
+        (
+            nasa()
+                .with_solver(&SolverOverrides {
+                    order: Some(gearhbm_case::OrderValue::Number(12)),
+                    subharmonic: Some(2),
+                    ..SolverOverrides::default()
+                })
+                .unwrap(),
+            4,
+        ),
+    ] {
+        let all = run(&case, &speeds, SweepOptions::default());
+        let cut = run(
+            &case,
+            &speeds,
+            SweepOptions {
+                outputs: Outputs::Truncated { harmonics: h },
+                ..SweepOptions::default()
+            },
+        );
+        for (a, c) in all.iter().zip(&cut) {
+            assert_eq!(a.solution, c.solution);
+            let h = h.min(a.solution.order);
+            let same = |x: &Series, y: &Series, n: usize| {
+                assert_eq!(y.harmonics(), n, "kept harmonics");
+                assert_eq!(&x.truncated(n), y);
+            };
+            for (x, y) in a.loads.iter().zip(&c.loads) {
+                same(x, y, 2 * h);
+            }
+            for (x, y) in a.friction.iter().zip(&c.friction) {
+                same(x, y, 3 * h);
+            }
+            let (x, y) = (a.bearings.as_ref().unwrap(), c.bearings.as_ref().unwrap());
+            same(&x.xp, &y.xp, 2 * h);
+            same(&x.yp, &y.yp, 3 * h);
+            same(&x.xg, &y.xg, 2 * h);
+            same(&x.yg, &y.yg, 3 * h);
+        }
+    }
+}

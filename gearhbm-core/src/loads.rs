@@ -128,7 +128,14 @@ impl LoadSeries {
     /// Dynamic normal load of each pair, `N_i = k_i (δ − ε) + (c_i/t_c)(δ′ − ε′)` (Eq. 18),
     /// N, to harmonic `2N` of the solution's fundamental.
     pub fn mesh_loads(&self, sol: &Solution) -> Vec<Series> {
-        let h = 2 * sol.order;
+        self.mesh_loads_to(sol, 2 * sol.order)
+    }
+
+    /// [`LoadSeries::mesh_loads`] to harmonic `min(h, 2N)` only: each harmonic is its own
+    /// sum, so these equal the first harmonics of the whole series bit for bit, at
+    /// `O(h N)` instead of `O(N²)`.
+    pub fn mesh_loads_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
+        let h = h.min(2 * sol.order);
         (0..self.k.len())
             .map(|i| {
                 Self::force(
@@ -147,7 +154,13 @@ impl LoadSeries {
     /// Friction force of each pair, `F_fi = μ s_i N_i` (Eq. 19), N, to harmonic `3N`,
     /// with the exact products `s_i k_i`, `s_i c_i`.
     pub fn friction_forces(&self, sol: &Solution) -> Vec<Series> {
-        let h = 3 * sol.order;
+        self.friction_forces_to(sol, 3 * sol.order)
+    }
+
+    /// [`LoadSeries::friction_forces`] to harmonic `min(h, 3N)` only (bit for bit the
+    /// first harmonics of the whole series).
+    pub fn friction_forces_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
+        let h = h.min(3 * sol.order);
         (0..self.k.len())
             .map(|i| {
                 Self::force(

@@ -149,15 +149,30 @@ impl<'a> Responder<'a> {
     /// ([`ContactLoads`]). A solution of an order above the prepared `max_order` gets
     /// exact loads only up to the prepared harmonics (the caller sizes `max_order`).
     pub fn respond(&self, solution: Solution, contact: Option<ContactSummary>) -> Result<Response> {
+        self.respond_to(solution, contact, usize::MAX)
+    }
+
+    /// [`Responder::respond`] with the linear model's loads and the bearing motion only to
+    /// harmonic `2H` (loads, `x`) and `3H` (friction, `y`), `H = min(harmonics, N)`: what
+    /// a table of `H` DTE harmonics prints, at `O(H N)` per speed instead of `O(N²)`. The
+    /// harmonics kept equal those of [`Responder::respond`] bit for bit. The backlash
+    /// model's contact forces are always whole.
+    pub fn respond_to(
+        &self,
+        solution: Solution,
+        contact: Option<ContactSummary>,
+        harmonics: usize,
+    ) -> Result<Response> {
         let contact = match contact {
             Some(c) => c,
             None => self.contact_summary(&solution)?,
         };
+        let h = harmonics.min(solution.order);
         let (loads, friction) = match &self.contact_loads {
             Some(cl) => cl.forces(self.model, &solution),
             None => (
-                self.series.mesh_loads(&solution),
-                self.series.friction_forces(&solution),
+                self.series.mesh_loads_to(&solution, 2 * h),
+                self.series.friction_forces_to(&solution, 3 * h),
             ),
         };
         let bearings = self.bearings.map(|b| {

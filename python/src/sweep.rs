@@ -303,8 +303,13 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
     let bearings = case.bearings().is_some();
     let options = SweepOptions {
         stability: req.stability,
-        // the loads only where the bearing motion needs them (as the CLI's CSV)
-        outputs: if bearings { Outputs::All } else { Outputs::Dte },
+        // the loads only where the bearing motion needs them, and only to the harmonics
+        // the arrays keep (as the CLI's CSV)
+        outputs: if bearings {
+            Outputs::Truncated { harmonics: h }
+        } else {
+            Outputs::Dte
+        },
         model: req.model,
         ..SweepOptions::default()
     };

@@ -120,8 +120,13 @@ pub fn run(a: &SweepArgs) -> Result<String> {
     }
     let options = SweepOptions {
         stability: a.stability,
-        outputs: if a.format == SweepFormat::Json || columns.bearings {
+        // JSON rows are whole solve objects; a CSV prints H harmonics, 2H of x, 3H of y
+        outputs: if a.format == SweepFormat::Json {
             Outputs::All
+        } else if columns.bearings {
+            Outputs::Truncated {
+                harmonics: a.harmonics,
+            }
         } else {
             Outputs::Dte
         },
