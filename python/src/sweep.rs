@@ -1,7 +1,8 @@
 //! `Case.sweep`: many speeds in one call, solved by the library in parallel with the
 //! GIL released, returned as 2-D arrays (speeds × harmonics).
 
-use std::sync::{Arc, Mutex};
+use std::cell::RefCell;
+use std::sync::Arc;
 
 use gearhbm_case::{Case, ModelKind, Outputs, Response, SweepOptions};
 use gearhbm_core::contact::ContactSummary;
@@ -152,9 +153,15 @@ fn all<T: Copy>(v: &[Option<T>]) -> Option<Vec<T>> {
     v.iter().copied().collect()
 }
 
-/// Rayon pools of a given size, built once per size: `threads=n` runs the sweep's
-/// speeds on `n` threads instead of the global pool (one per core).
-static POOLS: Mutex<Vec<(usize, Arc<rayon::ThreadPool>)>> = Mutex::new(Vec::new());
+thread_local! {
+    /// Rayon pools of a given size, built once per size and per calling thread:
+    /// `threads=n` runs the sweep's speeds on `n` threads instead of the global pool (one
+    /// per core). Per calling thread, because a pool shared between Python threads would
+    /// run their sweeps one after the other (`install` waits for the pool's threads):
+    /// two Python threads sweeping with `threads=1` each get a pool of their own and run
+    /// side by side.
+    static POOLS: RefCell<Vec<(usize, Arc<rayon::ThreadPool>)>> = const { RefCell::new(Vec::new()) };
+}
 
 pub fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
     if threads == 0 {
@@ -163,11 +170,13 @@ pub fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
             "must be at least 1 (or None for all cores)",
         ));
     }
-    let mut pools = POOLS
-        .lock()
-        .map_err(|_| argument("threads", "the thread-pool registry is poisoned"))?;
-    if let Some((_, p)) = pools.iter().find(|(n, _)| *n == threads) {
-        return Ok(Arc::clone(p));
+    if let Some(p) = POOLS.with_borrow(|pools| {
+        pools
+            .iter()
+            .find(|(n, _)| *n == threads)
+            .map(|(_, p)| Arc::clone(p))
+    }) {
+        return Ok(p);
     }
     let p = Arc::new(
         rayon::ThreadPoolBuilder::new()
@@ -175,7 +184,7 @@ pub fn pool(threads: usize) -> PyResult<Arc<rayon::ThreadPool>> {
             .build()
             .map_err(|e| argument("threads", e))?,
     );
-    pools.push((threads, Arc::clone(&p)));
+    POOLS.with_borrow_mut(|pools| pools.push((threads, Arc::clone(&p))));
     Ok(p)
 }
 
