@@ -8,8 +8,9 @@
 //!
 //! `SPEEDS_FILE` has one speed (rpm) per line; `METHOD ORDER` override `[solver]` (as
 //! `case.sweep(speeds, method=…, order=…)` does). The sweep has the options Python's
-//! `case.sweep(speeds)` uses: all outputs with bearings, the DTE alone without, no
-//! stability, the global thread pool. Prints one JSON object: the seconds of each
+//! `case.sweep(speeds)` uses: with bearings the loads and bearing motion to the
+//! harmonics its arrays keep (`harmonics=8`: `Outputs::Truncated`), the DTE alone
+//! without, no stability, the global thread pool. Prints one JSON object: the seconds of each
 //! repeat after one untimed warm-up, and a checksum of the results (`Σ |δ_1|` in m and
 //! `Σ N`) so that the caller can check both sides computed the same.
 
@@ -42,7 +43,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let repeats: usize = repeats.parse()?;
     let options = SweepOptions {
         outputs: if case.bearings().is_some() {
-            Outputs::All
+            // Python's default harmonics=8
+            Outputs::Truncated { harmonics: 8 }
         } else {
             Outputs::Dte
         },
