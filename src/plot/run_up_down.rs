@@ -44,7 +44,7 @@ struct Quantity<'f> {
 /// The runs differ at a speed where they are on different responses: by more than this
 /// share of the larger `|δ₁|`. Where one stable response exists both runs converge to
 /// it to the solver's tolerance (far below), so only coexisting responses pass.
-const DIFFERENT: f64 = 1e-3;
+pub const DIFFERENT: f64 = 1e-3;
 
 /// A jump of a run between two neighbouring speeds of its grid, rpm: `from` on the old
 /// response, `to` on the new one.
