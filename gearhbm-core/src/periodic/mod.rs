@@ -119,12 +119,61 @@ impl Segment {
 pub struct PeriodicFn {
     knots: Vec<f64>,
     segs: Vec<Segment>,
+    /// Where to look for `τ` among the knots (derived from `knots` alone).
+    index: KnotIndex,
+}
+
+/// Buckets of equal width over `[0, 1]` for a function of many knots (a measured table):
+/// entry `b` counts the knots `≤ b/M`, so the knots `≤ τ` number between the entries of
+/// the buckets around `τ` and a search among those few replaces one over all knots. The
+/// time-domain reference evaluates the coefficients at every stage of every step, which
+/// for a table of 10⁵ nodes made the binary search over all knots its largest cost.
+/// Empty (plain binary search) for functions of few knots.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct KnotIndex(Vec<u32>);
+
+/// Functions with more knots than this get a [`KnotIndex`].
+const INDEXED_KNOTS: usize = 64;
+
+impl KnotIndex {
+    fn of(knots: &[f64]) -> Self {
+        let n = knots.len();
+        if n <= INDEXED_KNOTS || u32::try_from(n).is_err() {
+            return KnotIndex::default();
+        }
+        let m = n;
+        let mut counts = Vec::with_capacity(m + 1);
+        let mut c = 0usize;
+        for b in 0..=m {
+            let edge = b as f64 / m as f64;
+            while c < n && knots[c] <= edge {
+                c += 1;
+            }
+            // n fits in u32 (checked above)
+            counts.push(c as u32);
+        }
+        KnotIndex(counts)
+    }
+
+    /// The number of knots `≤ t` (`t` in `[0, 1)`): `knots.partition_point(|k| k <= t)`.
+    fn count_at_most(&self, knots: &[f64], t: f64) -> usize {
+        let m = self.0.len().saturating_sub(1);
+        if m == 0 || !(0.0..1.0).contains(&t) {
+            return knots.partition_point(|k| *k <= t);
+        }
+        // bucket b holds t up to round-off; one bucket either side bounds the count
+        let b = ((t * m as f64) as usize).min(m - 1);
+        let lo = self.0[b.saturating_sub(1)] as usize;
+        let hi = (self.0[(b + 2).min(m)] as usize).min(knots.len());
+        lo + knots[lo..hi].partition_point(|k| *k <= t)
+    }
 }
 
 impl PeriodicFn {
     /// The constant `c`.
     pub fn constant(c: f64) -> Self {
         PeriodicFn {
+            index: KnotIndex::default(),
             knots: alloc::vec![0.0, 1.0],
             segs: alloc::vec![Segment {
                 poly: alloc::vec![c],
@@ -136,6 +185,7 @@ impl PeriodicFn {
     /// `f0(τ) = mod(τ, 1)` (Eq. 4b).
     pub fn sawtooth() -> Self {
         PeriodicFn {
+            index: KnotIndex::default(),
             knots: alloc::vec![0.0, 1.0],
             segs: alloc::vec![Segment {
                 poly: alloc::vec![0.0, 1.0],
@@ -153,6 +203,7 @@ impl PeriodicFn {
             return Self::constant(before);
         }
         PeriodicFn {
+            index: KnotIndex::default(),
             knots: alloc::vec![0.0, at, 1.0],
             segs: alloc::vec![
                 Segment {
@@ -215,7 +266,11 @@ impl PeriodicFn {
         if let Some(k) = knots.last_mut() {
             *k = 1.0;
         }
-        PeriodicFn { knots, segs }
+        PeriodicFn {
+            index: KnotIndex::of(&knots),
+            knots,
+            segs,
+        }
     }
 
     /// Knots `0 = τ_0 < … < τ_m = 1`.
@@ -235,7 +290,7 @@ impl PeriodicFn {
 
     fn locate(&self, tau: f64) -> usize {
         // index j with knots[j] <= tau < knots[j+1]
-        let idx = self.knots.partition_point(|k| *k <= tau);
+        let idx = self.index.count_at_most(&self.knots, tau);
         idx.saturating_sub(1).min(self.segs.len() - 1)
     }
 
@@ -281,7 +336,11 @@ impl PeriodicFn {
                 self.segs[j].shifted(w[0] - self.knots[j])
             });
         }
-        PeriodicFn { knots, segs }
+        PeriodicFn {
+            index: KnotIndex::of(&knots),
+            knots,
+            segs,
+        }
     }
 
     fn zip_with(
@@ -300,6 +359,7 @@ impl PeriodicFn {
         Ok(PeriodicFn {
             knots: a.knots,
             segs,
+            index: a.index,
         })
     }
 
@@ -337,6 +397,7 @@ impl PeriodicFn {
         PeriodicFn {
             knots: self.knots.clone(),
             segs,
+            index: self.index.clone(),
         }
     }
 
@@ -378,6 +439,7 @@ impl PeriodicFn {
         Ok(PeriodicFn {
             knots: self.knots.clone(),
             segs,
+            index: self.index.clone(),
         })
     }
 
@@ -401,6 +463,7 @@ impl PeriodicFn {
         Ok(PeriodicFn {
             knots: self.knots.clone(),
             segs,
+            index: self.index.clone(),
         })
     }
 

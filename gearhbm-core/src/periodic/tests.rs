@@ -130,3 +130,40 @@ fn refine_and_arithmetic() {
     let s = k.add(&PeriodicFn::sawtooth().scaled(2.0));
     assert!((s.eval(0.4) - (k.eval(0.4) + 0.8)).abs() < 1e-14);
 }
+
+/// The knot index finds what a binary search over all knots finds, for knots clustered
+/// and spread (several knots in one bucket, empty buckets), at the knots themselves, at
+/// the bucket edges and in between.
+#[test]
+fn knot_index_counts_as_a_binary_search() {
+    let mut x = 0.123_f64;
+    let mut knots = vec![0.0];
+    for j in 1..500 {
+        x = (x * 9301.0 + 0.49297).fract();
+        // a cluster near 0.3 and a spread elsewhere
+        let k = if j % 3 == 0 { 0.3 + 1e-4 * x } else { x };
+        knots.push(k);
+    }
+    knots.push(1.0);
+    knots.sort_by(f64::total_cmp);
+    knots.dedup();
+    let index = KnotIndex::of(&knots);
+    assert!(
+        !index.0.is_empty(),
+        "more than {INDEXED_KNOTS} knots get an index"
+    );
+    let m = knots.len();
+    let mut probes: Vec<f64> = knots.clone();
+    probes.extend((0..=m).map(|b| b as f64 / m as f64));
+    probes.extend(knots.iter().map(|k| k * (1.0 - 1e-15)));
+    probes.extend(knots.iter().map(|k| (k + 1e-12).min(0.999_999)));
+    probes.extend((0..2000).map(|i| i as f64 / 2000.0));
+    for t in probes.into_iter().filter(|t| (0.0..1.0).contains(t)) {
+        assert_eq!(
+            index.count_at_most(&knots, t),
+            knots.partition_point(|k| *k <= t),
+            "t = {t}"
+        );
+    }
+    assert!(KnotIndex::of(&knots[..10]).0.is_empty());
+}
