@@ -6,6 +6,7 @@
 //! `l_r`. Polynomials cover the stiffness tables, sliding signs, `f0` and their products;
 //! the square-root terms cover the damping `c_i = 2ζ sqrt(k_i m_e)` and its products.
 
+mod cycles;
 mod fourier;
 pub(crate) mod poly;
 mod restricted;

@@ -4,6 +4,7 @@
 
 use num_complex::Complex64;
 
+use super::cycles::cycle_pieces;
 use super::{PeriodicFn, fourier};
 use crate::series::Series;
 
@@ -23,37 +24,22 @@ impl PeriodicFn {
         let omega1 = core::f64::consts::TAU / nu as f64;
         let scale = 1.0 / nu as f64;
         let mut part = alloc::vec![Complex64::new(0.0, 0.0); acc.len()];
-        for &(a, b) in intervals {
-            let (ta, tb) = (a.max(0.0) * nu as f64, b.min(1.0) * nu as f64);
-            if tb <= ta || tb.is_nan() || ta.is_nan() {
-                continue;
-            }
-            let first = libm::floor(ta) as usize;
-            for r in first..nu {
-                let rf = r as f64;
-                if rf >= tb {
-                    break;
-                }
-                let t0 = (ta - rf).max(0.0);
-                let t1 = (tb - rf).min(1.0);
-                if t1 <= t0 {
-                    continue;
-                }
-                let mut j = self.locate(t0);
-                while j < self.segs.len() && self.knots[j] < t1 {
-                    let p0 = t0.max(self.knots[j]);
-                    let p1 = t1.min(self.knots[j + 1]);
-                    if p1 > p0 {
-                        let shift = p0 - self.knots[j];
-                        if shift == 0.0 {
-                            fourier::accumulate(&self.segs[j], rf + p0, p1 - p0, omega1, &mut part);
-                        } else {
-                            let seg = self.segs[j].shifted(shift);
-                            fourier::accumulate(&seg, rf + p0, p1 - p0, omega1, &mut part);
-                        }
+        for (r, t0, t1) in cycle_pieces(intervals, nu) {
+            let rf = r as f64;
+            let mut j = self.locate(t0);
+            while j < self.segs.len() && self.knots[j] < t1 {
+                let p0 = t0.max(self.knots[j]);
+                let p1 = t1.min(self.knots[j + 1]);
+                if p1 > p0 {
+                    let shift = p0 - self.knots[j];
+                    if shift == 0.0 {
+                        fourier::accumulate(&self.segs[j], rf + p0, p1 - p0, omega1, &mut part);
+                    } else {
+                        let seg = self.segs[j].shifted(shift);
+                        fourier::accumulate(&seg, rf + p0, p1 - p0, omega1, &mut part);
                     }
-                    j += 1;
                 }
+                j += 1;
             }
         }
         for (a, p) in acc.iter_mut().zip(&part) {

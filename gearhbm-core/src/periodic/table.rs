@@ -13,6 +13,7 @@
 use alloc::vec::Vec;
 use num_complex::Complex64;
 
+use super::cycles::cycle_pieces;
 use super::fourier::{self, PANEL_PHASE, root_panel};
 use super::{PeriodicFn, RootTerm, Segment, poly};
 use crate::series::Series;
@@ -136,56 +137,41 @@ impl FourierTable {
         let mut part = alloc::vec![zero; m];
         let mut cycle = alloc::vec![zero; m];
         let (mut i0, mut i1) = (alloc::vec![zero; m], alloc::vec![zero; m]);
-        for &(a, b) in intervals {
-            let (ta, tb) = (a.max(0.0) * nu as f64, b.min(1.0) * nu as f64);
-            if tb <= ta || tb.is_nan() || ta.is_nan() {
-                continue;
-            }
-            let first = libm::floor(ta) as usize;
-            for r in first..nu {
-                let rf = r as f64;
-                if rf >= tb {
-                    break;
-                }
-                let t0 = (ta - rf).max(0.0);
-                let t1 = (tb - rf).min(1.0);
-                if t1 <= t0 {
-                    continue;
-                }
-                cycle.fill(zero);
-                let mut j = self.knots.partition_point(|k| *k <= t0).saturating_sub(1);
-                while j < self.segs.len() && self.knots[j] < t1 {
-                    let k0 = self.knots[j];
-                    let len = self.knots[j + 1] - k0;
-                    let p0 = t0.max(k0);
-                    let p1 = t1.min(self.knots[j + 1]);
-                    if p1 > p0 {
-                        let st = &self.segs[j];
-                        if st.poly.iter().any(|c| *c != 0.0) {
-                            let seg = Segment {
-                                poly: poly::shift(&st.poly, p0 - k0),
-                                roots: Vec::new(),
-                            };
-                            // cycle offset r enters through the phase below
-                            fourier::accumulate(&seg, p0, p1 - p0, self.omega1, &mut cycle);
-                        }
-                        for rt in &st.roots {
-                            rt.integral(p1 - k0, len, k0, self.omega1, self.h, &mut i1);
-                            rt.integral(p0 - k0, len, k0, self.omega1, self.h, &mut i0);
-                            for ((c, x1), x0) in cycle.iter_mut().zip(&i1).zip(&i0) {
-                                *c += x1 - x0;
-                            }
+        for (r, t0, t1) in cycle_pieces(intervals, nu) {
+            let rf = r as f64;
+            cycle.fill(zero);
+            let mut j = self.knots.partition_point(|k| *k <= t0).saturating_sub(1);
+            while j < self.segs.len() && self.knots[j] < t1 {
+                let k0 = self.knots[j];
+                let len = self.knots[j + 1] - k0;
+                let p0 = t0.max(k0);
+                let p1 = t1.min(self.knots[j + 1]);
+                if p1 > p0 {
+                    let st = &self.segs[j];
+                    if st.poly.iter().any(|c| *c != 0.0) {
+                        let seg = Segment {
+                            poly: poly::shift(&st.poly, p0 - k0),
+                            roots: Vec::new(),
+                        };
+                        // cycle offset r enters through the phase below
+                        fourier::accumulate(&seg, p0, p1 - p0, self.omega1, &mut cycle);
+                    }
+                    for rt in &st.roots {
+                        rt.integral(p1 - k0, len, k0, self.omega1, self.h, &mut i1);
+                        rt.integral(p0 - k0, len, k0, self.omega1, self.h, &mut i0);
+                        for ((c, x1), x0) in cycle.iter_mut().zip(&i1).zip(&i0) {
+                            *c += x1 - x0;
                         }
                     }
-                    j += 1;
                 }
-                // e^{−iω_n r}: the table integrates in the base cycle's τ
-                let step = Complex64::from_polar(1.0, -self.omega1 * rf);
-                let mut z = Complex64::new(scale, 0.0);
-                for (pq, c) in part.iter_mut().zip(&cycle) {
-                    *pq += c * z;
-                    z *= step;
-                }
+                j += 1;
+            }
+            // e^{−iω_n r}: the table integrates in the base cycle's τ
+            let step = Complex64::from_polar(1.0, -self.omega1 * rf);
+            let mut z = Complex64::new(scale, 0.0);
+            for (pq, c) in part.iter_mut().zip(&cycle) {
+                *pq += c * z;
+                z *= step;
             }
         }
         for (a, p) in acc.iter_mut().zip(&part) {
