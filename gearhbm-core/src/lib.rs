@@ -74,6 +74,7 @@ pub mod hbm;
 pub mod limits;
 #[cfg(feature = "alloc")]
 pub mod loads;
+pub mod lu;
 #[cfg(feature = "alloc")]
 pub mod mesh_stiffness;
 #[cfg(feature = "alloc")]

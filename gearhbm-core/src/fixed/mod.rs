@@ -28,11 +28,10 @@
 //! `S = 1` form of the paper's Eq. 4a (`N = 1` gives Eq. 10a–10c).
 
 mod gear;
-pub mod lu;
 pub mod paper;
 
+pub use crate::lu::{SingularMatrix, lu_solve};
 pub use gear::*;
-pub use lu::{SingularMatrix, lu_solve};
 
 /// Orders for which `method = "fixed"` is compiled in.
 pub const BUILT_IN_ORDERS: &[usize] = &[1, 2, 3, 4, 5, 6, 7, 8];

@@ -6,11 +6,11 @@ use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result};
-use crate::fixed::lu::lu_solve_rows;
+use crate::lu::lu_solve_rows;
 
-pub use crate::fixed::lu::MIN_RCOND;
+pub use crate::lu::MIN_RCOND;
 
-/// Solves `A x = b` by the one LU of the crate ([`crate::fixed::lu::lu_solve_rows`]:
+/// Solves `A x = b` by the one LU of the crate ([`crate::lu::lu_solve_rows`]:
 /// partial pivoting, refused below [`MIN_RCOND`] by its estimated reciprocal condition
 /// number, the same criterion as the fixed-order path); `what` names the matrix in the
 /// error.

@@ -1,8 +1,10 @@
-//! The one dense LU of gearhbm, with its one singularity criterion: row-major, in place,
-//! no allocation, `no_std`. The generated fixed-order solvers call it on stack arrays
+//! The dense LU of every harmonic-balance solve, with its one singularity criterion:
+//! row-major, in place, no allocation, `no_std`. The generated fixed-order solvers call it on stack arrays
 //! ([`lu_solve`]), the run-time harmonic balance on its `K_h` and Jacobians
 //! ([`crate::hbm::linsolve::solve_checked`]), so a speed is refused as singular by the
-//! same rule whichever path solves it.
+//! same rule whichever path solves it. (The time-domain integrator's stage systems, a
+//! few unknowns factored once for several right-hand sides, keep their own small LU in
+//! `time`.)
 //!
 //! Written here rather than taken from nalgebra so that the generated solvers need
 //! nothing but `core` (no `libm` feature wiring, no `SMatrix` in the generated API) and
