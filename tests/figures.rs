@@ -315,30 +315,8 @@ fn figure1_and_accuracy_are_well_formed() {
 #[test]
 fn figures_command_draws_every_figure() {
     let dir = std::env::temp_dir().join(format!("gearhbm-figures-{}", std::process::id()));
-    let out = bin()
-        .args([
-            "figures",
-            CASE,
-            "--steps",
-            "3",
-            "--time-steps",
-            "2",
-            "--sixdof-steps",
-            "2",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = support::figures_quick(Path::new(CASE), &[], 3, &dir);
     assert!(!text.contains("skipped"), "{text}");
-    assert!(out.stderr.is_empty(), "no progress bar with --quiet");
     for stem in [
         "fig1_stiffness_friction",
         "fig3_time_history",

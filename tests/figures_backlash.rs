@@ -81,28 +81,7 @@ fn jump(run: &[(f64, f64)]) -> (f64, f64, f64) {
 )]
 fn backlash_figures_agree_with_solve_continue_and_the_folds() {
     let dir = out_dir("fig");
-    let out = bin()
-        .args([
-            "figures",
-            CASE,
-            "--steps",
-            "40",
-            "--time-steps",
-            "2",
-            "--sixdof-steps",
-            "2",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = support::figures_quick(Path::new(CASE), &[], 40, &dir);
     assert!(!text.contains("skipped"), "{text}");
     for stem in ["fig4_mesh_orders", "fig_run_up_down"] {
         for ext in ["svg", "csv"] {
@@ -246,29 +225,7 @@ fn without_contact_loss_the_run_figure_is_skipped() {
         &text.replacen(from, "damping_ratio = 0.25", 1),
     );
     let dir = out_dir("damped");
-    let out = bin()
-        .arg("figures")
-        .arg(&case)
-        .args([
-            "--backlash=1e-4",
-            "--steps",
-            "20",
-            "--time-steps",
-            "2",
-            "--sixdof-steps",
-            "2",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = support::figures_quick(&case, &["--backlash=1e-4"], 20, &dir);
     assert!(
         text.contains(
             "skipped run-up/run-down (backlash model): the linear solution keeps contact"

@@ -41,3 +41,38 @@ pub fn assert_refused(name: &str, out: &Output, needle: &str) {
         "{name}: message {stderr:?} does not contain {needle:?}"
     );
 }
+
+/// Runs `gearhbm figures <case> <extra…> --steps <steps>` with the fewest time-history and
+/// 6DOF steps, quietly, into `dir`; asserts success and returns stdout (the list of
+/// figures written and skipped).
+#[track_caller]
+pub fn figures_quick(
+    case: &std::path::Path,
+    extra: &[&str],
+    steps: u32,
+    dir: &std::path::Path,
+) -> String {
+    let out = bin()
+        .arg("figures")
+        .arg(case)
+        .args(extra)
+        .args(["--steps", &steps.to_string()])
+        .args([
+            "--time-steps",
+            "2",
+            "--sixdof-steps",
+            "2",
+            "--quiet",
+            "--out",
+        ])
+        .arg(dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty(), "no progress bar with --quiet");
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
