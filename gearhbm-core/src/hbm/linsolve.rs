@@ -20,10 +20,10 @@ pub fn solve_checked(a: DMatrix<f64>, b: &DVector<f64>, what: &str) -> Result<DV
         return Err(Error::invalid(what, "the matrix has non-finite entries"));
     }
     // nalgebra stores columns; the transpose's storage is the rows of `a`
-    let mut rows: Vec<f64> = a.transpose().as_slice().to_vec();
+    let mut rows = a.transpose();
     let mut x: Vec<f64> = b.iter().copied().collect();
     let mut probe = vec![0.0; n];
-    lu_solve_rows(&mut rows, &mut x, &mut probe).map_err(|e| Error::Singular {
+    lu_solve_rows(rows.as_mut_slice(), &mut x, &mut probe).map_err(|e| Error::Singular {
         what: String::from(what),
         rcond: e.rcond,
     })?;

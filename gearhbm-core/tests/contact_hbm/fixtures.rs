@@ -6,35 +6,8 @@ use gearhbm_core::geometry::PairInput;
 use gearhbm_core::model::{GearInput, GearModel};
 use gearhbm_core::stiffness::StiffnessInput;
 
-/// `examples/cases/nasa-like.toml`.
-fn nasa_like_input() -> GearInput {
-    GearInput {
-        pair: PairInput {
-            pinion_teeth: 28,
-            gear_teeth: 28,
-            base_radius_pinion: 0.04176934,
-            base_radius_gear: 0.04176934,
-            outside_radius_pinion: 0.047625,
-            outside_radius_gear: 0.047625,
-            center_distance: 0.0889,
-            pressure_angle: 20f64.to_radians(),
-        },
-        inertia_pinion: 2.0e-4,
-        inertia_gear: 2.0e-4,
-        torque_pinion: 62.14,
-        torque_gear: None,
-        friction_coefficient: 0.04,
-        damping_ratio: 0.05,
-        stiffness: StiffnessInput::Profile {
-            rho: vec![0.0, 0.1, 0.3, 0.64, 1.0, 1.34, 1.54, 1.64],
-            k: vec![1.5e7, 4.0e7, 8.0e7, 9.5e7, 9.5e7, 8.0e7, 4.0e7, 1.5e7],
-        },
-        static_error: None,
-    }
-}
-
 pub fn nasa_like() -> GearModel {
-    GearModel::new(&nasa_like_input()).unwrap()
+    GearModel::new(&crate::common::nasa_input()).unwrap()
 }
 
 /// An unequal pair (25/40 teeth, module 3 mm, unequal inertias, so the friction factor

@@ -3,6 +3,8 @@
 //! against it ([`reference`]) and the convergence with the order ([`convergence`]).
 //! The heavy ones run in `--release` only.
 
+#[path = "../common/mod.rs"]
+mod common;
 mod convergence;
 mod fixtures;
 mod reference;
