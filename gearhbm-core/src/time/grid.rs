@@ -50,12 +50,15 @@ impl Map {
     }
 }
 
-/// One Runge–Kutta step: the piece's map and the `u` interval.
+/// One Runge–Kutta step: the piece's map, the `u` interval, and the step rule's rate
+/// `max(ρ_seg, π·H, 1/max_step)` of its segment (so `τ`-length × rate is the step's
+/// `hρ` of the error bound of [`ShootingOptions`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Step {
     pub map: Map,
     pub u0: f64,
     pub u1: f64,
+    pub rate: f64,
 }
 
 impl Step {
@@ -149,8 +152,8 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
     let harmonic_rate = PI * opts.harmonics as f64;
     let floor_rate = 1.0 / opts.max_step;
 
-    // Plan: per sub-segment (a, b, left sqrt, right sqrt, h).
-    let mut plan: Vec<(f64, f64, bool, bool, f64)> = Vec::new();
+    // Plan: per sub-segment (a, b, left sqrt, right sqrt, h, rate).
+    let mut plan: Vec<(f64, f64, bool, bool, f64, f64)> = Vec::new();
     let mut marks_at: Vec<usize> = Vec::new(); // plan index whose end is each extra point
     let mut next_extra = 0;
     for seg in 0..bounds.len() - 1 {
@@ -182,7 +185,7 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
                 None
             };
             let end = cut.unwrap_or(hi);
-            plan.push((start, end, sl && first, sr && cut.is_none(), h));
+            plan.push((start, end, sl && first, sr && cut.is_none(), h, rate));
             first = false;
             if let Some(c) = cut {
                 marks_at.push(plan.len() - 1);
@@ -197,7 +200,7 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
     // Count before allocating.
     let min = opts.min_steps_per_segment as f64;
     let mut total = 0.0;
-    for &(lo, hi, sl, sr, h) in &plan {
+    for &(lo, hi, sl, sr, h, _) in &plan {
         total += (libm::ceil((hi - lo) / h)).max(min)
             + if sl || sr {
                 2.0 * SQRT_ZONE_STEPS + min
@@ -218,7 +221,7 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
 
     let mut steps = Vec::with_capacity(total as usize + 1);
     let mut plan_end = Vec::with_capacity(plan.len());
-    for &(lo, hi, sl, sr, h) in &plan {
+    for &(lo, hi, sl, sr, h, rate) in &plan {
         let len = hi - lo;
         let zmax = if sl && sr { 0.5 * len } else { len };
         let zl = if sl {
@@ -233,7 +236,12 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
         };
         let zone_steps = |z: f64| (libm::ceil(2.0 * z / h).max(min).max(2.0)) as usize;
         if sl {
-            push_uniform(&mut steps, Map::SqrtLeft { a: lo, len: zl }, zone_steps(zl));
+            push_uniform(
+                &mut steps,
+                Map::SqrtLeft { a: lo, len: zl },
+                zone_steps(zl),
+                rate,
+            );
         }
         let mid = len - zl - zr;
         if mid > 1e-12 * len {
@@ -246,6 +254,7 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
                     len: mid,
                 },
                 m,
+                rate,
             );
         }
         if sr {
@@ -253,6 +262,7 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
                 &mut steps,
                 Map::SqrtRight { b: hi, len: zr },
                 zone_steps(zr),
+                rate,
             );
         }
         plan_end.push(steps.len() - 1);
@@ -261,7 +271,7 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
     Ok(Grid { steps, marks })
 }
 
-fn push_uniform(steps: &mut Vec<Step>, map: Map, m: usize) {
+fn push_uniform(steps: &mut Vec<Step>, map: Map, m: usize, rate: f64) {
     let du = 1.0 / m as f64;
     for k in 0..m {
         let u1 = if k + 1 == m { 1.0 } else { (k + 1) as f64 * du };
@@ -269,6 +279,7 @@ fn push_uniform(steps: &mut Vec<Step>, map: Map, m: usize) {
             map,
             u0: k as f64 * du,
             u1,
+            rate,
         });
     }
 }

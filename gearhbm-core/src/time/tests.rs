@@ -557,7 +557,9 @@ fn timing() {
 }
 
 /// The reduced stepper of second-order equations equals the general one to round-off,
-/// on smooth (Mathieu), piecewise-constant (Meissner) and square-root-end coefficients.
+/// on smooth (Mathieu), piecewise-constant (Meissner) and square-root-end coefficients,
+/// and on a Mathieu equation cut into 600 segments, whose short steps the reduced
+/// stepper integrates with fewer stages (the general one keeps all eight).
 #[test]
 fn second_order_stepper_equals_the_general_one() {
     let bounds = [0.0, 0.3, 0.65, 1.0];
@@ -578,10 +580,12 @@ fn second_order_stepper_equals_the_general_one() {
     };
     let mut with_root = Sys::new(2, vec![0.3], &root);
     with_root.sqrt = vec![(false, true), (true, false)];
+    let fine: Vec<f64> = (1..600).map(|j| j as f64 / 600.0).collect();
     let systems = [
         Sys::new(2, vec![0.3, 0.65], &meissner),
         Sys::new(2, vec![], &mathieu_sys),
         with_root,
+        Sys::new(2, fine, &mathieu_sys),
     ];
     for (i, sys) in systems.iter().enumerate() {
         for opts in [ShootingOptions::default(), fixed_steps(5)] {
