@@ -5,6 +5,7 @@ use alloc::vec::Vec;
 use num_complex::Complex64;
 
 use super::Segment;
+use super::exponentials::add_exponentials;
 use crate::quadrature::gauss_legendre;
 
 /// Phase change `ω Δx` allowed in one quadrature panel. A 16-point Gauss–Legendre rule
@@ -143,18 +144,23 @@ pub(crate) fn transform(knots: &[f64], segs: &[Segment], h: usize) -> Vec<Comple
     }
     jumps(knots, segs, &lens, &steep, &mut acc);
     let mut rules = Rules::default();
+    let mut points = Points::default();
+    let omega1 = core::f64::consts::TAU;
     for (j, s) in segs.iter().enumerate() {
         for root in &s.roots {
             accumulate_root(
                 root,
                 knots[j],
                 lens[j],
-                core::f64::consts::TAU,
+                omega1,
                 &mut acc,
                 &mut rules,
+                &mut points,
             );
         }
+        points.flush_if_full(omega1, &mut acc);
     }
+    points.flush(omega1, &mut acc);
     acc
 }
 
@@ -165,12 +171,14 @@ const STEEP: f64 = 1e3;
 /// `Σ_{m ≥ k} |a_m| m!/(m−k)! len^{m−k}`: a bound of `|p^{(k)}|` on `[0, len]`.
 fn bound(p: &[f64], len: f64, k: usize) -> f64 {
     let mut s = 0.0;
+    let mut len_power = 1.0; // len^{m−k}
     for (m, a) in p.iter().enumerate().skip(k) {
         let mut f = 1.0;
         for i in (m - k + 1)..=m {
             f *= i as f64;
         }
-        s += a.abs() * f * libm::pow(len, (m - k) as f64);
+        s += a.abs() * f * len_power;
+        len_power *= len;
     }
     s
 }
@@ -198,10 +206,6 @@ fn derivatives(p: &[f64], x: f64, out: &mut [f64]) {
     }
 }
 
-/// Harmonics between re-synchronisations of the exponential recurrence with an exactly
-/// reduced phase (keeps the recurrence's round-off below `64 ε`).
-const RESYNC: usize = 64;
-
 /// The knot sum of [`transform`] for `n ≥ 1` (steep segments count as zero).
 fn jumps(knots: &[f64], segs: &[Segment], lens: &[f64], steep: &[bool], acc: &mut [Complex64]) {
     let h = acc.len().saturating_sub(1);
@@ -215,52 +219,36 @@ fn jumps(knots: &[f64], segs: &[Segment], lens: &[f64], steep: &[bool], acc: &mu
         .max()
         .unwrap_or(0)
         .saturating_sub(1);
-    let inv_w: Vec<f64> = (0..=h)
-        .map(|n| {
-            if n == 0 {
-                0.0
-            } else {
-                1.0 / (core::f64::consts::TAU * n as f64)
-            }
-        })
-        .collect();
-    let mut right = alloc::vec![0.0; deg + 1];
-    let mut left = alloc::vec![0.0; deg + 1];
-    let mut jump = alloc::vec![0.0; deg + 1];
+    let d = deg + 1;
+    let mut right = alloc::vec![0.0; d];
+    let mut left = alloc::vec![0.0; d];
     let empty: &[f64] = &[];
     let poly = |j: usize| if steep[j] { empty } else { &segs[j].poly[..] };
+    // the knots with a jump in some derivative, and the jumps [f^{(k)}]_j
+    let mut taus = Vec::new();
+    let mut weights = Vec::new();
     for (j, &tau) in knots.iter().enumerate().take(m) {
         let prev = if j == 0 { m - 1 } else { j - 1 };
         derivatives(poly(j), 0.0, &mut right);
         derivatives(poly(prev), lens[prev], &mut left);
-        let mut any = false;
-        for k in 0..=deg {
-            jump[k] = right[k] - left[k];
-            any |= jump[k] != 0.0;
-        }
-        if !any {
+        if right.iter().zip(&left).all(|(r, l)| r == l) {
             continue;
         }
-        let step = Complex64::from_polar(1.0, -core::f64::consts::TAU * tau);
-        let mut e = step;
-        for n in 1..=h {
-            if n % RESYNC == 0 {
-                let phase = libm::fmod(tau * n as f64, 1.0);
-                e = Complex64::from_polar(1.0, -core::f64::consts::TAU * phase);
-            }
-            // Σ_k J_k z^{k+1}, z = 1/(iω) = −i/ω, by Horner
-            let w = inv_w[n];
-            let (mut re, mut im) = (jump[deg], 0.0);
-            for k in (0..deg).rev() {
-                // (re + i im)(−i w) = im w − i re w
-                let (r, i) = (im * w, -re * w);
-                re = r + jump[k];
-                im = i;
-            }
-            let t = Complex64::new(im * w, -re * w);
-            acc[n] += t * e;
-            e *= step;
+        taus.push(tau);
+        weights.extend(right.iter().zip(&left).map(|(r, l)| r - l));
+    }
+    // S_k[n] = Σ_j [f^{(k)}]_j e^{−iω_n τ_j}
+    let mut sums = alloc::vec![Complex64::new(0.0, 0.0); d * (h + 1)];
+    add_exponentials(&mut sums, d, core::f64::consts::TAU, &taus, &weights);
+    for (n, a) in acc.iter_mut().enumerate().skip(1) {
+        // Σ_k S_k z^{k+1}, z = 1/(iω_n) = −i/ω_n, by Horner
+        let z = Complex64::new(0.0, -1.0 / (core::f64::consts::TAU * n as f64));
+        let row = &sums[n * d..(n + 1) * d];
+        let mut t = Complex64::new(0.0, 0.0);
+        for sk in row.iter().rev() {
+            t = (t + sk) * z;
         }
+        *a += t;
     }
 }
 
@@ -300,9 +288,11 @@ pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, omega1: f64, acc: 
     let mut moments = Vec::new();
     accumulate_poly(&seg.poly, start, len, omega1, acc, &mut moments);
     let mut rules = Rules::default();
+    let mut points = Points::default();
     for root in &seg.roots {
-        accumulate_root(root, start, len, omega1, acc, &mut rules);
+        accumulate_root(root, start, len, omega1, acc, &mut rules, &mut points);
     }
+    points.flush(omega1, acc);
 }
 
 /// Most points of the direct Gauss–Legendre rule on a short square-root segment.
@@ -310,10 +300,32 @@ const DIRECT_MAX_POINTS: usize = 16;
 /// Target relative error of one segment's quadrature.
 const DIRECT_TOLERANCE: f64 = 1e-17;
 
-/// Gauss–Legendre rules on `[0, 1]` by point count, computed once per transform.
-#[derive(Default)]
+/// Gauss–Legendre rules on `[0, 1]` by point count, computed once per transform, and
+/// the point-count independent logarithms of [`direct_points`]'s bounds.
 struct Rules {
     rules: Vec<Option<(Vec<f64>, Vec<f64>)>>,
+    /// `ln((P!)⁴ / ((2P+1) ((2P)!)³))` for `P = 0..=DIRECT_MAX_POINTS`.
+    ln_osc: [f64; DIRECT_MAX_POINTS + 1],
+    /// `ln DIRECT_TOLERANCE`.
+    ln_tol: f64,
+}
+
+impl Default for Rules {
+    fn default() -> Self {
+        let mut ln_osc = [0.0; DIRECT_MAX_POINTS + 1];
+        let mut lgp = 0.0; // ln P!
+        let mut lg2p = 0.0; // ln (2P)!
+        for (p, c) in ln_osc.iter_mut().enumerate().skip(1) {
+            lgp += libm::log(p as f64);
+            lg2p += libm::log((2 * p - 1) as f64) + libm::log((2 * p) as f64);
+            *c = 4.0 * lgp - libm::log((2 * p + 1) as f64) - 3.0 * lg2p;
+        }
+        Rules {
+            rules: Vec::new(),
+            ln_osc,
+            ln_tol: libm::log(DIRECT_TOLERANCE),
+        }
+    }
 }
 
 impl Rules {
@@ -333,7 +345,7 @@ impl Rules {
 /// an end gives `ρ = t + sqrt(t² − 1)`, `t = 1 + 2d/len`) the error decays as `ρ^{−2P}`;
 /// for `e^{−iωx}` it is at most `(ω len)^{2P} (P!)⁴ / ((2P+1) ((2P)!)³)` relative to
 /// `len`. The polynomial `q` (degree ≤ 2) costs one more point.
-fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64) -> Option<usize> {
+fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64, rules: &Rules) -> Option<usize> {
     let [l0, l1] = lin;
     let end = l0 + l1 * len;
     if !(l0 > 0.0 && end > 0.0) {
@@ -343,21 +355,14 @@ fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64) -> Option<usi
     let d = if zero < 0.0 { -zero } else { zero - len };
     let t = 1.0 + 2.0 * d / len;
     let rho = t + libm::sqrt(t * t - 1.0);
-    let ln_tol = libm::log(DIRECT_TOLERANCE);
+    let ln_rho = libm::log(rho);
     let phase = wmax * len;
-    let mut lgp = 0.0; // ln P!
-    let mut lg2p = 0.0; // ln (2P)!
-    for p in 1..=DIRECT_MAX_POINTS {
-        lgp += libm::log(p as f64);
-        lg2p += libm::log((2 * p - 1) as f64) + libm::log((2 * p) as f64);
-        if p < 2 + deg_q {
-            continue;
-        }
-        let sqrt_ok = -2.0 * p as f64 * libm::log(rho) <= ln_tol;
+    let ln_phase = if phase > 0.0 { libm::log(phase) } else { 0.0 };
+    let ln_tol = rules.ln_tol;
+    for p in (2 + deg_q)..=DIRECT_MAX_POINTS {
+        let sqrt_ok = -2.0 * p as f64 * ln_rho <= ln_tol;
         let osc = if phase > 0.0 {
-            2.0 * p as f64 * libm::log(phase) + 4.0 * lgp
-                - libm::log((2 * p + 1) as f64)
-                - 3.0 * lg2p
+            2.0 * p as f64 * ln_phase + rules.ln_osc[p]
         } else {
             f64::NEG_INFINITY
         };
@@ -368,6 +373,37 @@ fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64) -> Option<usi
     None
 }
 
+/// Quadrature points `τ` and weights waiting to be summed for every harmonic at once by
+/// [`add_exponentials`] (many points per call keep its four chains busy).
+#[derive(Default)]
+struct Points {
+    taus: Vec<f64>,
+    weights: Vec<f64>,
+}
+
+/// Points gathered before they are summed: bounds the buffer, long enough for the
+/// per-call overhead not to count.
+const POINTS_PER_FLUSH: usize = 4096;
+
+impl Points {
+    fn push(&mut self, tau: f64, weight: f64) {
+        self.taus.push(tau);
+        self.weights.push(weight);
+    }
+
+    fn flush(&mut self, omega1: f64, acc: &mut [Complex64]) {
+        add_exponentials(acc, 1, omega1, &self.taus, &self.weights);
+        self.taus.clear();
+        self.weights.clear();
+    }
+
+    fn flush_if_full(&mut self, omega1: f64, acc: &mut [Complex64]) {
+        if self.taus.len() >= POINTS_PER_FLUSH {
+            self.flush(omega1, acc);
+        }
+    }
+}
+
 /// Quadrature for `q(x) sqrt(l0 + l1 x)` on `[0, len)`.
 ///
 /// A short segment whose radicand stays away from zero (every segment of a finely
@@ -375,7 +411,8 @@ fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64) -> Option<usi
 /// take the substitution `u = sqrt(l0 + l1 x)`, which makes the integrand
 /// `q(x(u)) u · (2u/l1) e^{−iω x(u)}` smooth even where the radicand vanishes at an end
 /// (a stiffness falling linearly to zero), where plain quadrature in `x` would converge
-/// only algebraically, on panels of bounded phase.
+/// only algebraically, on panels of bounded phase. The points go to `points`; the
+/// polynomial case of a constant radicand goes to `acc` directly.
 fn accumulate_root(
     root: &super::RootTerm,
     start: f64,
@@ -383,6 +420,7 @@ fn accumulate_root(
     omega1: f64,
     acc: &mut [Complex64],
     rules: &mut Rules,
+    points: &mut Points,
 ) {
     let [l0, l1] = root.lin;
     let hmax = acc.len().saturating_sub(1) as f64;
@@ -400,21 +438,13 @@ fn accumulate_root(
         );
         return;
     }
-    let add = |acc: &mut [Complex64], weight: f64, tau: f64| {
-        let step = Complex64::from_polar(1.0, -omega1 * tau);
-        let mut z = Complex64::new(weight, 0.0);
-        for a in acc.iter_mut() {
-            *a += z;
-            z *= step;
-        }
-    };
     let deg_q = root.poly.len().saturating_sub(1);
-    if let Some(p) = direct_points(root.lin, deg_q, len, wmax) {
+    if let Some(p) = direct_points(root.lin, deg_q, len, wmax, rules) {
         let (gx, gw) = rules.get(p);
         for (x01, w01) in gx.iter().zip(gw) {
             let x = len * x01;
             let v = super::poly::eval(&root.poly, x) * libm::sqrt(l0 + l1 * x);
-            add(acc, w01 * len * v, start + x);
+            points.push(start + x, w01 * len * v);
         }
         return;
     }
@@ -427,8 +457,27 @@ fn accumulate_root(
     let du = (ub - ua) / panels as f64;
     for p in 0..panels {
         let u0 = ua + du * p as f64;
-        root_panel(root, start, omega1, u0, u0 + du, acc);
+        let (taus, weights) = panel_nodes(root, start, u0, u0 + du);
+        for (t, w) in taus.iter().zip(&weights) {
+            points.push(*t, *w);
+        }
     }
+}
+
+/// The points `τ = start + x(u)` and weights of one 16-point Gauss–Legendre panel in `u`
+/// over `[u0, u1]` for `∫ q(x(u)) u (2u/l1) e^{−iω (start + x(u))} du`, `x = (u² − l0)/l1`.
+fn panel_nodes(root: &super::RootTerm, start: f64, u0: f64, u1: f64) -> ([f64; 16], [f64; 16]) {
+    let [l0, l1] = root.lin;
+    let du = u1 - u0;
+    let mut taus = [0.0; 16];
+    let mut weights = [0.0; 16];
+    for (j, (x01, w01)) in GL16_X.iter().zip(&GL16_W).enumerate() {
+        let u = u0 + du * x01;
+        let x = (u * u - l0) / l1;
+        weights[j] = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
+        taus[j] = start + x;
+    }
+    (taus, weights)
 }
 
 /// Adds `∫_{u0}^{u1} q(x(u)) u (2u/l1) e^{−iω_n (start + x(u))} du` with `x = (u² − l0)/l1`
@@ -442,19 +491,8 @@ pub(super) fn root_panel(
     u1: f64,
     acc: &mut [Complex64],
 ) {
-    let [l0, l1] = root.lin;
-    let du = u1 - u0;
-    for (x01, w01) in GL16_X.iter().zip(&GL16_W) {
-        let u = u0 + du * x01;
-        let x = (u * u - l0) / l1;
-        let weight = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
-        let step = Complex64::from_polar(1.0, -omega1 * (start + x));
-        let mut z = Complex64::new(weight, 0.0);
-        for a in acc.iter_mut() {
-            *a += z;
-            z *= step;
-        }
-    }
+    let (taus, weights) = panel_nodes(root, start, u0, u1);
+    add_exponentials(acc, 1, omega1, &taus, &weights);
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@
 //! the square-root terms cover the damping `c_i = 2ζ sqrt(k_i m_e)` and its products.
 
 mod cycles;
+mod exponentials;
 mod fourier;
 pub(crate) mod poly;
 mod restricted;
@@ -77,25 +78,24 @@ impl Segment {
         }
     }
 
+    /// `self · other`: the polynomial product, the cross terms `p · q sqrt(l)` (merged
+    /// by radicand as [`Segment::add`] merges them) and `q_a q_b l` for two roots of the
+    /// same radicand, built in place (one allocation per polynomial).
     fn mul(&self, other: &Segment) -> Result<Segment> {
-        let mut out = Segment {
-            poly: poly::mul(&self.poly, &other.poly),
-            roots: Vec::new(),
-        };
-        let cross = |p: &[f64], rs: &[RootTerm]| -> Segment {
-            Segment {
-                poly: Vec::new(),
-                roots: rs
-                    .iter()
-                    .map(|r| RootTerm {
+        let mut out_poly = poly::mul(&self.poly, &other.poly);
+        let mut roots: Vec<RootTerm> = Vec::with_capacity(self.roots.len() + other.roots.len());
+        for (p, rs) in [(&self.poly, &other.roots), (&other.poly, &self.roots)] {
+            for r in rs {
+                let q = poly::mul(p, &r.poly);
+                match roots.iter_mut().find(|x| x.lin == r.lin) {
+                    Some(x) => x.poly = poly::add(&x.poly, &q),
+                    None => roots.push(RootTerm {
                         lin: r.lin,
-                        poly: poly::mul(p, &r.poly),
-                    })
-                    .collect(),
+                        poly: q,
+                    }),
+                }
             }
-        };
-        out = out.add(&cross(&self.poly, &other.roots));
-        out = out.add(&cross(&other.poly, &self.roots));
+        }
         for a in &self.roots {
             for b in &other.roots {
                 if a.lin != b.lin {
@@ -106,10 +106,13 @@ impl Segment {
                 }
                 // sqrt(l) · sqrt(l) = l
                 let p = poly::mul(&poly::mul(&a.poly, &b.poly), &a.lin);
-                out.poly = poly::add(&out.poly, &p);
+                out_poly = poly::add(&out_poly, &p);
             }
         }
-        Ok(out)
+        Ok(Segment {
+            poly: out_poly,
+            roots,
+        })
     }
 }
 
@@ -322,21 +325,10 @@ impl PeriodicFn {
     /// one pass over both lists.
     pub fn refined(&self, extra: &[f64]) -> Self {
         let knots = merge_knots(&self.knots, extra);
-        let mut segs = Vec::with_capacity(knots.len() - 1);
-        let mut j = 0;
-        let last = self.segs.len() - 1;
-        for w in knots.windows(2) {
-            let mid = 0.5 * (w[0] + w[1]);
-            // the segment containing `mid` (the midpoints increase, so j only moves on)
-            while j < last && self.knots[j + 1] <= mid {
-                j += 1;
-            }
-            segs.push(if w[0] == self.knots[j] {
-                self.segs[j].clone()
-            } else {
-                self.segs[j].shifted(w[0] - self.knots[j])
-            });
-        }
+        let segs = self
+            .pieces_on(&knots)
+            .map(alloc::borrow::Cow::into_owned)
+            .collect();
         PeriodicFn {
             index: KnotIndex::of(&knots),
             knots,
@@ -344,23 +336,46 @@ impl PeriodicFn {
         }
     }
 
+    /// The pieces of `self` on the intervals of `knots` (a refinement of `self.knots`):
+    /// a piece that starts at one of `self`'s knots is borrowed, one that starts inside a
+    /// segment is that segment shifted.
+    fn pieces_on<'a>(
+        &'a self,
+        knots: &'a [f64],
+    ) -> impl Iterator<Item = alloc::borrow::Cow<'a, Segment>> + 'a {
+        let mut j = 0;
+        let last = self.segs.len() - 1;
+        knots.windows(2).map(move |w| {
+            let mid = 0.5 * (w[0] + w[1]);
+            // the segment containing `mid` (the midpoints increase, so j only moves on)
+            while j < last && self.knots[j + 1] <= mid {
+                j += 1;
+            }
+            if w[0] == self.knots[j] {
+                alloc::borrow::Cow::Borrowed(&self.segs[j])
+            } else {
+                alloc::borrow::Cow::Owned(self.segs[j].shifted(w[0] - self.knots[j]))
+            }
+        })
+    }
+
     fn zip_with(
         &self,
         other: &Self,
         f: impl Fn(&Segment, &Segment) -> Result<Segment>,
     ) -> Result<Self> {
-        let a = self.refined(&other.knots);
-        let b = other.refined(&a.knots);
-        let segs = a
-            .segs
-            .iter()
-            .zip(&b.segs)
-            .map(|(x, y)| f(x, y))
+        // the knots of `self.refined(&other.knots)` and of `other` refined to those
+        let knots = merge_knots(&self.knots, &other.knots);
+        let knots_b = merge_knots(&other.knots, &knots);
+        let segs = self
+            .pieces_on(&knots)
+            .zip(other.pieces_on(&knots_b))
+            .map(|(x, y)| f(&x, &y))
             .collect::<Result<Vec<_>>>()?;
         Ok(PeriodicFn {
-            knots: a.knots,
+            index: KnotIndex::of(&knots),
+            knots,
             segs,
-            index: a.index,
         })
     }
 
