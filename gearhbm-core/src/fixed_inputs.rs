@@ -72,8 +72,10 @@ pub fn gear_inputs(
                 fill(&mut g.deps, &series(de));
             }
             Variant::Exact => {
-                fill(&mut g.qk, &model.k_total.mul(e)?.fourier(order));
-                fill(&mut g.qc, &model.c_total.mul(de)?.fourier(order));
+                if let Some((ke, cde)) = &model.static_forcing {
+                    fill(&mut g.qk, &ke.fourier(order));
+                    fill(&mut g.qc, &cde.fourier(order));
+                }
             }
         }
     }

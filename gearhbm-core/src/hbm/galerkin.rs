@@ -31,12 +31,9 @@ impl CoefficientSeries {
     pub fn new(model: &GearModel, variant: Variant, h: usize) -> Result<Self> {
         match variant {
             Variant::Exact => {
-                let (k_eps, c_deps) = match &model.static_error {
+                let (k_eps, c_deps) = match &model.static_forcing {
                     None => (Series::zeros(h), Series::zeros(h)),
-                    Some((e, de)) => (
-                        model.k_total.mul(e)?.fourier(h),
-                        model.c_total.mul(de)?.fourier(h),
-                    ),
+                    Some((ke, cde)) => (ke.fourier(h), cde.fourier(h)),
                 };
                 Ok(CoefficientSeries {
                     k: model.k_total.fourier(2 * h),

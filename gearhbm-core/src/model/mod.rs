@@ -73,6 +73,9 @@ pub struct GearModel {
     pub c_total: PeriodicFn,
     /// `ε(τ)` and `ε′(τ) = dε/dτ`, m, when given.
     pub static_error: Option<(PeriodicFn, PeriodicFn)>,
+    /// `K(τ) ε(τ)` (N) and `C(τ) ε′(τ)` (N s/m · m): the static error's forcing, formed
+    /// once here because every exact series and every order needs it.
+    pub static_forcing: Option<(PeriodicFn, PeriodicFn)>,
 }
 
 impl GearModel {
@@ -144,6 +147,10 @@ impl GearModel {
             None => None,
             Some((tau, e)) => Some(static_error(tau, e, g.base_pitch)?),
         };
+        let static_forcing = match &static_error {
+            None => None,
+            Some((e, de)) => Some((k_total.mul(e)?, c_total.mul(de)?)),
+        };
         Ok(GearModel {
             input: input.clone(),
             geometry: g,
@@ -155,6 +162,7 @@ impl GearModel {
             k_total,
             c_total,
             static_error,
+            static_forcing,
         })
     }
 
