@@ -2,6 +2,7 @@
 //! table so that it can be changed key by key, written back and sent elsewhere.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use gearhbm_core::bearings::Bearings;
 use gearhbm_core::contact::ContactModel;
@@ -24,9 +25,11 @@ use crate::solver_section::{SolverOverrides, SolverSection};
 pub struct Case {
     origin: String,
     base: PathBuf,
-    table: toml::Table,
-    input: GearInput,
-    model: GearModel,
+    // shared: a copy with other solver keys (every command-line override) must not copy
+    // a measured table of 10⁵ nodes, nor the model built from it
+    table: Arc<toml::Table>,
+    input: Arc<GearInput>,
+    model: Arc<GearModel>,
     speed_rpm: Option<f64>,
     bearings: Option<Bearings>,
     solver: SolverSection,
@@ -57,14 +60,14 @@ impl Case {
             origin: origin.to_string(),
             message: e.to_string().trim_end().to_string(),
         };
-        // typed first, for messages with the line and column of the bad key
-        let _: CaseFile = toml::from_str(text).map_err(syntax)?;
+        // typed from the text, for messages with the line and column of the bad key
+        let file: CaseFile = toml::from_str(text).map_err(syntax)?;
         let table: toml::Table = toml::from_str(text).map_err(syntax)?;
-        Self::from_table(table, origin, base)
+        Self::from_parts(file, table, origin, base)
     }
 
     /// A case from a TOML table (the structure of the case file).
-    pub fn from_table(mut table: toml::Table, origin: &str, base: &Path) -> Result<Case> {
+    pub fn from_table(table: toml::Table, origin: &str, base: &Path) -> Result<Case> {
         let file: CaseFile =
             toml::Value::Table(table.clone())
                 .try_into()
@@ -72,6 +75,16 @@ impl Case {
                     origin: origin.to_string(),
                     message: e.to_string().trim_end().to_string(),
                 })?;
+        Self::from_parts(file, table, origin, base)
+    }
+
+    /// A case from its table and the same table deserialised.
+    fn from_parts(
+        file: CaseFile,
+        mut table: toml::Table,
+        origin: &str,
+        base: &Path,
+    ) -> Result<Case> {
         let model_err = |source| CaseError::Model {
             origin: origin.to_string(),
             source,
@@ -92,9 +105,9 @@ impl Case {
         Ok(Case {
             origin: origin.to_string(),
             base: base.to_path_buf(),
-            table,
-            input,
-            model,
+            table: Arc::new(table),
+            input: Arc::new(input),
+            model: Arc::new(model),
             speed_rpm: file.load.speed_rpm,
             bearings,
             solver: file.solver,
@@ -118,7 +131,7 @@ impl Case {
     /// The case as TOML text (self-contained: tables inline), which [`Case::parse`]
     /// reads back into the same case.
     pub fn to_toml(&self) -> String {
-        toml::to_string(&self.table).unwrap_or_default()
+        toml::to_string(&*self.table).unwrap_or_default()
     }
 
     /// The case's TOML table.
@@ -145,7 +158,7 @@ impl Case {
         &self,
         changes: impl IntoIterator<Item = (&'k str, toml::Value)>,
     ) -> Result<Case> {
-        let mut t = self.table.clone();
+        let mut t = (*self.table).clone();
         for (k, v) in changes {
             keys::set(&mut t, k, v).map_err(|source| CaseError::Model {
                 origin: self.origin.clone(),
@@ -167,8 +180,7 @@ impl Case {
             source,
         })?;
         let mut c = self.clone();
-        c.table
-            .insert("solver".into(), toml::Value::Table(section.to_table()));
+        Arc::make_mut(&mut c.table).insert("solver".into(), toml::Value::Table(section.to_table()));
         c.solver = section;
         c.options = options;
         Ok(c)
@@ -177,7 +189,7 @@ impl Case {
     /// The same case with the linear contact model (its `[contact]` section removed):
     /// what the teeth would do if they never separated.
     pub fn linear(&self) -> Result<Case> {
-        let mut t = self.table.clone();
+        let mut t = (*self.table).clone();
         t.remove("contact");
         Self::from_table(t, &self.origin, &self.base)
     }
