@@ -3,7 +3,7 @@ one run: `gearhbm.Case.sweep` (numpy arrays out) against `Case::sweep` timed ins
 Rust example `sweep_timing`, in alternating rounds so that the load of the machine hits
 both alike. Prints both medians and their ratio (Python / Rust).
 
-    python benches/python_sweep.py [--speeds 400] [--rounds 5] [--repeats 3] [--case F]
+    python benches/python_sweep.py [--speeds 400] [--rounds 5] [--repeats 20] [--case F]
                                    [--method M --order N]
 
 Needs the package installed (pip install ./python) and cargo (it builds the example).
@@ -31,7 +31,7 @@ def main():
     ap.add_argument("--from-rpm", type=float, default=500.0)
     ap.add_argument("--to-rpm", type=float, default=20000.0)
     ap.add_argument("--rounds", type=int, default=5)
-    ap.add_argument("--repeats", type=int, default=3, help="timed sweeps per side per round")
+    ap.add_argument("--repeats", type=int, default=20, help="timed sweeps per side per round")
     ap.add_argument("--method", help="with --order: override [solver] on both sides")
     ap.add_argument("--order", type=int)
     a = ap.parse_args()

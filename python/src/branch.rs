@@ -10,6 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::error::{argument, from_case};
+use crate::polar::Polar;
 use crate::response::mesh_hz;
 use crate::sweep::{Block, columns};
 
@@ -79,12 +80,7 @@ pub struct PyBranch {
     /// DTE phasors `A_q − i B_q`, m, complex128 `(P, H)`.
     #[pyo3(get)]
     dte: Py<PyArray2<Complex64>>,
-    /// DTE amplitudes `|δ_q|`, m, `(P, H)`.
-    #[pyo3(get)]
-    dte_amplitude: Py<PyArray2<f64>>,
-    /// DTE phases `arg(A_q − i B_q)`, rad, `(P, H)`.
-    #[pyo3(get)]
-    dte_phase: Py<PyArray2<f64>>,
+    dte_polar: Polar,
     /// `min_τ d(τ)` of each point's solution (`d = δ − e`, the mesh deflection), m,
     /// `(P,)`.
     #[pyo3(get)]
@@ -203,12 +199,6 @@ impl PyBranch {
         for p in pts {
             dte.push(&p.dte);
         }
-        let grid = |v: Vec<f64>| -> PyResult<Py<PyArray2<f64>>> {
-            Ok(Array2::from_shape_vec((n, h), v)
-                .map_err(|e| argument("harmonics", e))?
-                .into_pyarray(py)
-                .unbind())
-        };
         let known: Vec<bool> = pts.iter().map(|p| p.stability.is_some()).collect();
         let stable = pts
             .iter()
@@ -243,8 +233,7 @@ impl PyBranch {
                 .map_err(|e| argument("harmonics", e))?
                 .into_pyarray(py)
                 .unbind(),
-            dte_amplitude: grid(dte.amplitude)?,
-            dte_phase: grid(dte.phase)?,
+            dte_polar: Polar::default(),
             min_deflection: f64s(&|p| p.contact.min_deflection),
             contact_loss: bools(&|p| p.contact.contact_loss),
             drive_fraction: f64s(&|p| p.contact.drive_fraction),
@@ -259,6 +248,19 @@ impl PyBranch {
 
 #[pymethods]
 impl PyBranch {
+    /// DTE amplitudes `|δ_q|`, m, `(P, H)` (from `dte` at the first access, then kept).
+    #[getter]
+    fn dte_amplitude(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.dte_polar.amplitude(py, &self.dte)
+    }
+
+    /// DTE phases `arg(A_q − i B_q)`, rad, `(P, H)` (from `dte` at the first access, then
+    /// kept).
+    #[getter]
+    fn dte_phase(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.dte_polar.phase(py, &self.dte)
+    }
+
     fn __len__(&self) -> usize {
         self.len
     }

@@ -8,6 +8,7 @@ mod case;
 mod contact;
 mod error;
 mod modes;
+mod polar;
 mod response;
 mod series;
 mod solver_args;

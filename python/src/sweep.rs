@@ -13,6 +13,7 @@ use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 use crate::error::{OrRaise, argument};
+use crate::polar::Polar;
 use crate::response::mesh_hz;
 use crate::series::phasors;
 
@@ -25,17 +26,13 @@ pub fn columns(harmonics: usize, case: &Case) -> usize {
     }
 }
 
-/// Rows of complex phasors, amplitudes and phases of one series per speed (or per
-/// branch point).
+/// Rows of complex phasors of one series per speed (or per branch point); amplitudes
+/// and phases follow from them on first access ([`Polar`]).
 pub struct Block {
     /// Harmonics per row.
     pub width: usize,
     /// `A_q − i B_q`, row after row.
     pub phasor: Vec<Complex64>,
-    /// `|x_q|`, row after row.
-    pub amplitude: Vec<f64>,
-    /// `arg(A_q − i B_q)`, rad, row after row.
-    pub phase: Vec<f64>,
 }
 
 impl Block {
@@ -44,8 +41,6 @@ impl Block {
         Block {
             width,
             phasor: Vec::with_capacity(width * rows),
-            amplitude: Vec::with_capacity(width * rows),
-            phase: Vec::with_capacity(width * rows),
         }
     }
 
@@ -53,9 +48,6 @@ impl Block {
     /// order has no higher harmonics).
     pub fn push(&mut self, s: &Series) {
         self.phasor.extend(phasors(s, self.width));
-        self.amplitude
-            .extend((1..=self.width).map(|q| s.amplitude(q)));
-        self.phase.extend((1..=self.width).map(|q| s.phase(q)));
     }
 }
 
@@ -223,12 +215,7 @@ pub struct PySweep {
     /// DTE phasors `A_q − i B_q`, m, complex128, shape `(S, H)`.
     #[pyo3(get)]
     dte: Py<PyArray2<Complex64>>,
-    /// DTE amplitudes `|δ_q|`, m, shape `(S, H)`.
-    #[pyo3(get)]
-    dte_amplitude: Py<PyArray2<f64>>,
-    /// DTE phases `arg(A_q − i B_q)`, rad, shape `(S, H)`.
-    #[pyo3(get)]
-    dte_phase: Py<PyArray2<f64>>,
+    dte_polar: Polar,
     /// Pinion LOA bearing displacement phasors, m, shape `(S, 2H)`; None without
     /// bearings.
     #[pyo3(get)]
@@ -242,18 +229,8 @@ pub struct PySweep {
     /// Gear OLOA displacement phasors, m, shape `(S, 3H)`; None without bearings.
     #[pyo3(get)]
     yg: Option<Py<PyArray2<Complex64>>>,
-    /// `|x_p,q|`, m, shape `(S, 2H)`; None without bearings.
-    #[pyo3(get)]
-    xp_amplitude: Option<Py<PyArray2<f64>>>,
-    /// `|y_p,q|`, m, shape `(S, 3H)`; None without bearings.
-    #[pyo3(get)]
-    yp_amplitude: Option<Py<PyArray2<f64>>>,
-    /// `|x_g,q|`, m, shape `(S, 2H)`; None without bearings.
-    #[pyo3(get)]
-    xg_amplitude: Option<Py<PyArray2<f64>>>,
-    /// `|y_g,q|`, m, shape `(S, 3H)`; None without bearings.
-    #[pyo3(get)]
-    yg_amplitude: Option<Py<PyArray2<f64>>>,
+    /// The polar forms of `xp`, `yp`, `xg`, `yg`.
+    bearing_polar: [Polar; 4],
     /// `min_τ d(τ)` of each speed's solution (`d = δ − e`, the mesh deflection), m,
     /// shape `(S,)`.
     #[pyo3(get)]
@@ -344,12 +321,6 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         .collect();
     let v1 = |v: Vec<f64>| PyArray1::from_vec(py, v).unbind();
     let b1 = |v: Vec<bool>| PyArray1::from_vec(py, v).unbind();
-    let grid = |w: usize, v: Vec<f64>| -> PyResult<Py<PyArray2<f64>>> {
-        Ok(Array2::from_shape_vec((n, w), v)
-            .map_err(|e| argument("harmonics", e))?
-            .into_pyarray(py)
-            .unbind())
-    };
     let cgrid = |w: usize, v: Vec<Complex64>| -> PyResult<Py<PyArray2<Complex64>>> {
         Ok(Array2::from_shape_vec((n, w), v)
             .map_err(|e| argument("harmonics", e))?
@@ -373,16 +344,12 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         stable: all(&rows.stable).map(b1),
         dte_mean: v1(rows.dte_mean),
         dte: cgrid(h, rows.dte.phasor)?,
-        dte_amplitude: grid(h, rows.dte.amplitude)?,
-        dte_phase: grid(h, rows.dte.phase)?,
+        dte_polar: Polar::default(),
         xp: None,
         yp: None,
         xg: None,
         yg: None,
-        xp_amplitude: None,
-        yp_amplitude: None,
-        xg_amplitude: None,
-        yg_amplitude: None,
+        bearing_polar: Default::default(),
         min_deflection: v1(rows.contact.min_deflection),
         contact_loss: b1(rows.contact.contact_loss),
         drive_fraction: v1(rows.contact.drive),
@@ -396,13 +363,9 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
         len: n,
     };
     if let Some([xp, yp, xg, yg]) = rows.bearings {
-        out.xp_amplitude = Some(grid(xp.width, xp.amplitude)?);
         out.xp = Some(cgrid(xp.width, xp.phasor)?);
-        out.yp_amplitude = Some(grid(yp.width, yp.amplitude)?);
         out.yp = Some(cgrid(yp.width, yp.phasor)?);
-        out.xg_amplitude = Some(grid(xg.width, xg.amplitude)?);
         out.xg = Some(cgrid(xg.width, xg.phasor)?);
-        out.yg_amplitude = Some(grid(yg.width, yg.amplitude)?);
         out.yg = Some(cgrid(yg.width, yg.phasor)?);
     }
     Ok(out)
@@ -410,6 +373,52 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
 
 #[pymethods]
 impl PySweep {
+    /// DTE amplitudes `|δ_q|`, m, shape `(S, H)` (computed from `dte` at the first
+    /// access, then kept).
+    #[getter]
+    fn dte_amplitude(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.dte_polar.amplitude(py, &self.dte)
+    }
+
+    /// DTE phases `arg(A_q − i B_q)`, rad, shape `(S, H)` (computed from `dte` at the
+    /// first access, then kept).
+    #[getter]
+    fn dte_phase(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.dte_polar.phase(py, &self.dte)
+    }
+
+    /// `|x_p,q|`, m, shape `(S, 2H)`; None without bearings.
+    #[getter]
+    fn xp_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
+        self.xp
+            .as_ref()
+            .map(|z| self.bearing_polar[0].amplitude(py, z))
+    }
+
+    /// `|y_p,q|`, m, shape `(S, 3H)`; None without bearings.
+    #[getter]
+    fn yp_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
+        self.yp
+            .as_ref()
+            .map(|z| self.bearing_polar[1].amplitude(py, z))
+    }
+
+    /// `|x_g,q|`, m, shape `(S, 2H)`; None without bearings.
+    #[getter]
+    fn xg_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
+        self.xg
+            .as_ref()
+            .map(|z| self.bearing_polar[2].amplitude(py, z))
+    }
+
+    /// `|y_g,q|`, m, shape `(S, 3H)`; None without bearings.
+    #[getter]
+    fn yg_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
+        self.yg
+            .as_ref()
+            .map(|z| self.bearing_polar[3].amplitude(py, z))
+    }
+
     fn __len__(&self) -> usize {
         self.len
     }

@@ -64,8 +64,12 @@ def test_sweep_arrays(nasa):
         assert getattr(s, name).shape == (12, w)
         assert getattr(s, name + "_amplitude").shape == (12, w)
     np.testing.assert_allclose(s.mesh_frequency_hz, 28 * speeds / 60.0, rtol=1e-15)
-    # libm hypot (the library) and numpy abs may differ in the last bit
+    # the polar forms follow from the phasors at the first access (hypot and atan2, as
+    # numpy's abs and angle compute them) and are kept: the same array on every access
     np.testing.assert_allclose(s.dte_amplitude, np.abs(s.dte), rtol=4e-16)
+    np.testing.assert_allclose(s.dte_phase, np.angle(s.dte), rtol=4e-16, atol=0.0)
+    np.testing.assert_allclose(s.yg_amplitude, np.abs(s.yg), rtol=4e-16)
+    assert s.dte_amplitude is s.dte_amplitude and s.xp_amplitude is s.xp_amplitude
     for name in ("min_deflection", "drive_fraction", "separated_fraction", "back_fraction"):
         assert getattr(s, name).dtype == np.float64 and getattr(s, name).shape == (12,)
     assert s.contact_loss.dtype == np.bool_ and s.contact_loss.shape == (12,)
