@@ -73,6 +73,9 @@ pub struct GearModel {
     pub c_total: PeriodicFn,
     /// `ε(τ)` and `ε′(τ) = dε/dτ`, m, when given.
     pub static_error: Option<(PeriodicFn, PeriodicFn)>,
+    /// Mean mesh stiffness `k_m = mean(Σ k_i)`, N/m (every speed's range check uses it:
+    /// kept, not recomputed from tables of many nodes).
+    pub k_m: f64,
     /// `K(τ) ε(τ)` (N) and `C(τ) ε′(τ)` (N s/m · m): the static error's forcing, formed
     /// once here because every exact series and every order needs it.
     pub static_forcing: Option<(PeriodicFn, PeriodicFn)>,
@@ -151,7 +154,9 @@ impl GearModel {
             None => None,
             Some((e, de)) => Some((k_total.mul(e)?, c_total.mul(de)?)),
         };
+        let k_m = pairs.iter().map(|p| p.k.mean()).sum();
         Ok(GearModel {
+            k_m,
             input: input.clone(),
             geometry: g,
             j_b,
@@ -218,7 +223,7 @@ impl GearModel {
 
     /// Mean mesh stiffness `k_m = mean(Σ k_i)`, N/m.
     pub fn mean_mesh_stiffness(&self) -> f64 {
-        self.pairs.iter().map(|p| p.k.mean()).sum()
+        self.k_m
     }
 
     /// All knots of the coefficients (contact limits, sign switches, table nodes), the

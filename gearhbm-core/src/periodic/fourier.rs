@@ -299,33 +299,17 @@ pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, omega1: f64, acc: 
 const DIRECT_MAX_POINTS: usize = 16;
 /// Target relative error of one segment's quadrature.
 const DIRECT_TOLERANCE: f64 = 1e-17;
+/// `ln DIRECT_TOLERANCE` (a test checks it).
+const LN_DIRECT_TOLERANCE: f64 = -39.14394658089878;
 
 /// Gauss–Legendre rules on `[0, 1]` by point count, computed once per transform, and
-/// the point-count independent logarithms of [`direct_points`]'s bounds.
+/// the point-count dependent logarithms of [`direct_points`]'s bounds (computed at the
+/// first square-root segment: a transform without one, or a short one, never pays them).
+#[derive(Default)]
 struct Rules {
     rules: Vec<Option<(Vec<f64>, Vec<f64>)>>,
     /// `ln((P!)⁴ / ((2P+1) ((2P)!)³))` for `P = 0..=DIRECT_MAX_POINTS`.
-    ln_osc: [f64; DIRECT_MAX_POINTS + 1],
-    /// `ln DIRECT_TOLERANCE`.
-    ln_tol: f64,
-}
-
-impl Default for Rules {
-    fn default() -> Self {
-        let mut ln_osc = [0.0; DIRECT_MAX_POINTS + 1];
-        let mut lgp = 0.0; // ln P!
-        let mut lg2p = 0.0; // ln (2P)!
-        for (p, c) in ln_osc.iter_mut().enumerate().skip(1) {
-            lgp += libm::log(p as f64);
-            lg2p += libm::log((2 * p - 1) as f64) + libm::log((2 * p) as f64);
-            *c = 4.0 * lgp - libm::log((2 * p + 1) as f64) - 3.0 * lg2p;
-        }
-        Rules {
-            rules: Vec::new(),
-            ln_osc,
-            ln_tol: libm::log(DIRECT_TOLERANCE),
-        }
-    }
+    ln_osc: Option<[f64; DIRECT_MAX_POINTS + 1]>,
 }
 
 impl Rules {
@@ -334,6 +318,20 @@ impl Rules {
             self.rules.resize(p + 1, None);
         }
         self.rules[p].get_or_insert_with(|| gauss_legendre(p))
+    }
+
+    fn ln_osc(&mut self) -> &[f64; DIRECT_MAX_POINTS + 1] {
+        self.ln_osc.get_or_insert_with(|| {
+            let mut ln_osc = [0.0; DIRECT_MAX_POINTS + 1];
+            let mut lgp = 0.0; // ln P!
+            let mut lg2p = 0.0; // ln (2P)!
+            for (p, c) in ln_osc.iter_mut().enumerate().skip(1) {
+                lgp += libm::log(p as f64);
+                lg2p += libm::log((2 * p - 1) as f64) + libm::log((2 * p) as f64);
+                *c = 4.0 * lgp - libm::log((2 * p + 1) as f64) - 3.0 * lg2p;
+            }
+            ln_osc
+        })
     }
 }
 
@@ -345,7 +343,13 @@ impl Rules {
 /// an end gives `ρ = t + sqrt(t² − 1)`, `t = 1 + 2d/len`) the error decays as `ρ^{−2P}`;
 /// for `e^{−iωx}` it is at most `(ω len)^{2P} (P!)⁴ / ((2P+1) ((2P)!)³)` relative to
 /// `len`. The polynomial `q` (degree ≤ 2) costs one more point.
-fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64, rules: &Rules) -> Option<usize> {
+fn direct_points(
+    lin: [f64; 2],
+    deg_q: usize,
+    len: f64,
+    wmax: f64,
+    rules: &mut Rules,
+) -> Option<usize> {
     let [l0, l1] = lin;
     let end = l0 + l1 * len;
     if !(l0 > 0.0 && end > 0.0) {
@@ -358,11 +362,12 @@ fn direct_points(lin: [f64; 2], deg_q: usize, len: f64, wmax: f64, rules: &Rules
     let ln_rho = libm::log(rho);
     let phase = wmax * len;
     let ln_phase = if phase > 0.0 { libm::log(phase) } else { 0.0 };
-    let ln_tol = rules.ln_tol;
+    let ln_tol = LN_DIRECT_TOLERANCE;
+    let ln_osc = rules.ln_osc();
     for p in (2 + deg_q)..=DIRECT_MAX_POINTS {
         let sqrt_ok = -2.0 * p as f64 * ln_rho <= ln_tol;
         let osc = if phase > 0.0 {
-            2.0 * p as f64 * ln_phase + rules.ln_osc[p]
+            2.0 * p as f64 * ln_phase + ln_osc[p]
         } else {
             f64::NEG_INFINITY
         };
@@ -498,6 +503,11 @@ pub(super) fn root_panel(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ln_direct_tolerance() {
+        assert_eq!(LN_DIRECT_TOLERANCE, libm::log(DIRECT_TOLERANCE));
+    }
 
     #[test]
     fn gauss_legendre_constants() {
