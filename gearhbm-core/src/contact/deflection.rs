@@ -129,12 +129,7 @@ impl<'a> Deflection<'a> {
     /// all.
     fn uniform_samples(&self) -> Vec<(f64, f64, f64)> {
         let m = (POINTS_PER_WAVE * self.dte.harmonics()).max(MIN_POINTS);
-        let (cos, sin): (Vec<f64>, Vec<f64>) = (0..m)
-            .map(|j| {
-                let x = core::f64::consts::TAU * j as f64 / m as f64;
-                (libm::cos(x), libm::sin(x))
-            })
-            .unzip();
+        let (cos, sin) = roots_of_unity(m);
         let mut v = alloc::vec![self.dte.mean; m];
         let mut dv = alloc::vec![0.0; m];
         for (i, (&a, &b)) in self.dte.cos.iter().zip(&self.dte.sin).enumerate() {
@@ -202,16 +197,27 @@ impl<'a> Deflection<'a> {
     /// `min_s d(s)` and where it is: over the grid and the interior minima of the grid
     /// intervals that could go below the smallest grid value.
     pub fn minimum(&self) -> (f64, f64) {
-        let scans = self.scan();
+        self.minimum_on(&self.scanned())
+    }
+
+    /// The grid scan that [`Deflection::minimum_on`] and [`Deflection::intervals_on`]
+    /// start from: taken once where both are wanted.
+    pub fn scanned(&self) -> Scanned {
+        Scanned(self.scan())
+    }
+
+    /// [`Deflection::minimum`] from a scan of this deflection.
+    pub fn minimum_on(&self, scanned: &Scanned) -> (f64, f64) {
+        let scans = &scanned.0;
         let mut best = (0.0, f64::INFINITY);
-        for sc in &scans {
+        for sc in scans {
             for (s, v) in [(sc.a, sc.da), (sc.b, sc.db)] {
                 if v < best.1 {
                     best = (s, v);
                 }
             }
         }
-        for sc in &scans {
+        for sc in scans {
             if sc.sa < 0.0
                 && sc.sb > 0.0
                 && sc.da.min(sc.db) - sc.dip() < best.1
@@ -291,10 +297,15 @@ impl<'a> Deflection<'a> {
     /// consecutive intervals covering `[0, 1)`; neighbours have different states except
     /// possibly the first and the last (the period wraps).
     pub fn intervals(&self, backlash: f64) -> Vec<ContactInterval> {
-        let scans = self.scan();
-        let mut cuts = self.roots(&scans, 0.0);
+        self.intervals_on(&self.scanned(), backlash)
+    }
+
+    /// [`Deflection::intervals`] from a scan of this deflection.
+    pub fn intervals_on(&self, scanned: &Scanned, backlash: f64) -> Vec<ContactInterval> {
+        let scans = &scanned.0;
+        let mut cuts = self.roots(scans, 0.0);
         if backlash.is_finite() {
-            cuts.extend(self.roots(&scans, -backlash));
+            cuts.extend(self.roots(scans, -backlash));
             cuts.sort_by(f64::total_cmp);
         }
         cuts.insert(0, 0.0);
@@ -321,6 +332,41 @@ impl<'a> Deflection<'a> {
         out
     }
 }
+
+/// `cos 2πj/m` and `sin 2πj/m` for `j = 0..m`, `m` a multiple of 4 (the grid's
+/// `max(4H, 64)`): `m/4 + 1` cosines by `libm`, the rest by the quarter-wave symmetries
+/// `sin x = cos(π/2 − x)`, `cos(π − x) = −cos x`, `cos(2π − x) = cos x`.
+fn roots_of_unity(m: usize) -> (Vec<f64>, Vec<f64>) {
+    let quarter = m / 4;
+    if m % 4 != 0 || quarter == 0 {
+        return (0..m)
+            .map(|j| {
+                let x = core::f64::consts::TAU * j as f64 / m as f64;
+                (libm::cos(x), libm::sin(x))
+            })
+            .unzip();
+    }
+    let c: Vec<f64> = (0..=quarter)
+        .map(|j| libm::cos(core::f64::consts::TAU * j as f64 / m as f64))
+        .collect();
+    // cos 2πj/m for any j from the first quadrant's table
+    let cos_at = |j: usize| {
+        let j = j % m;
+        match j / quarter {
+            0 => c[j],
+            1 => -c[2 * quarter - j],
+            2 => -c[j - 2 * quarter],
+            _ => c[m - j],
+        }
+    };
+    let cos = (0..m).map(cos_at).collect();
+    // sin 2πj/m = cos 2π(j − m/4)/m
+    let sin = (0..m).map(|j| cos_at(j + 3 * quarter)).collect();
+    (cos, sin)
+}
+
+/// The grid intervals of one deflection ([`Deflection::scanned`]).
+pub struct Scanned(Vec<Scan>);
 
 /// One grid interval: ends, `d` at the ends, `d′` just inside the ends.
 struct Scan {
@@ -382,7 +428,21 @@ pub(crate) fn illinois(
 mod tests {
     use super::*;
 
-    /// `d = m + A cos 2πs`: roots and minimum in closed form.
+    #[test]
+    fn roots_of_unity_by_symmetry() {
+        // libm's values at x = fl(fl(2π j)/m) carry the rounding of 2π (2.4e-16), of the
+        // product and of the quotient (half an ulp of numbers below 2π each, 4.4e-16),
+        // the table's that of arguments below π/2 (2e-16): 1.5e-15 apart at most
+        for m in [4, 64, 128, 132, 200] {
+            let (c, s) = roots_of_unity(m);
+            for j in 0..m {
+                let x = core::f64::consts::TAU * j as f64 / m as f64;
+                assert!((c[j] - libm::cos(x)).abs() <= 1.5e-15, "m {m} j {j}");
+                assert!((s[j] - libm::sin(x)).abs() <= 1.5e-15, "m {m} j {j}");
+            }
+        }
+    }
+
     /// The table route of the uniform grid equals the pointwise recurrence.
     #[test]
     fn uniform_samples_match_pointwise() {

@@ -79,9 +79,10 @@ impl ContactSummary {
             ContactModel::Linear => f64::INFINITY,
             ContactModel::Backlash(b) => b.backlash,
         };
-        let (_, min_deflection) = d.minimum();
+        let scanned = d.scanned();
+        let (_, min_deflection) = d.minimum_on(&scanned);
         let (mut drive, mut sep, mut back) = (0.0, 0.0, 0.0);
-        for iv in d.intervals(backlash) {
+        for iv in d.intervals_on(&scanned, backlash) {
             let len = iv.end - iv.start;
             match iv.state {
                 ContactState::Drive => drive += len,
