@@ -338,7 +338,7 @@ impl<'a> Deflection<'a> {
 /// `sin x = cos(π/2 − x)`, `cos(π − x) = −cos x`, `cos(2π − x) = cos x`.
 fn roots_of_unity(m: usize) -> (Vec<f64>, Vec<f64>) {
     let quarter = m / 4;
-    if m % 4 != 0 || quarter == 0 {
+    if !m.is_multiple_of(4) || quarter == 0 {
         return (0..m)
             .map(|j| {
                 let x = core::f64::consts::TAU * j as f64 / m as f64;

@@ -299,8 +299,6 @@ pub(crate) fn accumulate(seg: &Segment, start: f64, len: f64, omega1: f64, acc: 
 const DIRECT_MAX_POINTS: usize = 16;
 /// Target relative error of one segment's quadrature.
 const DIRECT_TOLERANCE: f64 = 1e-17;
-/// `ln DIRECT_TOLERANCE` (a test checks it).
-const LN_DIRECT_TOLERANCE: f64 = -39.14394658089878;
 
 /// Gauss–Legendre rules on `[0, 1]` by point count, computed once per transform, and
 /// the point-count dependent logarithms of [`direct_points`]'s bounds (computed at the
@@ -308,8 +306,15 @@ const LN_DIRECT_TOLERANCE: f64 = -39.14394658089878;
 #[derive(Default)]
 struct Rules {
     rules: Vec<Option<(Vec<f64>, Vec<f64>)>>,
+    bounds: Option<Bounds>,
+}
+
+/// The logarithms of [`direct_points`]'s error bounds.
+struct Bounds {
     /// `ln((P!)⁴ / ((2P+1) ((2P)!)³))` for `P = 0..=DIRECT_MAX_POINTS`.
-    ln_osc: Option<[f64; DIRECT_MAX_POINTS + 1]>,
+    ln_osc: [f64; DIRECT_MAX_POINTS + 1],
+    /// `ln DIRECT_TOLERANCE`.
+    ln_tol: f64,
 }
 
 impl Rules {
@@ -320,8 +325,8 @@ impl Rules {
         self.rules[p].get_or_insert_with(|| gauss_legendre(p))
     }
 
-    fn ln_osc(&mut self) -> &[f64; DIRECT_MAX_POINTS + 1] {
-        self.ln_osc.get_or_insert_with(|| {
+    fn bounds(&mut self) -> &Bounds {
+        self.bounds.get_or_insert_with(|| {
             let mut ln_osc = [0.0; DIRECT_MAX_POINTS + 1];
             let mut lgp = 0.0; // ln P!
             let mut lg2p = 0.0; // ln (2P)!
@@ -330,7 +335,10 @@ impl Rules {
                 lg2p += libm::log((2 * p - 1) as f64) + libm::log((2 * p) as f64);
                 *c = 4.0 * lgp - libm::log((2 * p + 1) as f64) - 3.0 * lg2p;
             }
-            ln_osc
+            Bounds {
+                ln_osc,
+                ln_tol: libm::log(DIRECT_TOLERANCE),
+            }
         })
     }
 }
@@ -362,12 +370,12 @@ fn direct_points(
     let ln_rho = libm::log(rho);
     let phase = wmax * len;
     let ln_phase = if phase > 0.0 { libm::log(phase) } else { 0.0 };
-    let ln_tol = LN_DIRECT_TOLERANCE;
-    let ln_osc = rules.ln_osc();
-    for p in (2 + deg_q)..=DIRECT_MAX_POINTS {
+    let Bounds { ln_osc, ln_tol } = rules.bounds();
+    let ln_tol = *ln_tol;
+    for (p, osc_p) in ln_osc.iter().enumerate().skip(2 + deg_q) {
         let sqrt_ok = -2.0 * p as f64 * ln_rho <= ln_tol;
         let osc = if phase > 0.0 {
-            2.0 * p as f64 * ln_phase + ln_osc[p]
+            2.0 * p as f64 * ln_phase + osc_p
         } else {
             f64::NEG_INFINITY
         };
@@ -503,11 +511,6 @@ pub(super) fn root_panel(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ln_direct_tolerance() {
-        assert_eq!(LN_DIRECT_TOLERANCE, libm::log(DIRECT_TOLERANCE));
-    }
 
     #[test]
     fn gauss_legendre_constants() {
