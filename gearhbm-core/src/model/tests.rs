@@ -291,3 +291,30 @@ fn table_equals_profile() {
         assert!((x - y).abs() < 1e-6, "{x} vs {y}");
     }
 }
+
+/// The kept mean stiffness and static-error forcing are what the model's functions give
+/// when recomputed (they are formed once at build, not per speed or per order).
+#[test]
+fn kept_mean_stiffness_and_static_forcing() {
+    let mut inp = nasa_input();
+    inp.static_error = Some((
+        alloc::vec![0.0, 0.3, 0.7],
+        alloc::vec![0.5e-6, -0.5e-6, 0.2e-6],
+    ));
+    let m = GearModel::new(&inp).unwrap();
+    let recomputed: f64 = m.pairs.iter().map(|p| p.k.mean()).sum();
+    assert_eq!(m.k_m, recomputed);
+    assert_eq!(m.mean_mesh_stiffness(), recomputed);
+    // nasa-like: k_m = 1.23170e8 N/m (docs/model.md §8, its six digits)
+    assert!((m.k_m / 1.23170e8 - 1.0).abs() < 1e-5, "{}", m.k_m);
+    let (e, de) = m.static_error.as_ref().unwrap();
+    let (ke, cde) = m.static_forcing.as_ref().unwrap();
+    assert_eq!(*ke, m.k_total.mul(e).unwrap());
+    assert_eq!(*cde, m.c_total.mul(de).unwrap());
+    assert!(
+        GearModel::new(&nasa_input())
+            .unwrap()
+            .static_forcing
+            .is_none()
+    );
+}
