@@ -77,13 +77,7 @@ pub fn lu_solve_rows(
     if !norm1.is_finite() || norm1 == 0.0 {
         return Err(singular);
     }
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    for p in probe.iter_mut() {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        *p = if state & 1 == 0 { 1.0 } else { -1.0 };
-    }
+    fill_probe(probe);
     let norm_b: f64 = b.iter().map(|v| abs(*v)).sum();
     let norm_r = n as f64;
     for k in 0..n {
@@ -130,6 +124,32 @@ pub fn lu_solve_rows(
     }
     let norm_x: f64 = b.iter().map(|v| abs(*v)).sum();
     let norm_y: f64 = probe.iter().map(|v| abs(*v)).sum();
+    checked_rcond(norm1, norm_b, norm_r, norm_x, norm_y)
+}
+
+/// The probe `r` of [`lu_solve_rows`]: a fixed pseudo-random sequence of signs (xorshift),
+/// the same for every solver that applies the criterion.
+#[inline(always)]
+pub fn fill_probe(probe: &mut [f64]) {
+    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+    for p in probe.iter_mut() {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        *p = if state & 1 == 0 { 1.0 } else { -1.0 };
+    }
+}
+
+/// The criterion of [`lu_solve_rows`] from the 1-norms of `A`, `b`, `r`, `x = A⁻¹b` and
+/// `y = A⁻¹r`.
+#[inline(always)]
+pub fn checked_rcond(
+    norm1: f64,
+    norm_b: f64,
+    norm_r: f64,
+    norm_x: f64,
+    norm_y: f64,
+) -> Result<f64, SingularMatrix> {
     let mut inv_norm = norm_y / norm_r;
     if norm_b > 0.0 {
         inv_norm = inv_norm.max(norm_x / norm_b);

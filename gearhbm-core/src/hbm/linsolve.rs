@@ -10,23 +10,66 @@ use crate::lu::lu_solve_rows;
 
 pub use crate::lu::MIN_RCOND;
 
-/// Solves `A x = b` by the one LU of the crate ([`crate::lu::lu_solve_rows`]:
-/// partial pivoting, refused below [`MIN_RCOND`] by its estimated reciprocal condition
-/// number, the same criterion as the fixed-order path); `what` names the matrix in the
-/// error.
+/// Order from which [`solve_checked`] factors with faer (blocked, with the SIMD width
+/// the machine has) instead of the crate's scalar LU. Measured on a random diagonally
+/// dominant matrix, factor and two right-hand sides, copies included: faer 0.74× and
+/// 0.89× as fast at n = 17 and 33, 1.95× at 65, 1.4–1.6× at 129–257.
+#[cfg(feature = "std")]
+pub const FAER_FROM: usize = 48;
+
+/// Solves `A x = b` with partial pivoting, refused below [`MIN_RCOND`] by the estimated
+/// reciprocal condition number of [`crate::lu::lu_solve_rows`] (the same criterion, and
+/// the same probe vector, as the fixed-order path); `what` names the matrix in the error.
+/// Below [`FAER_FROM`] unknowns (or without feature `std`) the factorisation is
+/// [`crate::lu::lu_solve_rows`], from there on faer's.
 pub fn solve_checked(a: DMatrix<f64>, b: &DVector<f64>, what: &str) -> Result<DVector<f64>> {
     let n = a.nrows();
     if a.iter().any(|v| !v.is_finite()) {
         return Err(Error::invalid(what, "the matrix has non-finite entries"));
     }
+    let singular = |e: crate::lu::SingularMatrix| Error::Singular {
+        what: String::from(what),
+        rcond: e.rcond,
+    };
+    #[cfg(feature = "std")]
+    if n >= FAER_FROM {
+        return solve_faer(&a, b).map_err(singular);
+    }
     // nalgebra stores columns; the transpose's storage is the rows of `a`
     let mut rows = a.transpose();
     let mut x: Vec<f64> = b.iter().copied().collect();
     let mut probe = vec![0.0; n];
-    lu_solve_rows(rows.as_mut_slice(), &mut x, &mut probe).map_err(|e| Error::Singular {
-        what: String::from(what),
-        rcond: e.rcond,
-    })?;
+    lu_solve_rows(rows.as_mut_slice(), &mut x, &mut probe).map_err(singular)?;
+    Ok(DVector::from_vec(x))
+}
+
+/// [`solve_checked`] by faer's partial-pivoting LU: `x = A⁻¹b` and `y = A⁻¹r` for the
+/// probe `r` in one solve with two right-hand sides, then the criterion.
+#[cfg(feature = "std")]
+fn solve_faer(
+    a: &DMatrix<f64>,
+    b: &DVector<f64>,
+) -> core::result::Result<DVector<f64>, crate::lu::SingularMatrix> {
+    use crate::lu::{SingularMatrix, checked_rcond, fill_probe};
+    let n = a.nrows();
+    let norm1 = a
+        .column_iter()
+        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    if !norm1.is_finite() || norm1 == 0.0 {
+        return Err(SingularMatrix { rcond: 0.0 });
+    }
+    let mut probe = vec![0.0; n];
+    fill_probe(&mut probe);
+    let m = faer::MatRef::from_column_major_slice(a.as_slice(), n, n);
+    let lu = m.partial_piv_lu();
+    let rhs = faer::Mat::<f64>::from_fn(n, 2, |r, c| if c == 0 { b[r] } else { probe[r] });
+    let sol = faer::linalg::solvers::Solve::solve(&lu, rhs.as_ref());
+    let x: Vec<f64> = (0..n).map(|r| sol[(r, 0)]).collect();
+    let norm_x: f64 = x.iter().map(|v| v.abs()).sum();
+    let norm_y: f64 = (0..n).map(|r| sol[(r, 1)].abs()).sum();
+    let norm_b: f64 = b.iter().map(|v| v.abs()).sum();
+    checked_rcond(norm1, norm_b, n as f64, norm_x, norm_y)?;
     Ok(DVector::from_vec(x))
 }
 
@@ -45,5 +88,47 @@ mod tests {
         let b = DVector::from_vec(alloc::vec![3.0, 5.0]);
         let x = solve_checked(a, &b, "K_h").unwrap();
         assert!((x[0] - 0.8).abs() < 1e-15 && (x[1] - 1.4).abs() < 1e-15);
+    }
+
+    /// Both factorisations of [`solve_checked`] agree, on either side of [`FAER_FROM`]:
+    /// the solution to round-off of the condition number, and the refusal of a matrix
+    /// singular to round-off.
+    #[cfg(feature = "std")]
+    #[test]
+    fn faer_route_equals_the_scalar_lu() {
+        for n in [FAER_FROM - 1, FAER_FROM, 97] {
+            let mut state = 7u64;
+            let mut rnd = || {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            };
+            let a = DMatrix::from_fn(n, n, |r, c| rnd() + if r == c { 3.0 } else { 0.0 });
+            let b = DVector::from_fn(n, |_, _| rnd());
+            let x = solve_checked(a.clone(), &b, "K_h").unwrap();
+            let mut rows = a.transpose();
+            let mut y: Vec<f64> = b.iter().copied().collect();
+            let mut probe = vec![0.0; n];
+            let rcond = lu_solve_rows(rows.as_mut_slice(), &mut y, &mut probe).unwrap();
+            // a diagonally dominant matrix: rcond ~ 0.1, so both are exact to ~1e-15
+            let err = x
+                .iter()
+                .zip(&y)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            let scale = y.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            assert!(err <= 1e-13 * scale / rcond.min(1.0), "n {n}: {err:e}");
+            // the last row made the sum of the others: refused by both
+            let mut s = a.clone();
+            let sum: Vec<f64> = (0..n)
+                .map(|c| (0..n - 1).map(|r| s[(r, c)]).sum())
+                .collect();
+            for (c, v) in sum.into_iter().enumerate() {
+                s[(n - 1, c)] = v;
+            }
+            let e = solve_checked(s, &b, "K_h").unwrap_err();
+            assert!(matches!(e, Error::Singular { .. }), "n {n}: {e}");
+        }
     }
 }
