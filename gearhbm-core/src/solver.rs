@@ -19,9 +19,8 @@ use crate::time::{Output, ShootingOptions, periodic_steady_state};
 enum Prepared<'a> {
     /// Galerkin or collocation at a given order.
     Operator(HarmonicOperator),
-    /// The automatic order: the exact series, grown to what the orders tried need, and
-    /// the mean mesh stiffness `k_m` (N/m), whose natural frequency sets the first order.
-    Auto(ExactSeries<'a>, f64),
+    /// The automatic order: the exact series, grown to what the orders tried need.
+    Auto(ExactSeries<'a>),
     /// Fixed-order generated formulas, prepared (the parts of `K_h` per power of `t_c`).
     Fixed(alloc::boxed::Box<crate::fixed::PreparedGear>),
     /// Time-domain reference: nothing to prepare.
@@ -73,9 +72,7 @@ impl<'a> Solver<'a> {
             (Method::Galerkin, Order::Given(n)) => {
                 Prepared::Operator(galerkin_operator(model, options.variant, n, nu)?)
             }
-            (Method::Galerkin, Order::Auto { .. }) => {
-                Prepared::Auto(ExactSeries::new(model)?, model.mean_mesh_stiffness())
-            }
+            (Method::Galerkin, Order::Auto { .. }) => Prepared::Auto(ExactSeries::new(model)?),
             (Method::Collocation, Order::Given(n)) => {
                 #[cfg(feature = "std")]
                 {
@@ -144,8 +141,8 @@ impl<'a> Solver<'a> {
             stability: None,
         };
         match (&self.prepared, o.order) {
-            (Prepared::Auto(series, k_m), Order::Auto { .. }) => {
-                let a = self.auto(series, *k_m, t_c)?;
+            (Prepared::Auto(series), Order::Auto { .. }) => {
+                let a = self.auto(series, t_c)?;
                 sol.order = a.order;
                 sol.dte = a.dte;
                 sol.error_estimate = Some(a.error_estimate);
@@ -229,8 +226,8 @@ impl<'a> Solver<'a> {
         self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         match (&self.prepared, self.options.order) {
-            (Prepared::Auto(series, k_m), Order::Auto { .. }) => {
-                let a = self.auto(series, *k_m, t_c)?;
+            (Prepared::Auto(series), Order::Auto { .. }) => {
+                let a = self.auto(series, t_c)?;
                 series.system(a.order, self.options.subharmonic, t_c)
             }
             (Prepared::Operator(op), _) => Ok(op.at(t_c)),
@@ -275,7 +272,7 @@ impl<'a> Solver<'a> {
     /// The automatic order at mesh period `t_c`, from the first order that the natural
     /// frequency of the mean mesh stiffness `k_m` sets (docs/performance.md "Automatic
     /// order").
-    fn auto(&self, series: &ExactSeries<'_>, k_m: f64, t_c: f64) -> Result<AutoOrder> {
+    fn auto(&self, series: &ExactSeries<'_>, t_c: f64) -> Result<AutoOrder> {
         let Order::Auto {
             tolerance,
             max_order,
@@ -284,7 +281,7 @@ impl<'a> Solver<'a> {
             return Err(Error::invalid("solver.order", "not the automatic order"));
         };
         let nu = self.options.subharmonic;
-        let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
+        let h = natural_harmonic(self.model.k_m, self.model.m_e, t_c) * nu as f64;
         let list = orders(h, nu, max_order);
         solve_auto_with(&list, nu, tolerance, |n| series.solve(n, nu, t_c))
     }

@@ -229,7 +229,8 @@ pub struct PySweep {
     /// Gear OLOA displacement phasors, m, shape `(S, 3H)`; None without bearings.
     #[pyo3(get)]
     yg: Option<Py<PyArray2<Complex64>>>,
-    /// The polar forms of `xp`, `yp`, `xg`, `yg`.
+    /// The polar forms of `xp`, `yp`, `xg`, `yg`, in that order
+    /// ([`PySweep::bearing_amplitude`]).
     bearing_polar: [Polar; 4],
     /// `min_τ d(τ)` of each speed's solution (`d = δ − e`, the mesh deflection), m,
     /// shape `(S,)`.
@@ -371,6 +372,15 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
     Ok(out)
 }
 
+impl PySweep {
+    /// `|z|` of bearing phasor array `i` (`xp`, `yp`, `xg`, `yg`), None without bearings.
+    fn bearing_amplitude(&self, py: Python<'_>, i: usize) -> Option<Py<PyArray2<f64>>> {
+        [&self.xp, &self.yp, &self.xg, &self.yg][i]
+            .as_ref()
+            .map(|z| self.bearing_polar[i].amplitude(py, z))
+    }
+}
+
 #[pymethods]
 impl PySweep {
     /// DTE amplitudes `|δ_q|`, m, shape `(S, H)` (computed from `dte` at the first
@@ -390,33 +400,25 @@ impl PySweep {
     /// `|x_p,q|`, m, shape `(S, 2H)`; None without bearings.
     #[getter]
     fn xp_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
-        self.xp
-            .as_ref()
-            .map(|z| self.bearing_polar[0].amplitude(py, z))
+        self.bearing_amplitude(py, 0)
     }
 
     /// `|y_p,q|`, m, shape `(S, 3H)`; None without bearings.
     #[getter]
     fn yp_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
-        self.yp
-            .as_ref()
-            .map(|z| self.bearing_polar[1].amplitude(py, z))
+        self.bearing_amplitude(py, 1)
     }
 
     /// `|x_g,q|`, m, shape `(S, 2H)`; None without bearings.
     #[getter]
     fn xg_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
-        self.xg
-            .as_ref()
-            .map(|z| self.bearing_polar[2].amplitude(py, z))
+        self.bearing_amplitude(py, 2)
     }
 
     /// `|y_g,q|`, m, shape `(S, 3H)`; None without bearings.
     #[getter]
     fn yg_amplitude(&self, py: Python<'_>) -> Option<Py<PyArray2<f64>>> {
-        self.yg
-            .as_ref()
-            .map(|z| self.bearing_polar[3].amplitude(py, z))
+        self.bearing_amplitude(py, 3)
     }
 
     fn __len__(&self) -> usize {

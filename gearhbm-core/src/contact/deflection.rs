@@ -337,15 +337,11 @@ impl<'a> Deflection<'a> {
 /// `max(4H, 64)`): `m/4 + 1` cosines by `libm`, the rest by the quarter-wave symmetries
 /// `sin x = cos(π/2 − x)`, `cos(π − x) = −cos x`, `cos(2π − x) = cos x`.
 fn roots_of_unity(m: usize) -> (Vec<f64>, Vec<f64>) {
+    debug_assert!(
+        m >= 4 && m.is_multiple_of(4),
+        "the grid has max(4H, 64) points"
+    );
     let quarter = m / 4;
-    if !m.is_multiple_of(4) || quarter == 0 {
-        return (0..m)
-            .map(|j| {
-                let x = core::f64::consts::TAU * j as f64 / m as f64;
-                (libm::cos(x), libm::sin(x))
-            })
-            .unzip();
-    }
     let c: Vec<f64> = (0..=quarter)
         .map(|j| libm::cos(core::f64::consts::TAU * j as f64 / m as f64))
         .collect();

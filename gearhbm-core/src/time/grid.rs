@@ -152,8 +152,9 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
     let harmonic_rate = PI * opts.harmonics as f64;
     let floor_rate = 1.0 / opts.max_step;
 
-    // Plan: per sub-segment (a, b, left sqrt, right sqrt, h, rate).
-    let mut plan: Vec<(f64, f64, bool, bool, f64, f64)> = Vec::new();
+    // Plan: per sub-segment (a, b, left sqrt, right sqrt, rate); its step is
+    // h = step_scale / rate.
+    let mut plan: Vec<(f64, f64, bool, bool, f64)> = Vec::new();
     let mut marks_at: Vec<usize> = Vec::new(); // plan index whose end is each extra point
     let mut next_extra = 0;
     for seg in 0..bounds.len() - 1 {
@@ -167,7 +168,6 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
             rho = rho.max(spectral_radius(&a));
         }
         let rate = rho.max(harmonic_rate).max(floor_rate);
-        let h = opts.step_scale / rate;
         let (sl, sr) = sys.sqrt_ends(seg);
         let mut start = lo;
         let mut first = true;
@@ -185,7 +185,7 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
                 None
             };
             let end = cut.unwrap_or(hi);
-            plan.push((start, end, sl && first, sr && cut.is_none(), h, rate));
+            plan.push((start, end, sl && first, sr && cut.is_none(), rate));
             first = false;
             if let Some(c) = cut {
                 marks_at.push(plan.len() - 1);
@@ -200,7 +200,8 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
     // Count before allocating.
     let min = opts.min_steps_per_segment as f64;
     let mut total = 0.0;
-    for &(lo, hi, sl, sr, h, _) in &plan {
+    for &(lo, hi, sl, sr, rate) in &plan {
+        let h = opts.step_scale / rate;
         total += (libm::ceil((hi - lo) / h)).max(min)
             + if sl || sr {
                 2.0 * SQRT_ZONE_STEPS + min
@@ -221,7 +222,8 @@ pub(crate) fn build<S: PeriodicLinearSystem + ?Sized>(
 
     let mut steps = Vec::with_capacity(total as usize + 1);
     let mut plan_end = Vec::with_capacity(plan.len());
-    for &(lo, hi, sl, sr, h, rate) in &plan {
+    for &(lo, hi, sl, sr, rate) in &plan {
+        let h = opts.step_scale / rate;
         let len = hi - lo;
         let zmax = if sl && sr { 0.5 * len } else { len };
         let zl = if sl {

@@ -48,9 +48,9 @@ pub fn monodromy_second_order<S: PeriodicLinearSystem + ?Sized>(
     }
     let grid = grid::build(sys, opts, &[])?;
     let full = opts.stages;
-    let rules = (1..=full)
-        .map(GaussLegendre::new)
-        .collect::<Result<Vec<_>, _>>()?;
+    // the rules by stage count, each built when a step first needs it (most grids use
+    // one or two of them)
+    let mut rules: Vec<Option<GaussLegendre>> = vec![None; full + 1];
     let limits = stage_limits(full, opts.step_scale);
     let (mut a, mut f) = (DMatrix::zeros(2, 2), DVector::zeros(2));
     let (mut alpha, mut beta, mut g, mut d) = (
@@ -77,7 +77,10 @@ pub fn monodromy_second_order<S: PeriodicLinearSystem + ?Sized>(
             }
             _ => full,
         };
-        let gl = &rules[s - 1];
+        let gl = match &mut rules[s] {
+            Some(gl) => &*gl,
+            slot => slot.insert(GaussLegendre::new(s)?),
+        };
         let du = step.u1 - step.u0;
         for j in 0..s {
             let u = step.u0 + gl.nodes()[j] * du;
