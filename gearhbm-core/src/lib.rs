@@ -63,6 +63,8 @@ pub mod contact;
 pub mod continuation;
 #[cfg(feature = "alloc")]
 pub mod error;
+#[cfg(feature = "std")]
+mod fft_plans;
 pub mod fixed;
 #[cfg(feature = "alloc")]
 pub mod fixed_inputs;

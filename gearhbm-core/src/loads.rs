@@ -37,28 +37,92 @@ fn sub(s: &Series, p: i64, nu: usize) -> Complex64 {
     }
 }
 
-/// Harmonics `0..=h` of `f(τ) · d(ϑ)`, `f` in mesh harmonics, `d` in ϑ-harmonics:
-/// `(f d)_q = Σ_n f_{q−n} d_n`, exact when `f` is known to harmonic `(h + N)/ν`.
-fn modulate(f: &Series, d: &Series, nu: usize, h: usize) -> Series {
-    let nd = d.harmonics() as i64;
-    // the complex coefficients looked up once (the convolution is O(h N) per speed, the
-    // largest part of a sweep's responses), then summed in the same order as term by term
-    let fz: Vec<Complex64> = (-nd..=h as i64 + nd).map(|p| sub(f, p, nu)).collect();
-    let dz: Vec<Complex64> = (-nd..=nd).map(|n| d.complex(n)).collect();
-    let z: Vec<Complex64> = (0..=h)
-        .map(|q| {
-            // fz[q − n + nd] for n = −nd..=nd, i.e. fz[q + 2nd] down to fz[q]
-            let window = &fz[q..=q + 2 * nd as usize];
-            window.iter().rev().zip(&dz).map(|(a, b)| a * b).sum()
-        })
-        .collect();
-    Series::from_complex(&z)
+/// The complex ϑ-harmonics `n = −N..N` of `δ` and of `δ̇ = dδ/dt` (`δ̇_n = i n ω δ_n`,
+/// `ω` the fundamental in rad/s), real and imaginary parts apart: taken once per
+/// solution and shared by every pair's loads and friction.
+struct Spectrum {
+    nd: usize,
+    dr: Vec<f64>,
+    di: Vec<f64>,
+    ddr: Vec<f64>,
+    ddi: Vec<f64>,
 }
 
-/// A series in mesh harmonics, re-indexed to ϑ-harmonics `0..=h`.
-fn to_theta(s: &Series, nu: usize, h: usize) -> Series {
-    let z: Vec<Complex64> = (0..=h as i64).map(|q| sub(s, q, nu)).collect();
-    Series::from_complex(&z)
+impl Spectrum {
+    fn of(d: &Series, w: f64) -> Self {
+        let nd = d.harmonics();
+        let len = 2 * nd + 1;
+        let mut sp = Spectrum {
+            nd,
+            dr: Vec::with_capacity(len),
+            di: Vec::with_capacity(len),
+            ddr: Vec::with_capacity(len),
+            ddi: Vec::with_capacity(len),
+        };
+        for n in -(nd as i64)..=nd as i64 {
+            let z = d.complex(n);
+            let dz = Complex64::new(0.0, n as f64 * w) * z;
+            sp.dr.push(z.re);
+            sp.di.push(z.im);
+            sp.ddr.push(dz.re);
+            sp.ddi.push(dz.im);
+        }
+        sp
+    }
+}
+
+/// `Σ_j (f_j x_j)` over complex vectors given as real and imaginary parts, in four
+/// independent partial sums: the product sums of the loads are the largest part of a
+/// sweep's responses, and one running sum is a chain of dependent additions.
+fn dot(fr: &[f64], fi: &[f64], xr: &[f64], xi: &[f64]) -> Complex64 {
+    let (mut re, mut im) = ([0.0f64; 4], [0.0f64; 4]);
+    let chunks = fr
+        .chunks_exact(4)
+        .zip(fi.chunks_exact(4))
+        .zip(xr.chunks_exact(4).zip(xi.chunks_exact(4)));
+    for ((a, b), (c, d)) in chunks {
+        for l in 0..4 {
+            re[l] += a[l] * c[l] - b[l] * d[l];
+            im[l] += a[l] * d[l] + b[l] * c[l];
+        }
+    }
+    let tail = fr.len() / 4 * 4;
+    let mut z = Complex64::new(
+        (re[0] + re[1]) + (re[2] + re[3]),
+        (im[0] + im[1]) + (im[2] + im[3]),
+    );
+    for k in tail..fr.len() {
+        z += Complex64::new(fr[k], fi[k]) * Complex64::new(xr[k], xi[k]);
+    }
+    z
+}
+
+/// Harmonics `0..=h` of `f(τ) δ(ϑ) + g(τ) δ̇(ϑ)`, `f`, `g` in mesh harmonics, `δ` in
+/// ϑ-harmonics: `z_q = Σ_n (f_{q−n} δ_n + g_{q−n} δ̇_n)`, exact when `f`, `g` are known to
+/// harmonic `(h + N)/ν`.
+fn modulate(f: &Series, g: &Series, sp: &Spectrum, nu: usize, h: usize) -> Vec<Complex64> {
+    let nd = sp.nd;
+    // f_{q−n} for n = −N..N is entry h − q + n + N of the coefficients listed from
+    // p = h + N down to p = −N, so each harmonic's sum runs over one contiguous window
+    let listed = |s: &Series| -> (Vec<f64>, Vec<f64>) {
+        (-(nd as i64)..=(h + nd) as i64)
+            .rev()
+            .map(|p| {
+                let z = sub(s, p, nu);
+                (z.re, z.im)
+            })
+            .unzip()
+    };
+    let (fr, fi) = listed(f);
+    let (gr, gi) = listed(g);
+    let len = 2 * nd + 1;
+    (0..=h)
+        .map(|q| {
+            let w = h - q..h - q + len;
+            dot(&fr[w.clone()], &fi[w.clone()], &sp.dr, &sp.di)
+                + dot(&gr[w.clone()], &gi[w], &sp.ddr, &sp.ddi)
+        })
+        .collect()
 }
 
 impl LoadSeries {
@@ -100,7 +164,7 @@ impl LoadSeries {
         self.max_order
     }
 
-    /// `f δ + g δ̇ − (f ε + g ε̇)` to harmonic `h`, with `δ̇ = Ω_f dδ/dϑ`.
+    /// `f δ + g δ̇ − (f ε + g ε̇)` to harmonic `h`, times `scale`, with `δ̇ = Ω_f dδ/dϑ`.
     #[allow(clippy::too_many_arguments)]
     fn force(
         f: &Series,
@@ -108,21 +172,27 @@ impl LoadSeries {
         f_eps: Option<&Series>,
         g_deps: Option<&Series>,
         sol: &Solution,
+        sp: &Spectrum,
         h: usize,
         scale: f64,
     ) -> Series {
         let nu = sol.subharmonic;
-        let w = core::f64::consts::TAU * sol.fundamental();
-        let d = &sol.dte;
-        // dδ/dϑ: ϑ-harmonics carry integer frequencies, Series::derivative uses 2π n
-        let dd = d.derivative().scaled(w / core::f64::consts::TAU);
-        let mut out = modulate(f, d, nu, h).add_scaled(1.0, &modulate(g, &dd, nu, h));
+        let mut z = modulate(f, g, sp, nu, h);
         if let (Some(fe), Some(gd)) = (f_eps, g_deps) {
-            out = out
-                .add_scaled(-1.0, &to_theta(fe, nu, h))
-                .add_scaled(-1.0 / sol.mesh_period, &to_theta(gd, nu, h));
+            let inv_tc = 1.0 / sol.mesh_period;
+            for (q, zq) in z.iter_mut().enumerate() {
+                *zq -= sub(fe, q as i64, nu) + sub(gd, q as i64, nu) * inv_tc;
+            }
         }
-        out.scaled(scale)
+        for zq in &mut z {
+            *zq *= scale;
+        }
+        Series::from_complex(&z)
+    }
+
+    /// The spectrum of `δ` and `δ̇` the products of `sol` start from.
+    fn spectrum(sol: &Solution) -> Spectrum {
+        Spectrum::of(&sol.dte, core::f64::consts::TAU * sol.fundamental())
     }
 
     /// Dynamic normal load of each pair, `N_i = k_i (δ − ε) + (c_i/t_c)(δ′ − ε′)` (Eq. 18),
@@ -136,6 +206,7 @@ impl LoadSeries {
     /// `O(h N)` instead of `O(N²)`.
     pub fn mesh_loads_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
         let h = h.min(2 * sol.order);
+        let sp = Self::spectrum(sol);
         (0..self.k.len())
             .map(|i| {
                 Self::force(
@@ -144,6 +215,7 @@ impl LoadSeries {
                     self.k_eps.get(i),
                     self.c_deps.get(i),
                     sol,
+                    &sp,
                     h,
                     1.0,
                 )
@@ -161,6 +233,7 @@ impl LoadSeries {
     /// first harmonics of the whole series).
     pub fn friction_forces_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
         let h = h.min(3 * sol.order);
+        let sp = Self::spectrum(sol);
         (0..self.k.len())
             .map(|i| {
                 Self::force(
@@ -169,6 +242,7 @@ impl LoadSeries {
                     self.sk_eps.get(i),
                     self.sc_deps.get(i),
                     sol,
+                    &sp,
                     h,
                     self.mu,
                 )
@@ -259,9 +333,7 @@ impl ContactLoads {
             touching.clone()
         };
         let back = select(&|s| s == ContactState::Back);
-        let w = core::f64::consts::TAU * sol.fundamental();
-        let d = &sol.dte;
-        let dd = d.derivative().scaled(w / core::f64::consts::TAU);
+        let sp = LoadSeries::spectrum(sol);
         // a restricted function's series in ϑ-harmonics, to harmonic h + N so that its
         // product with the N harmonics of δ is exact to harmonic h
         let restricted =
@@ -272,8 +344,13 @@ impl ContactLoads {
                      k_set: &[(f64, f64)],
                      c_set: &[(f64, f64)],
                      h: usize| {
-            let mut out = modulate(&restricted(k, k_set, h), d, 1, h)
-                .add_scaled(1.0, &modulate(&restricted(c, c_set, h), &dd, 1, h));
+            let mut out = Series::from_complex(&modulate(
+                &restricted(k, k_set, h),
+                &restricted(c, c_set, h),
+                &sp,
+                1,
+                h,
+            ));
             if let Some((ke, cde)) = eps {
                 out = out
                     .add_scaled(-1.0, &ke.fourier_restricted(nu, k_set, h))

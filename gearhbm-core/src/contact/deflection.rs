@@ -112,60 +112,41 @@ impl<'a> Deflection<'a> {
         self.dte_and_slope(s).1 - self.eps_slope(mid)
     }
 
-    /// The grid: uniform points plus the nodes of `ε`, sorted, from 0 to 1 inclusive.
-    fn grid(&self) -> Vec<f64> {
-        let m = (POINTS_PER_WAVE * self.dte.harmonics()).max(MIN_POINTS);
-        let mut g: Vec<f64> = (0..=m).map(|j| j as f64 / m as f64).collect();
-        g.extend_from_slice(&self.eps_knots);
-        g.sort_by(f64::total_cmp);
-        g.dedup_by(|a, b| (*a - *b).abs() <= 1e-14);
-        g
-    }
-
-    /// `(s, δ(s), dδ/ds)` on the uniform grid `s_j = j/m` of [`Deflection::grid`] (the
-    /// grid without nodes of `ε`): `cos 2πq s_j` and `sin 2πq s_j` are entry `q j mod m` of
-    /// one table of the `m`-th roots of unity, so the sums over harmonics need no
-    /// trigonometric recurrence (a serial chain per point) and `m` sine–cosine pairs in
-    /// all.
+    /// `(s, δ(s), dδ/ds)` on the uniform grid `s_j = j/m`, `m = max(4H, 64)`, closed by
+    /// `s = 1` (which is `s = 0` again).
     fn uniform_samples(&self) -> Vec<(f64, f64, f64)> {
         let m = (POINTS_PER_WAVE * self.dte.harmonics()).max(MIN_POINTS);
-        let (cos, sin) = roots_of_unity(m);
-        let mut v = alloc::vec![self.dte.mean; m];
-        let mut dv = alloc::vec![0.0; m];
-        for (i, (&a, &b)) in self.dte.cos.iter().zip(&self.dte.sin).enumerate() {
-            // q < m, so one subtraction keeps the index in range
-            let q = i + 1;
-            let w = core::f64::consts::TAU * q as f64;
-            let mut k = 0;
-            for (vj, dvj) in v.iter_mut().zip(dv.iter_mut()) {
-                let (c, sn) = (cos[k], sin[k]);
-                *vj += a * c + b * sn;
-                *dvj += w * (b * c - a * sn);
-                k += q;
-                if k >= m {
-                    k -= m;
-                }
-            }
-        }
+        let (v, dv) = uniform_values(self.dte, m);
         let mut out: Vec<(f64, f64, f64)> =
             (0..m).map(|j| (j as f64 / m as f64, v[j], dv[j])).collect();
-        // s = 1 is s = 0 again
         out.push((1.0, v[0], dv[0]));
         out
     }
 
-    /// Every grid interval with `d` at both ends and `d′` just inside both ends.
+    /// Every grid interval with `d` at both ends and `d′` just inside both ends. The grid
+    /// is the uniform one of [`Deflection::uniform_samples`] merged with the nodes of `ε`
+    /// (a uniform point within 1e-14 of a node gives way to it).
     fn scan(&self) -> Vec<Scan> {
+        let uniform = self.uniform_samples();
         let pts: Vec<(f64, f64, f64)> = if self.eps_knots.is_empty() {
-            self.uniform_samples()
+            uniform
         } else {
-            self.grid()
+            let mut pts: Vec<(f64, f64, f64)> = self
+                .eps_knots
                 .iter()
                 .map(|&s| {
                     let (v, dv) = self.dte_and_slope(s);
-                    (s, v - self.eps_at(s), dv)
+                    (s, v, dv)
                 })
-                .collect()
+                .collect();
+            pts.extend(uniform);
+            // stable: at equal s the node (first) stays
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            pts.dedup_by(|a, b| (a.0 - b.0).abs() <= 1e-14);
+            for p in &mut pts {
+                p.1 -= self.eps_at(p.0);
+            }
+            pts
         };
         pts.windows(2)
             .map(|w| {
@@ -333,9 +314,66 @@ impl<'a> Deflection<'a> {
     }
 }
 
+/// `δ(s_j)` and `dδ/ds(s_j)` at `s_j = j/m`, `j = 0..m`, for `m ≥ 4H` a multiple of 4.
+///
+/// With `δ(s) = Σ_{|q|≤H} Z_q e^{2πiqs}` (`Z_q = (a_q − i b_q)/2`), the two real signals
+/// are the real and imaginary parts of one inverse FFT of `Z_q (1 − 2πq)` (`q = −H..H`;
+/// `m > 2H`, so the negative harmonics do not overlap the positive ones): `m log m`
+/// operations where the direct sums take `2 m H`, the largest part of a sweep's contact
+/// summaries before.
+#[cfg(feature = "std")]
+fn uniform_values(dte: &Series, m: usize) -> (Vec<f64>, Vec<f64>) {
+    use num_complex::Complex64;
+    let mut z = alloc::vec![Complex64::new(0.0, 0.0); m];
+    z[0] = Complex64::new(dte.mean, 0.0);
+    for (i, (&a, &b)) in dte.cos.iter().zip(&dte.sin).enumerate() {
+        let q = i + 1;
+        let w = core::f64::consts::TAU * q as f64;
+        let zq = Complex64::new(0.5 * a, -0.5 * b);
+        z[q] = zq * (1.0 - w);
+        z[m - q] = zq.conj() * (1.0 + w);
+    }
+    crate::fft_plans::inverse(m).process(&mut z);
+    z.iter().map(|c| (c.re, c.im)).unzip()
+}
+
+/// [`uniform_values`] without an FFT library (`no_std`): `cos 2πq s_j` and `sin 2πq s_j`
+/// are entry `q j mod m` of one table of the `m`-th roots of unity, so the sums over
+/// harmonics need no trigonometric recurrence and `m` sine–cosine pairs in all.
+#[cfg(not(feature = "std"))]
+fn uniform_values(dte: &Series, m: usize) -> (Vec<f64>, Vec<f64>) {
+    uniform_values_direct(dte, m)
+}
+
+/// The direct sums behind [`uniform_values`] without `std` (also the check of the FFT
+/// route in the tests).
+#[cfg(any(not(feature = "std"), test))]
+fn uniform_values_direct(dte: &Series, m: usize) -> (Vec<f64>, Vec<f64>) {
+    let (cos, sin) = roots_of_unity(m);
+    let mut v = alloc::vec![dte.mean; m];
+    let mut dv = alloc::vec![0.0; m];
+    for (i, (&a, &b)) in dte.cos.iter().zip(&dte.sin).enumerate() {
+        // q < m, so one subtraction keeps the index in range
+        let q = i + 1;
+        let w = core::f64::consts::TAU * q as f64;
+        let mut k = 0;
+        for (vj, dvj) in v.iter_mut().zip(dv.iter_mut()) {
+            let (c, sn) = (cos[k], sin[k]);
+            *vj += a * c + b * sn;
+            *dvj += w * (b * c - a * sn);
+            k += q;
+            if k >= m {
+                k -= m;
+            }
+        }
+    }
+    (v, dv)
+}
+
 /// `cos 2πj/m` and `sin 2πj/m` for `j = 0..m`, `m` a multiple of 4 (the grid's
 /// `max(4H, 64)`): `m/4 + 1` cosines by `libm`, the rest by the quarter-wave symmetries
 /// `sin x = cos(π/2 − x)`, `cos(π − x) = −cos x`, `cos(2π − x) = cos x`.
+#[cfg(any(not(feature = "std"), test))]
 fn roots_of_unity(m: usize) -> (Vec<f64>, Vec<f64>) {
     debug_assert!(
         m >= 4 && m.is_multiple_of(4),
@@ -439,7 +477,8 @@ mod tests {
         }
     }
 
-    /// The table route of the uniform grid equals the pointwise recurrence.
+    /// The uniform grid (FFT route with `std`) equals the direct sums over the table of
+    /// roots of unity and the pointwise recurrence.
     #[test]
     fn uniform_samples_match_pointwise() {
         let h = 37;
@@ -449,18 +488,22 @@ mod tests {
         let dte = Series::from_slice(&coef);
         let d = Deflection::new(&dte, 1, None);
         let pts = d.uniform_samples();
-        assert_eq!(pts.len(), 4 * h + 1);
-        let grid = d.grid();
-        assert_eq!(grid.len(), pts.len());
-        for (&(s, v, dv), &g) in pts.iter().zip(&grid) {
-            assert_eq!(s, g);
+        let m = 4 * h;
+        assert_eq!(pts.len(), m + 1);
+        let (v1, dv1) = uniform_values_direct(&dte, m);
+        for (j, &(s, v, dv)) in pts.iter().enumerate() {
+            assert_eq!(s, j as f64 / m as f64);
             let (v0, dv0) = d.dte_and_slope(s);
-            // round-off of sums of 2H+1 terms of order one (the slope's times 2πH)
+            // round-off of sums of 2H+1 terms of order one (the slope's times 2πH), and
+            // of an FFT of 4H points (log₂ 4H ≈ 7 rounding steps of the same sums)
             assert!((v - v0).abs() < 1e-13, "{s}: {v} vs {v0}");
             assert!(
                 (dv - dv0).abs() < 1e-13 * 6.3 * h as f64,
                 "{s}: {dv} vs {dv0}"
             );
+            let k = j % m;
+            assert!((v - v1[k]).abs() < 1e-13, "{s}: {v} vs {}", v1[k]);
+            assert!((dv - dv1[k]).abs() < 1e-13 * 6.3 * h as f64);
         }
     }
 
