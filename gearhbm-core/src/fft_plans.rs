@@ -19,7 +19,6 @@ pub(crate) fn inverse(m: usize) -> Arc<dyn Fft<f64>> {
 }
 
 /// The forward transform `X_k = Σ_j x_j e^{−2πi jk/m}` (unnormalised) of length `m`.
-#[allow(dead_code)]
 pub(crate) fn forward(m: usize) -> Arc<dyn Fft<f64>> {
     PLANNER.with(|p| p.borrow_mut().plan_fft_forward(m))
 }

@@ -112,19 +112,41 @@ impl<'a> ExactSeries<'a> {
     /// products ([`super::iterative`]), 2–80× faster than the dense LU at N = 128–512;
     /// otherwise, or when BiCGStab does not converge, by the checked dense LU.
     pub fn solve(&self, n: usize, nu: usize, t_c: f64) -> Result<crate::series::Series> {
+        self.solve_from(n, nu, t_c, None)
+    }
+
+    /// [`ExactSeries::solve`], the iterative solve starting from `guess` (the answer at a
+    /// lower order, as the automatic order has it; ignored by the dense LU).
+    pub fn solve_from(
+        &self,
+        n: usize,
+        nu: usize,
+        t_c: f64,
+        guess: Option<&crate::series::Series>,
+    ) -> Result<crate::series::Series> {
         #[cfg(feature = "std")]
         if n >= ITERATIVE_FROM
-            && let Some(delta) = self.solve_iterative(n, nu, t_c)?
+            && let Some(delta) =
+                self.solve_iterative(n, nu, t_c, guess.map(|g| g.to_vec()).as_deref())?
         {
             return Ok(crate::series::Series::from_slice(&delta));
         }
+        #[cfg(not(feature = "std"))]
+        let _ = guess;
         self.system(n, nu, t_c)?.solve()
     }
 
-    /// BiCGStab with FFT products; `None` without damping (no margin from an undamped
-    /// resonance for the residual to bound the error) or without convergence.
+    /// BiCGStab with FFT products from `guess` (a `Δ` of order ≤ `n`, `None`: from zero);
+    /// `None` without damping (no margin from an undamped resonance for the residual to
+    /// bound the error) or without convergence.
     #[cfg(feature = "std")]
-    pub fn solve_iterative(&self, n: usize, nu: usize, t_c: f64) -> Result<Option<Vec<f64>>> {
+    pub fn solve_iterative(
+        &self,
+        n: usize,
+        nu: usize,
+        t_c: f64,
+        guess: Option<&[f64]>,
+    ) -> Result<Option<Vec<f64>>> {
         let s = self.to_harmonic(n.div_ceil(nu))?;
         if s.c.mean.is_nan() || s.c.mean <= 0.0 {
             return Ok(None);
@@ -144,7 +166,9 @@ impl<'a> ExactSeries<'a> {
             &projection_vector(n, &|q| theta_coef(&s.c_deps, q, nu)),
             1.0,
         );
-        Ok(op.solve(rhs.as_slice()).map(|sol| sol.delta))
+        Ok(op
+            .solve_from(rhs.as_slice(), guess.unwrap_or(&[]))
+            .map(|sol| sol.delta))
     }
 
     /// The speed-independent operator of order `n` (the matrices `P[K]`, `P[C] D`), for

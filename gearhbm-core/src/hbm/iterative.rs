@@ -18,7 +18,7 @@ use faer::matrix_free::bicgstab::{BicgParams, bicgstab, bicgstab_scratch};
 use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
 use faer::{MatMut, MatRef, Par};
 use num_complex::Complex64;
-use rustfft::{Fft, FftPlanner};
+use rustfft::Fft;
 
 /// Relative residual at which BiCGStab stops: the solution is then accurate to about
 /// this times the condition number of `K_h`, below 1e-9 even a few damping bandwidths
@@ -75,9 +75,8 @@ impl FftOperator {
         m_e: f64,
     ) -> Self {
         let m = (4 * order + 1).next_power_of_two();
-        let mut planner = FftPlanner::new();
-        let forward = planner.plan_fft_forward(m);
-        let inverse = planner.plan_fft_inverse(m);
+        let forward = crate::fft_plans::forward(m);
+        let inverse = crate::fft_plans::inverse(m);
         FftOperator {
             order,
             m,
@@ -209,9 +208,18 @@ impl FftOperator {
     /// within [`MAX_ITERATIONS`] (near an undamped resonance), so that the caller can
     /// fall back to the dense LU and its condition check.
     pub fn solve(&self, rhs: &[f64]) -> Option<IterativeSolution> {
+        self.solve_from(rhs, &[])
+    }
+
+    /// [`FftOperator::solve`] starting from `guess`, a `Δ` of this or a lower order
+    /// (`[A_0, A_1, B_1, …]`, its missing harmonics taken as zero; empty: from zero). The
+    /// stopping rule is the same relative residual, so a start from the next lower order
+    /// of the automatic order, already within its truncation error of the answer, saves
+    /// the iterations that would only reach that error.
+    pub fn solve_from(&self, rhs: &[f64], guess: &[f64]) -> Option<IterativeSolution> {
         let d = 2 * self.order + 1;
         let b = faer::Mat::<f64>::from_fn(d, 1, |i, _| rhs[i]);
-        let mut x = faer::Mat::<f64>::zeros(d, 1);
+        let mut x = faer::Mat::<f64>::from_fn(d, 1, |i, _| guess.get(i).copied().unwrap_or(0.0));
         let pre = MeanPart(self);
         let ident = faer::matrix_free::IdentityPrecond { dim: d };
         let mut mem = MemBuffer::new(bicgstab_scratch(&ident, &pre, self, 1, Par::Seq));

@@ -554,7 +554,9 @@ impl Context<'_> {
         (t_c, w)
     }
 
-    fn at_speed(&self, n: usize, rpm: f64) -> Result<AtSpeed> {
+    /// The state of order `n` at `rpm`; `guess` is `Δ` (or its first harmonics) at a
+    /// lower order, the start of an iterative solve.
+    fn at_speed(&self, n: usize, rpm: f64, guess: Option<&[f64]>) -> Result<AtSpeed> {
         let level = self.level(n)?;
         let (t_c, w) = self.periods(rpm);
         let state = match &level.evaluation {
@@ -564,7 +566,7 @@ impl Context<'_> {
                     rcond: 0.0,
                 })?)
             }
-            Evaluation::Direct => State::Direct(self.direct(&level.op, n, t_c)?),
+            Evaluation::Direct => State::Direct(self.direct(&level.op, n, t_c, guess)?),
         };
         Ok(AtSpeed { level, state })
     }
@@ -574,7 +576,7 @@ impl Context<'_> {
         let (t_c, w) = self.periods(rpm);
         let nu = self.options.subharmonic;
         let (order, values, auto) = match self.options.order {
-            Order::Given(n) => (n, self.at_speed(n, rpm)?.outputs(w), None),
+            Order::Given(n) => (n, self.at_speed(n, rpm, None)?.outputs(w), None),
             Order::Auto {
                 tolerance,
                 max_order,
@@ -583,9 +585,14 @@ impl Context<'_> {
                 let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
                 let list = orders(h, nu, max_order);
                 let mut seen: Vec<(usize, AtSpeed)> = Vec::new();
+                let mut last: Option<Vec<f64>> = None;
                 let a: AutoOrder = solve_auto_with(&list, nu, tolerance, |n| {
-                    let at = self.at_speed(n, rpm)?;
+                    let at = self.at_speed(n, rpm, last.as_deref())?;
                     let s = at.estimate(w);
+                    last = Some(match &at.state {
+                        State::Direct(delta) => delta.as_slice().to_vec(),
+                        State::Poles(_) => s.to_vec(),
+                    });
                     seen.push((n, at));
                     Ok(s)
                 })?;
@@ -669,10 +676,16 @@ mod tests;
 impl Context<'_> {
     /// `Δ` by a solve at mesh period `t_c`: BiCGStab with FFT products from
     /// [`ITERATIVE_FROM`] on (automatic order), else or on failure a dense LU.
-    fn direct(&self, op: &HarmonicOperator, n: usize, t_c: f64) -> Result<DVector<f64>> {
+    fn direct(
+        &self,
+        op: &HarmonicOperator,
+        n: usize,
+        t_c: f64,
+        guess: Option<&[f64]>,
+    ) -> Result<DVector<f64>> {
         if n >= ITERATIVE_FROM
             && let Some(ex) = &self.exact
-            && let Some(d) = ex.solve_iterative(n, self.options.subharmonic, t_c)?
+            && let Some(d) = ex.solve_iterative(n, self.options.subharmonic, t_c, guess)?
         {
             return Ok(DVector::from_vec(d));
         }
