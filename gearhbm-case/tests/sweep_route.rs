@@ -217,10 +217,20 @@ fn thread_count_does_not_change_the_result() {
 }
 
 /// `Outputs::Truncated { harmonics: H }` (what a CSV of H harmonics needs) keeps the
-/// loads and `x` to 2H and the friction and `y` to 3H harmonics, each equal bit for bit
-/// to the same harmonic of the whole responses (every harmonic of the products is its
-/// own sum, computed in the same order): on nasa-like with its bearings, at the
+/// loads and `x` to 2H and the friction and `y` to 3H harmonics, each equal to the same
+/// harmonic of the whole responses to round-off: on nasa-like with its bearings, at the
 /// automatic order (N = 16–64 over these speeds) and with ν = 2.
+///
+/// The products are exact finite sums either way, but the truncated ones may take an
+/// FFT of fewer points (or the direct sums), so the two differ by the transforms'
+/// round-off, `ε log₂ L` ≈ 2e-15 of the largest harmonic for `L` ≤ 1152: 1e-13 of it
+/// leaves a factor 50. The bearing motion is each harmonic of the loads times the
+/// bearing's receptance at that harmonic, so its round-off is that of the loads times
+/// the ratio of receptances between harmonics, up to 1e3 near a bearing resonance:
+/// 1e-10 (measured: 1.3e-15 of the largest harmonic for every output at these speeds,
+/// and up to 5.9e-13 for the bearings between the FFT and the direct sums over 2,000
+/// speeds 500–6,000 rpm). With ν = 2 the sums are direct, the same sums in the same
+/// order: bit for bit.
 #[test]
 fn truncated_outputs_are_the_first_harmonics_of_the_whole_ones() {
     let speeds = [700.0, 2500.0, 9000.0];
@@ -249,21 +259,27 @@ fn truncated_outputs_are_the_first_harmonics_of_the_whole_ones() {
         for (a, c) in all.iter().zip(&cut) {
             assert_eq!(a.solution, c.solution);
             let h = h.min(a.solution.order);
-            let same = |x: &Series, y: &Series, n: usize| {
+            let nu = a.solution.subharmonic;
+            let same = |x: &Series, y: &Series, n: usize, tol: f64| {
                 assert_eq!(y.harmonics(), n, "kept harmonics");
-                assert_eq!(&x.truncated(n), y);
+                let x = x.truncated(n);
+                if nu > 1 {
+                    assert_eq!(&x, y);
+                }
+                let err = x.add_scaled(-1.0, y).max_abs();
+                assert!(err <= tol * x.max_abs(), "{err:e} of {:e}", x.max_abs());
             };
             for (x, y) in a.loads.iter().zip(&c.loads) {
-                same(x, y, 2 * h);
+                same(x, y, 2 * h, 1e-13);
             }
             for (x, y) in a.friction.iter().zip(&c.friction) {
-                same(x, y, 3 * h);
+                same(x, y, 3 * h, 1e-13);
             }
             let (x, y) = (a.bearings.as_ref().unwrap(), c.bearings.as_ref().unwrap());
-            same(&x.xp, &y.xp, 2 * h);
-            same(&x.yp, &y.yp, 3 * h);
-            same(&x.xg, &y.xg, 2 * h);
-            same(&x.yg, &y.yg, 3 * h);
+            same(&x.xp, &y.xp, 2 * h, 1e-10);
+            same(&x.yp, &y.yp, 3 * h, 1e-10);
+            same(&x.xg, &y.xg, 2 * h, 1e-10);
+            same(&x.yg, &y.yg, 3 * h, 1e-10);
         }
     }
 }

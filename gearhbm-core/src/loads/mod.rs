@@ -2,7 +2,6 @@
 //! Eq. 18–19), with the exact `k_i`, `c_i`, `s_i` whatever method found `δ`.
 
 use alloc::vec::Vec;
-use num_complex::Complex64;
 
 use crate::error::Result;
 use crate::model::GearModel;
@@ -27,103 +26,9 @@ pub struct LoadSeries {
     sc_deps: Vec<Series>,
 }
 
-/// Complex ϑ-harmonic `p` of a series given in mesh harmonics, for subharmonic `ν`.
-fn sub(s: &Series, p: i64, nu: usize) -> Complex64 {
-    let nu = nu as i64;
-    if p % nu == 0 {
-        s.complex(p / nu)
-    } else {
-        Complex64::new(0.0, 0.0)
-    }
-}
+mod product;
 
-/// The complex ϑ-harmonics `n = −N..N` of `δ` and of `δ̇ = dδ/dt` (`δ̇_n = i n ω δ_n`,
-/// `ω` the fundamental in rad/s), real and imaginary parts apart: taken once per
-/// solution and shared by every pair's loads and friction.
-struct Spectrum {
-    nd: usize,
-    dr: Vec<f64>,
-    di: Vec<f64>,
-    ddr: Vec<f64>,
-    ddi: Vec<f64>,
-}
-
-impl Spectrum {
-    fn of(d: &Series, w: f64) -> Self {
-        let nd = d.harmonics();
-        let len = 2 * nd + 1;
-        let mut sp = Spectrum {
-            nd,
-            dr: Vec::with_capacity(len),
-            di: Vec::with_capacity(len),
-            ddr: Vec::with_capacity(len),
-            ddi: Vec::with_capacity(len),
-        };
-        for n in -(nd as i64)..=nd as i64 {
-            let z = d.complex(n);
-            let dz = Complex64::new(0.0, n as f64 * w) * z;
-            sp.dr.push(z.re);
-            sp.di.push(z.im);
-            sp.ddr.push(dz.re);
-            sp.ddi.push(dz.im);
-        }
-        sp
-    }
-}
-
-/// `Σ_j (f_j x_j)` over complex vectors given as real and imaginary parts, in four
-/// independent partial sums: the product sums of the loads are the largest part of a
-/// sweep's responses, and one running sum is a chain of dependent additions.
-fn dot(fr: &[f64], fi: &[f64], xr: &[f64], xi: &[f64]) -> Complex64 {
-    let (mut re, mut im) = ([0.0f64; 4], [0.0f64; 4]);
-    let chunks = fr
-        .chunks_exact(4)
-        .zip(fi.chunks_exact(4))
-        .zip(xr.chunks_exact(4).zip(xi.chunks_exact(4)));
-    for ((a, b), (c, d)) in chunks {
-        for l in 0..4 {
-            re[l] += a[l] * c[l] - b[l] * d[l];
-            im[l] += a[l] * d[l] + b[l] * c[l];
-        }
-    }
-    let tail = fr.len() / 4 * 4;
-    let mut z = Complex64::new(
-        (re[0] + re[1]) + (re[2] + re[3]),
-        (im[0] + im[1]) + (im[2] + im[3]),
-    );
-    for k in tail..fr.len() {
-        z += Complex64::new(fr[k], fi[k]) * Complex64::new(xr[k], xi[k]);
-    }
-    z
-}
-
-/// Harmonics `0..=h` of `f(τ) δ(ϑ) + g(τ) δ̇(ϑ)`, `f`, `g` in mesh harmonics, `δ` in
-/// ϑ-harmonics: `z_q = Σ_n (f_{q−n} δ_n + g_{q−n} δ̇_n)`, exact when `f`, `g` are known to
-/// harmonic `(h + N)/ν`.
-fn modulate(f: &Series, g: &Series, sp: &Spectrum, nu: usize, h: usize) -> Vec<Complex64> {
-    let nd = sp.nd;
-    // f_{q−n} for n = −N..N is entry h − q + n + N of the coefficients listed from
-    // p = h + N down to p = −N, so each harmonic's sum runs over one contiguous window
-    let listed = |s: &Series| -> (Vec<f64>, Vec<f64>) {
-        (-(nd as i64)..=(h + nd) as i64)
-            .rev()
-            .map(|p| {
-                let z = sub(s, p, nu);
-                (z.re, z.im)
-            })
-            .unzip()
-    };
-    let (fr, fi) = listed(f);
-    let (gr, gi) = listed(g);
-    let len = 2 * nd + 1;
-    (0..=h)
-        .map(|q| {
-            let w = h - q..h - q + len;
-            dot(&fr[w.clone()], &fi[w.clone()], &sp.dr, &sp.di)
-                + dot(&gr[w.clone()], &gi[w], &sp.ddr, &sp.ddi)
-        })
-        .collect()
-}
+use product::{Spectrum, modulate, sub};
 
 impl LoadSeries {
     /// Series for solutions of order up to `max_order` (ϑ-harmonics; with `ν > 1` fewer
@@ -399,6 +304,7 @@ mod tests {
     use super::*;
     use crate::contact::{Backlash, BacklashSolver, ContactDamping, ContactState};
     use crate::hbm::{Method, SolverOptions, Variant};
+    use num_complex::Complex64;
 
     /// `N_i`, `F_fi` of a backlash solution against quadrature of the pointwise force
     /// law, split at every coefficient knot and switching instant (so the integrand is
