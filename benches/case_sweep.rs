@@ -5,7 +5,7 @@
 //! forces of every pair, the four bearing displacements, the contact summary. The
 //! `…_csv8` sides compute what `gearhbm sweep`'s CSV prints at its default
 //! `--harmonics 8`: the loads and `x` to 16, the friction and `y` to 24 harmonics
-//! (`Outputs::Truncated { harmonics: 8 }`, the same numbers bit for bit).
+//! (`Outputs::Truncated { harmonics: 8 }`, the same numbers to round-off).
 //!
 //! Groups:
 //! - `case_sweep_10k_500_6000/{default,time8,default_csv8,time8_csv8}`: 10⁴ speeds

@@ -25,8 +25,9 @@ pub enum Outputs {
     All,
     /// The DTE, and the loads and bearing motion of the linear model only to the
     /// harmonics a table of `harmonics` DTE harmonics prints: loads and `x` to `2H`,
-    /// friction and `y` to `3H` (`H = min(harmonics, N)`), equal bit for bit to those of
-    /// [`Outputs::All`] and much cheaper at the high orders low speeds need
+    /// friction and `y` to `3H` (`H = min(harmonics, N)`), equal to those of
+    /// [`Outputs::All`] to round-off (about 1e-15 of the largest harmonic: the products may
+    /// take FFTs of different lengths) and much cheaper at the high orders low speeds need
     /// ([`Responder::respond_to`]).
     Truncated {
         /// `H`.

@@ -154,9 +154,10 @@ impl<'a> Responder<'a> {
 
     /// [`Responder::respond`] with the linear model's loads and the bearing motion only to
     /// harmonic `2H` (loads, `x`) and `3H` (friction, `y`), `H = min(harmonics, N)`: what
-    /// a table of `H` DTE harmonics prints, at `O(H N)` per speed instead of `O(N²)`. The
-    /// harmonics kept equal those of [`Responder::respond`] bit for bit. The backlash
-    /// model's contact forces are always whole.
+    /// a table of `H` DTE harmonics prints, at `O(H N)` (or an FFT of `2H + 2N` points)
+    /// per speed instead of `O(N²)`. The harmonics kept equal those of
+    /// [`Responder::respond`] to round-off. The backlash model's contact forces are always
+    /// whole.
     pub fn respond_to(
         &self,
         solution: Solution,

@@ -107,8 +107,8 @@ impl LoadSeries {
     }
 
     /// [`LoadSeries::mesh_loads`] to harmonic `min(h, 2N)` only: each harmonic is its own
-    /// sum, so these equal the first harmonics of the whole series bit for bit, at
-    /// `O(h N)` instead of `O(N²)`.
+    /// finite sum, so these equal the first harmonics of the whole series to round-off,
+    /// at `O(h N)` or an FFT of `2h + 2N` points instead of `O(N²)`.
     pub fn mesh_loads_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
         let h = h.min(2 * sol.order);
         let sp = Self::spectrum(sol);
@@ -134,8 +134,8 @@ impl LoadSeries {
         self.friction_forces_to(sol, 3 * sol.order)
     }
 
-    /// [`LoadSeries::friction_forces`] to harmonic `min(h, 3N)` only (bit for bit the
-    /// first harmonics of the whole series).
+    /// [`LoadSeries::friction_forces`] to harmonic `min(h, 3N)` only (the first harmonics
+    /// of the whole series, to round-off).
     pub fn friction_forces_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
         let h = h.min(3 * sol.order);
         let sp = Self::spectrum(sol);
