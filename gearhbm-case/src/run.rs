@@ -178,7 +178,21 @@ impl Case {
         &self,
         speeds: &[f64],
         options: &SweepOptions,
-        mut sink: impl FnMut(Response) -> std::result::Result<(), String>,
+        sink: impl FnMut(Response) -> std::result::Result<(), String>,
+    ) -> Result<()> {
+        self.sweep_map_each(speeds, options, Ok, sink)
+    }
+
+    /// [`Case::sweep_each`] with `map` applied to each response on the worker threads
+    /// (say, formatting its output row), so that `sink` receives the mapped values in the
+    /// order of `speeds` and only has the serial part left (writing them). An error of
+    /// `map` stops the sweep as one of `sink` does ([`CaseError::Sink`]).
+    pub fn sweep_map_each<T: Send>(
+        &self,
+        speeds: &[f64],
+        options: &SweepOptions,
+        map: impl Fn(Response) -> std::result::Result<T, String> + Sync,
+        mut sink: impl FnMut(T) -> std::result::Result<(), String>,
     ) -> Result<()> {
         for &rpm in speeds {
             self.model()
@@ -232,7 +246,7 @@ impl Case {
             let Some(responder) = &responder else {
                 continue;
             };
-            let responses: Vec<Response> = solved
+            let responses: Vec<T> = solved
                 .into_par_iter()
                 .map(|s| {
                     let rpm = s.speed_rpm();
@@ -246,7 +260,7 @@ impl Case {
                     }
                     .map_err(err)?;
                     r.check_finite().map_err(err)?;
-                    Ok(r)
+                    map(r).map_err(CaseError::Sink)
                 })
                 .collect::<Result<_>>()?;
             for r in responses {

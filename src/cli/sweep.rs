@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use gearhbm_case::{Case, Outputs, SweepOptions};
+use gearhbm_core::response::Response;
 use gearhbm_core::solution::Solution;
 
 use super::args::{DEFAULT_HARMONICS, RangeArgs, SolverArgs};
@@ -144,27 +145,40 @@ pub fn run(a: &SweepArgs) -> Result<String> {
     let pb = progress(speeds.len() as u64, "speeds", a.quiet);
     pb.set_message("sweep");
     let model = case.model();
-    case.sweep_each(&speeds, &options, |r| {
-        pb.inc(1);
-        if a.plot.is_some() {
+    // each response becomes its plotted solution and its text on the worker threads;
+    // the writing (in speed order) is all that is left serial
+    let format = |r: Response| -> std::result::Result<(Option<Solution>, Option<String>), String> {
+        let plotted = a.plot.is_some().then(|| {
             let mut s = r.solution.clone();
             // the plot draws mesh orders 1-4 only
             let keep = plot::sweep::ORDERS * s.subharmonic.max(1);
             s.dte = s.dte.truncated(keep.min(s.dte.harmonics()));
+            s
+        });
+        let text = match a.format {
+            _ if !print => None,
+            SweepFormat::Csv => Some(csv_line(&columns.row(model, &r)).map_err(|e| e.to_string())?),
+            SweepFormat::Json => Some(
+                serde_json::to_string_pretty(&solve_json(model, &r)).map_err(|e| e.to_string())?,
+            ),
+        };
+        Ok((plotted, text))
+    };
+    case.sweep_map_each(&speeds, &options, format, |(s, text)| {
+        pb.inc(1);
+        if let Some(s) = s {
             plotted.push(s);
         }
-        if !print {
+        let Some(text) = text else {
             return Ok(());
-        }
+        };
         let text = match a.format {
-            SweepFormat::Csv => csv_line(&columns.row(model, &r)).map_err(|e| e.to_string())?,
             SweepFormat::Json => {
-                let obj = serde_json::to_string_pretty(&solve_json(model, &r))
-                    .map_err(|e| e.to_string())?;
                 let sep = if first { "" } else { ",\n" };
                 first = false;
-                format!("{sep}{obj}")
+                format!("{sep}{text}")
             }
+            SweepFormat::Csv => text,
         };
         out.push(&text).map_err(|e| e.to_string())
     })?;
