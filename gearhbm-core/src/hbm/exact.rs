@@ -19,8 +19,10 @@ use crate::error::Result;
 use crate::model::GearModel;
 
 /// Order from which [`ExactSeries::solve`] goes iterative: measured on nasa-like
-/// (`benches/iterative.rs`), BiCGStab needs 30–45 iterations at every order and is
-/// 2–3× faster than the dense LU at N = 128, level at 64.
+/// (`benches/iterative.rs`), BiCGStab needs 30–45 iterations at every order; at N = 128
+/// it is about as fast as faer's dense LU (0.42–0.58 against 0.53–0.58 ms), 2.6–6×
+/// faster at 256, slower at 64. A 10⁴-speed sweep 100–20,000 rpm with the LU at N = 128
+/// measured no faster.
 pub const ITERATIVE_FROM: usize = 128;
 
 #[cfg(feature = "std")]
