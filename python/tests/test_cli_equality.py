@@ -36,6 +36,23 @@ def close(actual, expected, what):
     )
 
 
+# A Sweep of H harmonics computes the bearing motion only to the harmonics it keeps, the
+# JSON rows are whole responses: the loads' products then come from FFTs of different
+# lengths, which agree to their round-off, about 1e-15 of a series' largest harmonic
+# (test truncated_outputs_are_the_first_harmonics_of_the_whole_ones in the Rust suite).
+# 1e-13 of the largest harmonic leaves a factor of 100 for that, and the receptance ratio
+# between harmonics.
+SERIES_ATOL = 1e-13
+
+
+def close_series(actual, expected, what):
+    expected = np.asarray(expected, dtype=float)
+    np.testing.assert_allclose(
+        np.asarray(actual, dtype=float), expected,
+        rtol=RTOL, atol=SERIES_ATOL * np.abs(expected).max(), err_msg=what,
+    )
+
+
 def same_optional(actual, expected, what):
     if expected is None:
         assert actual is None, what
@@ -202,9 +219,9 @@ def test_sweep_equals_cli_json(cli, cases_dir, name, to, flags, kw):
         close(s.dte[i].real, padded(d["cos"], h), f"dte[{i}].real")
         close(-s.dte[i].imag, padded(d["sin"], h), f"dte[{i}].imag")
         for name, w in (("xp", 2 * h), ("yp", 3 * h), ("xg", 2 * h), ("yg", 3 * h)):
-            close(getattr(s, name + "_amplitude")[i], padded(x[name]["amplitude"], w),
-                  f"{name}_amplitude[{i}]")
-            close(getattr(s, name)[i].real, padded(x[name]["cos"], w), f"{name}[{i}]")
+            close_series(getattr(s, name + "_amplitude")[i], padded(x[name]["amplitude"], w),
+                         f"{name}_amplitude[{i}]")
+            close_series(getattr(s, name)[i].real, padded(x[name]["cos"], w), f"{name}[{i}]")
 
 
 @pytest.mark.parametrize("name,to,flags,kw", [
