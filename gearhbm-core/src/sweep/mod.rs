@@ -288,7 +288,9 @@ impl<'a> SweepPlan<'a> {
             levels: possible.iter().map(|&n| (n, OnceLock::new())).collect(),
             expected,
         };
-        // the decompositions the speeds will use, built side by side (largest first)
+        // the decompositions the speeds will use, built side by side (largest first, one
+        // per task: the largest alone takes most of the time, and the others should not
+        // queue behind it on the same thread)
         let mut wanted: Vec<usize> = ctx
             .levels
             .iter()
@@ -299,7 +301,7 @@ impl<'a> SweepPlan<'a> {
         wanted.reverse();
         let build = |n: &usize| ctx.level(*n).map(|_| ());
         if parallel {
-            wanted.par_iter().try_for_each(build)?;
+            wanted.par_iter().with_max_len(1).try_for_each(build)?;
         } else {
             wanted.iter().try_for_each(build)?;
         }
