@@ -171,10 +171,7 @@ impl<'a> Responder<'a> {
         let h = harmonics.min(solution.order);
         let (loads, friction) = match &self.contact_loads {
             Some(cl) => cl.forces(self.model, &solution),
-            None => (
-                self.series.mesh_loads_to(&solution, 2 * h),
-                self.series.friction_forces_to(&solution, 3 * h),
-            ),
+            None => self.series.forces_to(&solution, 2 * h, 3 * h),
         };
         let bearings = self.bearings.map(|b| {
             b.respond(
@@ -225,9 +222,12 @@ impl<'a> Responder<'a> {
             &solution.dte,
             solution.subharmonic,
         )?;
+        let (loads, friction) =
+            self.series
+                .forces_to(&solution, 2 * solution.order, 3 * solution.order);
         Ok(Response {
-            loads: self.series.mesh_loads(&solution),
-            friction: self.series.friction_forces(&solution),
+            loads,
+            friction,
             solution,
             bearings: Some(r.motion),
             model: ModelKind::SixDof,

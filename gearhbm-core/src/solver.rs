@@ -283,11 +283,8 @@ impl<'a> Solver<'a> {
         let nu = self.options.subharmonic;
         let h = natural_harmonic(self.model.k_m, self.model.m_e, t_c) * nu as f64;
         let list = orders(h, nu, max_order);
-        let mut last: Option<Series> = None;
-        solve_auto_with(&list, nu, tolerance, |n| {
-            let s = series.solve_from(n, nu, t_c, last.as_ref())?;
-            last = Some(s.clone());
-            Ok(s)
+        solve_auto_with(&list, nu, tolerance, |n, prev| {
+            series.solve_from(n, nu, t_c, prev)
         })
     }
 

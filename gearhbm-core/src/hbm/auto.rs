@@ -108,20 +108,21 @@ fn extrapolate(prev: &Series, next: &Series, f: f64) -> Series {
     next.scaled(1.0 + f).add_scaled(-f, prev)
 }
 
-/// Runs the rule over `orders` with `solve(n)` giving `δ` at order `n`, for subharmonic
-/// index `nu`, until the estimate is below `tolerance`.
+/// Runs the rule over `orders` with `solve(n, prev)` giving `δ` at order `n` (`prev`: the
+/// one at the order tried before, a start for iterative solvers), for subharmonic index
+/// `nu`, until the estimate is below `tolerance`.
 pub fn solve_auto_with(
     orders: &[usize],
     nu: usize,
     tolerance: f64,
-    mut solve: impl FnMut(usize) -> Result<Series>,
+    mut solve: impl FnMut(usize, Option<&Series>) -> Result<Series>,
 ) -> Result<AutoOrder> {
     let mut prev: Option<Series> = None;
     let mut change_prev: Option<f64> = None;
     let mut ratio_prev: Option<f64> = None;
     let mut prev_order = 0;
     for &n in orders {
-        let dte = solve(n)?;
+        let dte = solve(n, prev.as_ref())?;
         if let Some(p) = &prev {
             let c = change_estimate(p, &dte, nu);
             let ratio = change_prev.map(|cp| if c > 0.0 { cp / c } else { f64::INFINITY });
@@ -197,7 +198,7 @@ mod tests {
             s.cos[1] = limit + 0.5 / (n as f64).powi(3);
             s
         };
-        let a = solve_auto_with(&[4, 8, 16, 32, 64], 1, 1e-5, |n| Ok(at(n))).unwrap();
+        let a = solve_auto_with(&[4, 8, 16, 32, 64], 1, 1e-5, |n, _| Ok(at(n))).unwrap();
         let err = (at(a.order).cos[1] - limit).abs();
         assert!(a.converged && a.error_estimate >= err, "{a:?} err {err}");
         assert!((a.observed_ratio.unwrap() - 8.0).abs() < 1e-9, "{a:?}");

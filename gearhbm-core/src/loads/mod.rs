@@ -110,22 +110,7 @@ impl LoadSeries {
     /// finite sum, so these equal the first harmonics of the whole series to round-off,
     /// at `O(h N)` or an FFT of `2h + 2N` points instead of `O(N²)`.
     pub fn mesh_loads_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
-        let h = h.min(2 * sol.order);
-        let sp = Self::spectrum(sol);
-        (0..self.k.len())
-            .map(|i| {
-                Self::force(
-                    &self.k[i],
-                    &self.c[i],
-                    self.k_eps.get(i),
-                    self.c_deps.get(i),
-                    sol,
-                    &sp,
-                    h,
-                    1.0,
-                )
-            })
-            .collect()
+        self.pair_forces(sol, &Self::spectrum(sol), h, Force::Mesh)
     }
 
     /// Friction force of each pair, `F_fi = μ s_i N_i` (Eq. 19), N, to harmonic `3N`,
@@ -137,23 +122,44 @@ impl LoadSeries {
     /// [`LoadSeries::friction_forces`] to harmonic `min(h, 3N)` only (the first harmonics
     /// of the whole series, to round-off).
     pub fn friction_forces_to(&self, sol: &Solution, h: usize) -> Vec<Series> {
-        let h = h.min(3 * sol.order);
+        self.pair_forces(sol, &Self::spectrum(sol), h, Force::Friction)
+    }
+
+    /// [`LoadSeries::mesh_loads_to`] (to `h_mesh`) and [`LoadSeries::friction_forces_to`]
+    /// (to `h_friction`) together, from one spectrum of `δ` and `δ̇`.
+    pub fn forces_to(
+        &self,
+        sol: &Solution,
+        h_mesh: usize,
+        h_friction: usize,
+    ) -> (Vec<Series>, Vec<Series>) {
         let sp = Self::spectrum(sol);
-        (0..self.k.len())
-            .map(|i| {
-                Self::force(
-                    &self.sk[i],
-                    &self.sc[i],
-                    self.sk_eps.get(i),
-                    self.sc_deps.get(i),
-                    sol,
-                    &sp,
-                    h,
-                    self.mu,
-                )
-            })
+        (
+            self.pair_forces(sol, &sp, h_mesh, Force::Mesh),
+            self.pair_forces(sol, &sp, h_friction, Force::Friction),
+        )
+    }
+
+    /// Every pair's mesh load (to `min(h, 2N)`) or friction force (to `min(h, 3N)`).
+    fn pair_forces(&self, sol: &Solution, sp: &Spectrum, h: usize, which: Force) -> Vec<Series> {
+        let (f, g, f_eps, g_deps, scale, top) = match which {
+            Force::Mesh => (&self.k, &self.c, &self.k_eps, &self.c_deps, 1.0, 2),
+            Force::Friction => (&self.sk, &self.sc, &self.sk_eps, &self.sc_deps, self.mu, 3),
+        };
+        let h = h.min(top * sol.order);
+        (0..f.len())
+            .map(|i| Self::force(&f[i], &g[i], f_eps.get(i), g_deps.get(i), sol, sp, h, scale))
             .collect()
     }
+}
+
+/// Which of a pair's forces [`LoadSeries::pair_forces`] forms.
+#[derive(Clone, Copy)]
+enum Force {
+    /// `N_i` from `k_i`, `c_i`.
+    Mesh,
+    /// `F_fi` from `μ s_i k_i`, `μ s_i c_i`.
+    Friction,
 }
 
 /// Mesh loads and friction forces of a solution of the backlash model (docs/model.md

@@ -556,9 +556,9 @@ impl Context<'_> {
         (t_c, w)
     }
 
-    /// The state of order `n` at `rpm`; `guess` is `Δ` (or its first harmonics) at a
-    /// lower order, the start of an iterative solve.
-    fn at_speed(&self, n: usize, rpm: f64, guess: Option<&[f64]>) -> Result<AtSpeed> {
+    /// The state of order `n` at `rpm`; `prev` is the state at the order tried before,
+    /// the start of an iterative solve.
+    fn at_speed(&self, n: usize, rpm: f64, prev: Option<&AtSpeed>) -> Result<AtSpeed> {
         let level = self.level(n)?;
         let (t_c, w) = self.periods(rpm);
         let state = match &level.evaluation {
@@ -568,7 +568,7 @@ impl Context<'_> {
                     rcond: 0.0,
                 })?)
             }
-            Evaluation::Direct => State::Direct(self.direct(&level.op, n, t_c, guess)?),
+            Evaluation::Direct => State::Direct(self.direct(&level.op, n, t_c, w, prev)?),
         };
         Ok(AtSpeed { level, state })
     }
@@ -587,14 +587,9 @@ impl Context<'_> {
                 let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
                 let list = orders(h, nu, max_order);
                 let mut seen: Vec<(usize, AtSpeed)> = Vec::new();
-                let mut last: Option<Vec<f64>> = None;
-                let a: AutoOrder = solve_auto_with(&list, nu, tolerance, |n| {
-                    let at = self.at_speed(n, rpm, last.as_deref())?;
+                let a: AutoOrder = solve_auto_with(&list, nu, tolerance, |n, _| {
+                    let at = self.at_speed(n, rpm, seen.last().map(|(_, a)| a))?;
                     let s = at.estimate(w);
-                    last = Some(match &at.state {
-                        State::Direct(delta) => delta.as_slice().to_vec(),
-                        State::Poles(_) => s.to_vec(),
-                    });
                     seen.push((n, at));
                     Ok(s)
                 })?;
@@ -658,6 +653,15 @@ impl AtSpeed {
         Series::from_slice(&v)
     }
 
+    /// The start this state gives an iterative solve of a higher order: its whole `Δ`
+    /// when solved directly, the harmonics of its estimate from poles.
+    fn start(&self, w: f64) -> alloc::borrow::Cow<'_, [f64]> {
+        match &self.state {
+            State::Direct(delta) => alloc::borrow::Cow::Borrowed(delta.as_slice()),
+            State::Poles(_) => alloc::borrow::Cow::Owned(self.estimate(w).to_vec()),
+        }
+    }
+
     /// Every output row.
     fn outputs(&self, w: f64) -> Vec<f64> {
         match (&self.state, &self.level.evaluation) {
@@ -683,11 +687,17 @@ impl Context<'_> {
         op: &HarmonicOperator,
         n: usize,
         t_c: f64,
-        guess: Option<&[f64]>,
+        w: f64,
+        prev: Option<&AtSpeed>,
     ) -> Result<DVector<f64>> {
         if n >= ITERATIVE_FROM
             && let Some(ex) = &self.exact
-            && let Some(d) = ex.solve_iterative(n, self.options.subharmonic, t_c, guess)?
+            && let Some(d) = ex.solve_iterative(
+                n,
+                self.options.subharmonic,
+                t_c,
+                prev.map(|p| p.start(w)).as_deref(),
+            )?
         {
             return Ok(DVector::from_vec(d));
         }
@@ -707,13 +717,12 @@ impl PerSpeed<'_> {
         let sol = self.solver.solve(rpm)?;
         let h = self.harmonics;
         let (l, f) = match &self.loads {
-            Some(ls) => (
-                ls.mesh_loads(&sol).iter().map(|s| s.truncated(h)).collect(),
-                ls.friction_forces(&sol)
-                    .iter()
-                    .map(|s| s.truncated(h))
-                    .collect(),
-            ),
+            Some(ls) => {
+                // only the kept harmonics are formed; truncated(h) pads a shorter series
+                let (l, f) = ls.forces_to(&sol, h, h);
+                let keep = |v: Vec<Series>| v.iter().map(|s| s.truncated(h)).collect();
+                (keep(l), keep(f))
+            }
             None => (Vec::new(), Vec::new()),
         };
         let mut solution = sol;
