@@ -226,11 +226,11 @@ fn thread_count_does_not_change_the_result() {
 /// round-off, `ε log₂ L` ≈ 2e-15 of the largest harmonic for `L` ≤ 1152: 1e-13 of it
 /// leaves a factor 50. The bearing motion is each harmonic of the loads times the
 /// bearing's receptance at that harmonic, so its round-off is that of the loads times
-/// the ratio of receptances between harmonics, up to 1e3 near a bearing resonance:
-/// 1e-10 (measured: 1.3e-15 of the largest harmonic for every output at these speeds,
-/// and up to 5.9e-13 for the bearings between the FFT and the direct sums over 2,000
-/// speeds 500–6,000 rpm). With ν = 2 the sums are direct, the same sums in the same
-/// order: bit for bit.
+/// the ratio of receptances between harmonics. At these speeds that ratio is below one
+/// (measured: 1.3e-15 of the largest harmonic for every output), so the bearings are
+/// held to the loads' 1e-13; near a bearing resonance it can reach 1e2–1e3 (up to 5.9e-13
+/// between the FFT and the direct sums over 2,000 speeds 500–6,000 rpm). With ν = 2 the
+/// sums are direct, the same sums in the same order: bit for bit.
 #[test]
 fn truncated_outputs_are_the_first_harmonics_of_the_whole_ones() {
     let speeds = [700.0, 2500.0, 9000.0];
@@ -276,10 +276,10 @@ fn truncated_outputs_are_the_first_harmonics_of_the_whole_ones() {
                 same(x, y, 3 * h, 1e-13);
             }
             let (x, y) = (a.bearings.as_ref().unwrap(), c.bearings.as_ref().unwrap());
-            same(&x.xp, &y.xp, 2 * h, 1e-10);
-            same(&x.yp, &y.yp, 3 * h, 1e-10);
-            same(&x.xg, &y.xg, 2 * h, 1e-10);
-            same(&x.yg, &y.yg, 3 * h, 1e-10);
+            same(&x.xp, &y.xp, 2 * h, 1e-13);
+            same(&x.yp, &y.yp, 3 * h, 1e-13);
+            same(&x.xg, &y.xg, 2 * h, 1e-13);
+            same(&x.yg, &y.yg, 3 * h, 1e-13);
         }
     }
 }
