@@ -1,14 +1,15 @@
 """Throughput of the robustness study (examples/python/robustness_study.py) on 1 and 2
-local Dask workers, the overhead per task against the solve time, and, for comparison,
+local Dask workers, Dask's overhead against the solve time, and, for comparison,
 two Python threads sharing one process (the GIL is released while the library solves).
 
-    python benches/python_dask.py [--variants 120] [--speeds 20] [--rounds 2]
+    python benches/python_dask.py [--variants 120] [--speeds 20] [--rounds 2] [--chunk 10]
 
-Each task is one variant's sweep on one thread (`threads=1`); a worker runs one task at
-a time (`threads_per_worker=1`). Printed per configuration: wall time, sweeps per second,
-the speed-up over one worker, and the overhead per task = (wall × workers / tasks) − the
-mean seconds a sweep took inside the workers (scheduling, pickling the case and the
-arrays, transfer). An empty task's round trip is timed too.
+Each task is `--chunk` variants' sweeps, one after the other on one thread
+(`threads=1`); a worker runs one task at a time (`threads_per_worker=1`), on the study's
+LocalCluster (`local_cluster`: worker processes, Dask's background work tuned down).
+Printed per configuration: wall time, sweeps per second, the speed-up over one worker,
+and the overhead per variant = (wall × workers / variants) − the mean seconds a sweep
+took inside the workers (scheduling, pickling the cases and the arrays, transfer). An empty task's round trip is timed too.
 """
 
 import argparse
@@ -53,14 +54,13 @@ def two_threads(cases, speeds, harmonics):
     return time.perf_counter() - t
 
 
-def on_dask(workers, cases, speeds, harmonics):
-    from dask.distributed import Client, LocalCluster
+def on_dask(workers, cases, speeds, harmonics, chunk):
+    from dask.distributed import Client
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client:
-        study.run_study(client, cases[: 2 * workers], speeds, harmonics)  # warm-up
+    with study.local_cluster(workers) as cluster, Client(cluster) as client:
+        study.run_study(client, cases[: 2 * workers], speeds, harmonics, chunk)  # warm-up
         t, c = time.perf_counter(), time.process_time()
-        _, _, seconds = study.run_study(client, cases, speeds, harmonics)
+        _, _, seconds = study.run_study(client, cases, speeds, harmonics, chunk)
         wall = time.perf_counter() - t
         # this process: the client, the scheduler and the nannies of the LocalCluster
         here = time.process_time() - c
@@ -76,6 +76,7 @@ def main():
     ap.add_argument("--speeds", type=int, default=20)
     ap.add_argument("--harmonics", type=int, default=4)
     ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--chunk", type=int, default=10, help="variants per task")
     a = ap.parse_args()
     base = gearhbm.Case.from_toml(REPO / "examples" / "cases" / "nasa-like.toml")
     params = study.draw(a.variants, seed=1)
@@ -87,8 +88,8 @@ def main():
     for r in range(a.rounds):
         one = serial(cases, speeds, a.harmonics)
         two = two_threads(cases, speeds, a.harmonics)
-        w1, s1, e1, h1 = on_dask(1, cases, speeds, a.harmonics)
-        w2, s2, e2, h2 = on_dask(2, cases, speeds, a.harmonics)
+        w1, s1, e1, h1 = on_dask(1, cases, speeds, a.harmonics, a.chunk)
+        w2, s2, e2, h2 = on_dask(2, cases, speeds, a.harmonics, a.chunk)
         print(f"round {r + 1} (load {os.getloadavg()[0]:.1f}):")
         print(f"  1 thread, no Dask  {one:7.2f} s  {v / one:6.2f} sweeps/s  "
               f"({one / v * 1e3:.1f} ms per sweep)")
@@ -100,8 +101,8 @@ def main():
             print(f"  Dask {w} worker{'s' if w > 1 else ' '}     {wall:7.2f} s  "
                   f"{v / wall:6.2f} sweeps/s  x{w1 / wall:.2f} over 1 worker; "
                   f"sweep in worker {mean_wall * 1e3:.1f} ms wall, {mean_cpu * 1e3:.1f} ms "
-                  f"CPU; overhead per task {over * 1e3:.1f} ms wall "
-                  f"({over / mean_wall * 100:.1f} %), client+scheduler CPU per task "
+                  f"CPU; overhead per variant {over * 1e3:.1f} ms wall "
+                  f"({over / mean_wall * 100:.1f} %), client+scheduler CPU per variant "
                   f"{here / v * 1e3:.1f} ms; empty task {empty * 1e3:.2f} ms")
 
 

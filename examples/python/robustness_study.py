@@ -58,6 +58,32 @@ def variant(base, params, i):
     )
 
 
+# Dask's background work in every worker, nanny and scheduler, tuned down for tasks that
+# are all computation: the statistical profiler samples each worker thread every 10 ms,
+# the event-loop watchdog ticks every 20 ms and the system and memory monitors poll
+# every 0.1-0.5 s. Measured on 2 cores, an idle LocalCluster of two worker processes
+# took 0.13 cores with the defaults and 0.02 with these (docs/python.md); on a cluster,
+# give the workers the same keys (environment variables in docs/python.md).
+QUIET = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "5s",
+}
+
+
+def local_cluster(workers):
+    """A LocalCluster of `workers` worker processes with one thread each (one task per
+    core) and Dask's background work tuned down (`QUIET`); the workers are spawned inside
+    the configuration and keep it."""
+    import dask
+    from dask.distributed import LocalCluster
+
+    with dask.config.set(QUIET):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None)
+
+
 def sweep_task(case, speeds, harmonics):
     """One task on a worker: the sweep of one variant on one thread (the worker runs one
     task per core), its DTE amplitudes `(speeds, harmonics)` in m, the orders, and the
@@ -115,7 +141,7 @@ def main(argv=None):
     ap.add_argument("--output", default="robustness.npz")
     a = ap.parse_args(argv)
 
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
 
     base = gearhbm.Case.from_toml(a.case)
     params = draw(a.variants, a.seed)
@@ -124,9 +150,7 @@ def main(argv=None):
     if a.scheduler:
         client = Client(a.scheduler)
     else:
-        cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1,
-                               processes=True, dashboard_address=None)
-        client = Client(cluster)
+        client = Client(local_cluster(a.workers))
     with client:
         t = time.perf_counter()
         amp, order, seconds = run_study(client, cases, speeds, a.harmonics, a.chunk)

@@ -1,7 +1,8 @@
 """Why two Dask workers are not twice one: the robustness study
 (examples/python/robustness_study.py) on 1 and 2 local workers with one variant per task
 and with chunks of several variants per task, beside one and two Python threads, all in
-one run, with what the machine's other processes took meanwhile.
+one run, with Dask's default configuration and with the example's `QUIET` one (its
+background work tuned down), with what the machine's other processes took meanwhile.
 
     python python/benches/dask_partition.py [--variants 120] [--speeds 20] [--chunk 10]
                                             [--rounds 2]
@@ -118,12 +119,6 @@ def main():
     v = a.variants
     print(f"{v} variants x {a.speeds} speeds (auto order), chunks of {a.chunk}, "
           f"{os.cpu_count()} cores, load average {os.getloadavg()}")
-    clusters = {}
-    for w in (1, 2):
-        cl = LocalCluster(n_workers=w, threads_per_worker=1, processes=True,
-                          dashboard_address=None)
-        clusters[w] = (cl, Client(cl))
-        on_dask(clusters[w][1], cases[: 2 * w], speeds, a.harmonics, 1)  # warm-up
     for r in range(a.rounds):
         print(f"round {r + 1} (load average {os.getloadavg()[0]:.1f}):")
         base_wall = {}
@@ -132,32 +127,42 @@ def main():
                 wall, cpu = threads(cases, speeds, a.harmonics, n)
             ours = cpu / wall
             base_wall.setdefault("threads", wall)
-            print(f"  {n} thread{'s' if n > 1 else ' '} in-process        {wall:6.2f} s "
+            print(f"  {n} thread{'s' if n > 1 else ' '} in-process              {wall:6.2f} s "
                   f"{v / wall:6.2f} sweeps/s  x{base_wall['threads'] / wall:.2f}  "
                   f"CPU {cpu / v * 1e3:5.1f} ms/sweep, got {ours:.2f} cores, "
                   f"{v / wall / ours:5.1f} sweeps/s per core; "
                   f"machine busy {m.busy_cores:.2f} cores, others ≈ "
                   f"{m.busy_cores - ours:.2f}")
-        for chunk in (1, a.chunk):
+        for config in ("default", "quiet"):
             for w in (1, 2):
-                with Machine() as m:
-                    wall, amp, tw, tc = on_dask(clusters[w][1], cases, speeds,
-                                                a.harmonics, chunk)
-                assert amp.shape[0] == v
-                key = ("dask", chunk)
-                base_wall.setdefault(key, wall)
-                ours = tc.sum() / wall  # cores our workers used on average
-                over = (wall * w - tw.sum()) / len(tw)
-                print(f"  Dask {w} worker{'s' if w > 1 else ' '}, {chunk:3d}/task "
-                      f"{wall:6.2f} s {v / wall:6.2f} sweeps/s  x{base_wall[key] / wall:.2f}  "
-                      f"CPU {tc.sum() / v * 1e3:5.1f} ms/sweep, got {ours:.2f} cores "
-                      f"({tc.sum() / tw.sum():.2f} per busy worker), {v / wall / ours:5.1f} "
-                      f"sweeps/s per core; overhead {over * 1e3:.1f} ms/task "
-                      f"({over * len(tw) / tw.sum() * 100:.1f} %); machine busy "
-                      f"{m.busy_cores:.2f} cores, others ≈ {m.busy_cores - ours:.2f}")
-    for cl, client in clusters.values():
-        client.close()
-        cl.close()
+                # one cluster at a time: an idle one would take its background share of
+                # the same cores
+                if config == "quiet":
+                    cl = study.local_cluster(w)
+                else:
+                    cl = LocalCluster(n_workers=w, threads_per_worker=1, processes=True,
+                                      dashboard_address=None)
+                with cl, Client(cl) as client:
+                    on_dask(client, cases[: 2 * w], speeds, a.harmonics, 1)  # warm-up
+                    for chunk in (1, a.chunk):
+                        with Machine() as m:
+                            wall, amp, tw, tc = on_dask(client, cases, speeds,
+                                                        a.harmonics, chunk)
+                        assert amp.shape[0] == v
+                        key = (config, chunk)
+                        base_wall.setdefault(key, wall)
+                        ours = tc.sum() / wall  # cores our workers used on average
+                        over = (wall * w - tw.sum()) / len(tw)
+                        print(f"  Dask {config:7s} {w} worker{'s' if w > 1 else ' '}, "
+                              f"{chunk:3d}/task {wall:6.2f} s {v / wall:6.2f} sweeps/s  "
+                              f"x{base_wall[key] / wall:.2f}  "
+                              f"CPU {tc.sum() / v * 1e3:5.1f} ms/sweep, got {ours:.2f} "
+                              f"cores ({tc.sum() / tw.sum():.2f} per busy worker), "
+                              f"{v / wall / ours:5.1f} sweeps/s per core; overhead "
+                              f"{over * 1e3:.1f} ms/task "
+                              f"({over * len(tw) / tw.sum() * 100:.1f} %); machine busy "
+                              f"{m.busy_cores:.2f} cores, others ≈ "
+                              f"{m.busy_cores - ours:.2f}")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,5 @@
-"""The robustness study of examples/python/robustness_study.py on a LocalCluster of
-two worker processes: the variants travel pickled, come back as arrays, and equal the
+"""The robustness study of examples/python/robustness_study.py on its LocalCluster of
+two worker processes (with the study's quiet Dask configuration): the variants travel pickled, come back as arrays, and equal the
 same sweeps run here."""
 
 import importlib.util
@@ -26,6 +26,12 @@ def study():
     del sys.modules[spec.name]
 
 
+def _profile_enabled():
+    import dask
+
+    return dask.config.get("distributed.worker.profile.enabled")
+
+
 def test_study_on_a_local_cluster(study, nasa):
     params = study.draw(4, seed=7)
     cases = [study.variant(nasa, params, i) for i in range(4)]
@@ -33,9 +39,11 @@ def test_study_on_a_local_cluster(study, nasa):
     assert cases[2].get("friction_coefficient") == params["friction_coefficient"][2]
     assert cases[1].get("mesh.static_error.e")[8] == pytest.approx(params["profile_error"][1])
     speeds = np.linspace(1000.0, 12000.0, 5)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with study.local_cluster(2) as cluster:
         with distributed.Client(cluster) as client:
+            # the worker processes run with the study's quiet configuration (no profiler)
+            profiling = client.run(_profile_enabled)
+            assert list(profiling.values()) == [False, False]
             # chunks of 3: two tasks of unequal size, gathered back in variant order
             amp, order, seconds = study.run_study(client, cases, speeds, harmonics=3,
                                                   chunk=3)
