@@ -317,8 +317,22 @@ struct Bounds {
     ln_tol: f64,
 }
 
+/// The rules of up to [`DIRECT_MAX_POINTS`] points, computed once per process: every
+/// transform of every model needs the same few, and computing them took a quarter of
+/// building a sweep's per-call inputs at `N = 5` (about 45 µs a call, measured).
+#[cfg(feature = "std")]
+fn shared_rule(p: usize) -> Option<&'static (Vec<f64>, Vec<f64>)> {
+    static RULES: [std::sync::OnceLock<(Vec<f64>, Vec<f64>)>; DIRECT_MAX_POINTS + 1] =
+        [const { std::sync::OnceLock::new() }; DIRECT_MAX_POINTS + 1];
+    RULES.get(p).map(|r| r.get_or_init(|| gauss_legendre(p)))
+}
+
 impl Rules {
     fn get(&mut self, p: usize) -> &(Vec<f64>, Vec<f64>) {
+        #[cfg(feature = "std")]
+        if let Some(r) = shared_rule(p) {
+            return r;
+        }
         if self.rules.len() <= p {
             self.rules.resize(p + 1, None);
         }
