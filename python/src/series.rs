@@ -53,12 +53,17 @@ impl PySeries {
 
 /// `A_q − i B_q` for `q = 1..=h` (zero beyond the series' harmonics).
 pub fn phasors(s: &Series, h: usize) -> Vec<Complex64> {
-    (1..=h)
-        .map(|q| {
-            let (a, b) = s.coef(q);
-            Complex64::new(a, -b)
-        })
-        .collect()
+    let mut v = Vec::with_capacity(h);
+    extend_phasors(&mut v, s, h);
+    v
+}
+
+/// [`phasors`] appended to `out`.
+pub fn extend_phasors(out: &mut Vec<Complex64>, s: &Series, h: usize) {
+    out.extend((1..=h).map(|q| {
+        let (a, b) = s.coef(q);
+        Complex64::new(a, -b)
+    }));
 }
 
 #[pymethods]

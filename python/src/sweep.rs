@@ -15,7 +15,7 @@ use pyo3::prelude::*;
 use crate::error::{OrRaise, argument};
 use crate::polar::Polar;
 use crate::response::mesh_hz;
-use crate::series::phasors;
+use crate::series::extend_phasors;
 
 /// DTE harmonics per speed (`H`), as the command line's `--harmonics`: no more than an
 /// explicit order `N` has; with the automatic order `H`, zero beyond a speed's order.
@@ -47,7 +47,65 @@ impl Block {
     /// Harmonics `1..=width` of `s` (`Series::coef` is zero beyond its own: a truncated
     /// order has no higher harmonics).
     pub fn push(&mut self, s: &Series) {
-        self.phasor.extend(phasors(s, self.width));
+        extend_phasors(&mut self.phasor, s, self.width);
+    }
+
+    /// The next `width` phasors of `from` as one row; returns the rest.
+    fn push_from<'a>(&mut self, from: &'a [Complex64]) -> &'a [Complex64] {
+        let (row, rest) = from.split_at(self.width.min(from.len()));
+        self.phasor.extend_from_slice(row);
+        rest
+    }
+}
+
+/// One speed's values, taken from its response on the worker thread that computed it
+/// (which then also frees the response), so that appending them to the columns in the
+/// order of the speeds is all that is left serial.
+struct Row {
+    speed_rpm: f64,
+    order: usize,
+    subharmonic: usize,
+    error_estimate: Option<f64>,
+    converged: Option<bool>,
+    /// Largest Floquet multiplier and stability.
+    stability: Option<(f64, bool)>,
+    dte_mean: f64,
+    contact: ContactSummary,
+    /// The DTE phasors (`H`), then with bearings those of `x_p` (`2H`), `y_p` (`3H`),
+    /// `x_g` (`2H`), `y_g` (`3H`).
+    phasors: Vec<Complex64>,
+}
+
+impl Row {
+    fn of(r: &Response, h: usize, bearings: bool) -> Result<Row, String> {
+        let s = &r.solution;
+        let mut phasors = Vec::with_capacity(if bearings { 11 * h } else { h });
+        extend_phasors(&mut phasors, &s.dte, h);
+        if bearings {
+            let b = r
+                .bearings
+                .as_ref()
+                .ok_or_else(|| "a response without bearing motion".to_string())?;
+            for (x, w) in [
+                (&b.xp, 2 * h),
+                (&b.yp, 3 * h),
+                (&b.xg, 2 * h),
+                (&b.yg, 3 * h),
+            ] {
+                extend_phasors(&mut phasors, x, w);
+            }
+        }
+        Ok(Row {
+            speed_rpm: s.speed_rpm,
+            order: s.order,
+            subharmonic: s.subharmonic.max(1),
+            error_estimate: s.error_estimate,
+            converged: s.converged,
+            stability: s.stability.as_ref().map(|x| (x.max_multiplier, x.stable)),
+            dte_mean: s.dte.mean,
+            contact: r.contact,
+            phasors,
+        })
     }
 }
 
@@ -112,27 +170,22 @@ impl Rows {
         }
     }
 
-    fn push(&mut self, r: &Response) -> Result<(), String> {
-        let s = &r.solution;
-        self.speed_rpm.push(s.speed_rpm);
+    fn push(&mut self, r: Row) -> Result<(), String> {
+        self.speed_rpm.push(r.speed_rpm);
         self.order
-            .push(i64::try_from(s.order).map_err(|e| e.to_string())?);
-        self.subharmonic.push(s.subharmonic.max(1));
-        self.error_estimate.push(s.error_estimate);
-        self.converged.push(s.converged);
-        self.max_multiplier
-            .push(s.stability.as_ref().map(|x| x.max_multiplier));
-        self.stable.push(s.stability.as_ref().map(|x| x.stable));
-        self.dte_mean.push(s.dte.mean);
-        self.dte.push(&s.dte);
+            .push(i64::try_from(r.order).map_err(|e| e.to_string())?);
+        self.subharmonic.push(r.subharmonic);
+        self.error_estimate.push(r.error_estimate);
+        self.converged.push(r.converged);
+        self.max_multiplier.push(r.stability.map(|x| x.0));
+        self.stable.push(r.stability.map(|x| x.1));
+        self.dte_mean.push(r.dte_mean);
+        let rest = self.dte.push_from(&r.phasors);
         self.contact.push(&r.contact);
         if let Some(blocks) = &mut self.bearings {
-            let b = r
-                .bearings
-                .as_ref()
-                .ok_or_else(|| "a response without bearing motion".to_string())?;
-            for (block, x) in blocks.iter_mut().zip([&b.xp, &b.yp, &b.xg, &b.yg]) {
-                block.push(x);
+            let mut rest = rest;
+            for block in blocks.iter_mut() {
+                rest = block.push_from(rest);
             }
         }
         Ok(())
@@ -305,7 +358,14 @@ pub fn sweep(py: Python<'_>, case: &Case, req: SweepRequest) -> PyResult<PySweep
     let n = speeds.len();
     let rows = py.detach(|| {
         let mut rows = Rows::new(n, h, bearings);
-        let mut run = || case.sweep_each(&speeds, &options, |r| rows.push(&r));
+        let mut run = || {
+            case.sweep_map_each(
+                &speeds,
+                &options,
+                |r| Row::of(&r, h, bearings),
+                |row| rows.push(row),
+            )
+        };
         match &pool {
             Some(p) => p.install(run),
             None => run(),
