@@ -157,7 +157,7 @@ pub fn run(a: &SweepArgs) -> Result<String> {
         });
         let text = match a.format {
             _ if !print => None,
-            SweepFormat::Csv => Some(csv_line(&columns.row(model, &r)).map_err(|e| e.to_string())?),
+            SweepFormat::Csv => Some(columns.line(model, &r)),
             SweepFormat::Json => Some(
                 serde_json::to_string_pretty(&solve_json(model, &r)).map_err(|e| e.to_string())?,
             ),

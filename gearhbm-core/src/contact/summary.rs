@@ -82,7 +82,19 @@ impl ContactSummary {
         let scanned = d.scanned();
         let (_, min_deflection) = d.minimum_on(&scanned);
         let (mut drive, mut sep, mut back) = (0.0, 0.0, 0.0);
-        for iv in d.intervals_on(&scanned, backlash) {
+        // above zero everywhere there is no switching instant to look for: the whole
+        // period is on the drive flank (what the root search would also find, at the
+        // cost of refining every interior minimum again)
+        let intervals = if min_deflection > 0.0 {
+            alloc::vec![super::deflection::ContactInterval {
+                start: 0.0,
+                end: 1.0,
+                state: ContactState::Drive,
+            }]
+        } else {
+            d.intervals_on(&scanned, backlash)
+        };
+        for iv in intervals {
             let len = iv.end - iv.start;
             match iv.state {
                 ContactState::Drive => drive += len,
