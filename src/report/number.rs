@@ -13,79 +13,68 @@ pub fn number(x: f64) -> String {
 
 /// [`number`] appended to `out`: the text of `format!("{x:?}")` — the shortest digits
 /// that read back to `x`, in plain decimal with at least one fractional digit for `x = 0`
-/// and `1e-4 ≤ |x| < 1e16`, else as `d.ddde−n` — with the digits found by `ryu`, which
-/// finds the same shortest digits (both round to the nearest of the shortest candidates)
-/// several times faster than `core::fmt` and writes without allocating; only the
-/// layout differs, and is redone here. Checked against `format!("{x:?}")` on 10⁵ random
-/// bit patterns and the edge values (tests below).
+/// and `1e-4 ≤ |x| < 1e16`, else as `d.ddde−n` — written by `ryu`, several times faster
+/// than `core::fmt` and without allocating. The two find the same shortest digits (each
+/// the candidate nearest to `x`) except where two candidates are equally near, which
+/// needs an exact decimal value of few digits ([`is_short`]: those go to `core::fmt`),
+/// and lay them out alike except on `1e-5 ≤ |x| < 1e-4`, where `ryu` writes `0.0000ddd`
+/// and `core::fmt` `d.dde-5`. Checked against `format!("{x:?}")` on 10⁵ random bit
+/// patterns and the edge values (tests below).
 pub fn push_number(out: &mut String, x: f64) {
     if !x.is_finite() {
         return;
     }
+    if is_short(x) {
+        let _ = write!(out, "{x:?}");
+        return;
+    }
     let mut buf = ryu::Buffer::new();
     let text = buf.format_finite(x);
-    let (negative, body) = match text.strip_prefix('-') {
-        Some(b) => (true, b),
-        None => (false, text),
-    };
-    let (mantissa, exponent) = match body.split_once('e') {
-        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
-        None => (body, 0),
-    };
-    let (int_part, frac_part) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    // the value is 0.DIGITS × 10^point, DIGITS without leading or trailing zeros
-    let all = || int_part.bytes().chain(frac_part.bytes());
-    let leading = all().take_while(|&c| c == b'0').count();
-    let mut digits: [u8; 24] = [0; 24];
-    let mut n = 0;
-    for c in all().skip(leading) {
-        if n < digits.len() {
-            digits[n] = c;
-            n += 1;
-        }
-    }
-    while n > 0 && digits[n - 1] == b'0' {
-        n -= 1;
-    }
-    if negative {
-        out.push('-');
-    }
-    if n == 0 {
-        out.push_str("0.0");
-        return;
-    }
-    if is_tie(x, n) {
-        // ryu breaks an exact tie to the even digit, core::fmt away from zero
-        let _ = write!(out, "{:?}", x.abs());
-        return;
-    }
-    let digits = &digits[..n];
-    let point = int_part.len() as i32 - leading as i32 + exponent;
-    let push = |out: &mut String, d: &[u8]| d.iter().for_each(|&c| out.push(char::from(c)));
     let abs = x.abs();
-    if (1e-4..1e16).contains(&abs) {
-        if point <= 0 {
-            out.push_str("0.");
-            (0..-point).for_each(|_| out.push('0'));
-            push(out, digits);
-        } else if (point as usize) < n {
-            let (i, f) = digits.split_at(point as usize);
-            push(out, i);
-            out.push('.');
-            push(out, f);
-        } else {
-            push(out, digits);
-            (n..point as usize).for_each(|_| out.push('0'));
-            out.push_str(".0");
-        }
+    if !(1e-5..1e-4).contains(&abs) {
+        out.push_str(text);
+        return;
+    }
+    let (sign, digits) = match text.strip_prefix('-') {
+        Some(body) => ("-", &body[6..]),
+        None => ("", &text[6..]),
+    };
+    out.push_str(sign);
+    out.push_str(&digits[..1]);
+    if digits.len() > 1 {
+        out.push('.');
+        out.push_str(&digits[1..]);
+    }
+    out.push_str("e-5");
+}
+
+/// Whether the exact decimal value of `x` has at most 18 significant digits: only then
+/// can two shortest candidates (of 17 digits at most) be equally near it. `x = m 2^e`
+/// with `m` odd is the integer `m 2^e` for `e ≥ 0` and `m 5^(−e) / 10^(−e)` for `e < 0`;
+/// computed values have `e` far below `−27` (`5^27 > 10^18`), so this is a few integer
+/// operations for them.
+fn is_short(x: f64) -> bool {
+    let bits = x.abs().to_bits();
+    let (biased, fraction) = ((bits >> 52) as i64, bits & ((1u64 << 52) - 1));
+    let (mut m, mut e) = if biased == 0 {
+        (fraction, -1074)
     } else {
-        push(out, &digits[..1]);
-        if n > 1 {
-            out.push('.');
-            push(out, &digits[1..]);
-        }
-        out.push('e');
-        let _ = write!(out, "{}", point - 1);
+        (fraction | (1u64 << 52), biased - 1075)
+    };
+    if m == 0 {
+        return true;
+    }
+    let zeros = m.trailing_zeros();
+    m >>= zeros;
+    e += i64::from(zeros);
+    const LIMIT: u128 = 1_000_000_000_000_000_000;
+    if e >= 0 {
+        // m < 2^53 < 10^16: with 2^e of 7 bits or less the product stays below 2^60
+        e < 7 && (u128::from(m) << e) < LIMIT
+    } else if e >= -27 {
+        u128::from(m) * 5u128.pow((-e) as u32) < LIMIT
+    } else {
+        false
     }
 }
 
@@ -99,34 +88,6 @@ pub fn optional(x: Option<f64>) -> String {
 /// `1/t_c`.
 pub fn mesh_hz(pinion_teeth: u32, rpm: f64) -> f64 {
     f64::from(pinion_teeth) * rpm / 60.0
-}
-
-/// Whether `x`'s exact decimal value has exactly `n + 1` significant digits: then two
-/// `n`-digit candidates may lie at the same distance from it (its last digit is a 5),
-/// and the shortest-digit algorithms may break the tie differently. `x = m 2^e` with `m`
-/// odd is `m 5^(−e) / 10^(−e)` for `e < 0`; an integer (`e ≥ 0`) has no such tie (odd
-/// integers below 2^53 are printed whole, larger ones are even).
-fn is_tie(x: f64, n: usize) -> bool {
-    let bits = x.abs().to_bits();
-    let (biased, fraction) = ((bits >> 52) as i64, bits & ((1u64 << 52) - 1));
-    let (mut m, mut e) = if biased == 0 {
-        (fraction, -1074)
-    } else {
-        (fraction | (1u64 << 52), biased - 1075)
-    };
-    if m == 0 {
-        return false;
-    }
-    let zeros = m.trailing_zeros();
-    m >>= zeros;
-    e += i64::from(zeros);
-    if !(-27..0).contains(&e) {
-        // 5^27 > 10^18: the exact value then has more than 18 digits, n + 1 at most 18
-        return false;
-    }
-    let exact = u128::from(m) * 5u128.pow((-e) as u32);
-    let digits = exact.checked_ilog10().map_or(1, |d| d as usize + 1);
-    digits == n + 1
 }
 
 #[cfg(test)]
@@ -179,6 +140,16 @@ mod tests {
                 check(x);
                 tried += 1;
             }
+        }
+        // and 10⁴ random values in 1e-6..1e-3, around the one range that is laid out
+        // anew (1e-5..1e-4: deflections and amplitudes in m)
+        for _ in 0..10_000 {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            check(1e-6 * 10f64.powf(3.0 * u));
+            check(-1e-6 * 10f64.powf(3.0 * u));
         }
         // and values of the magnitudes a sweep prints
         for k in -30..30 {
