@@ -7,7 +7,8 @@
 //! nodes and samples the highest harmonic 4 times per period (fine enough that a pair
 //! of roots between two grid points would also need an extremum of `d′` there: each
 //! grid interval is checked for an interior extremum of `d` by the sign of `d′` at its
-//! ends), then refined by the Illinois method to round-off.
+//! ends), then refined to round-off by Newton's method kept inside the bracket (on `d′`
+//! with `d″` for an extremum, on `d` with `d′` for a root).
 
 use alloc::vec::Vec;
 
@@ -19,7 +20,7 @@ use crate::series::Series;
 const POINTS_PER_WAVE: usize = 4;
 /// Fewest grid points per period.
 const MIN_POINTS: usize = 64;
-/// Illinois iterations (each at least halves the bracket every second step).
+/// Newton iterations at most (a bisection step where Newton's would leave the bracket).
 const ROOT_ITERATIONS: usize = 100;
 /// Bracket width (in periods) at which a root counts as found: a few ulps of `s ≈ 1`.
 const ROOT_BRACKET: f64 = 1e-15;
@@ -85,31 +86,34 @@ impl<'a> Deflection<'a> {
 
     /// `(δ(s), dδ/ds)` by the angle-addition recurrence (one `sin`/`cos` pair per call).
     pub fn dte_and_slope(&self, s: f64) -> (f64, f64) {
+        let (v, dv, _) = self.dte_slope_curvature(s);
+        (v, dv)
+    }
+
+    /// `(δ(s), dδ/ds, d²δ/ds²)` in one pass of the recurrence.
+    fn dte_slope_curvature(&self, s: f64) -> (f64, f64, f64) {
         let x = core::f64::consts::TAU * s;
         let (s1, c1) = (libm::sin(x), libm::cos(x));
         let (mut sn, mut cn) = (0.0, 1.0);
         let mut v = self.dte.mean;
-        let mut dv = 0.0;
+        let (mut dv, mut ddv) = (0.0, 0.0);
         for n in 0..self.dte.harmonics() {
             let (s2, c2) = (sn * c1 + cn * s1, cn * c1 - sn * s1);
             sn = s2;
             cn = c2;
             let (a, b) = (self.dte.cos[n], self.dte.sin[n]);
             let w = core::f64::consts::TAU * (n + 1) as f64;
-            v += a * cn + b * sn;
-            dv += w * (b * cn - a * sn);
+            let (even, odd) = (a * cn + b * sn, b * cn - a * sn);
+            v += even;
+            dv += w * odd;
+            ddv -= w * w * even;
         }
-        (v, dv)
+        (v, dv, ddv)
     }
 
     /// `d(s)`.
     pub fn eval(&self, s: f64) -> f64 {
         self.dte_and_slope(s).0 - self.eps_at(s)
-    }
-
-    /// `dd/ds` at `s`, on the piece of `ε` that contains `mid`.
-    fn slope(&self, s: f64, mid: f64) -> f64 {
-        self.dte_and_slope(s).1 - self.eps_slope(mid)
     }
 
     /// `(s, δ(s), dδ/ds)` on the uniform grid `s_j = j/m`, `m = max(4H, 64)`, closed by
@@ -164,11 +168,20 @@ impl<'a> Deflection<'a> {
             .collect()
     }
 
-    /// The interior extremum of a grid interval where `d′` changes sign.
+    /// The interior extremum of a grid interval where `d′` changes sign: the root of
+    /// `d′` by Newton's method with `d″` (`ε` is linear on the piece, so `d″ = δ″`), kept
+    /// inside the shrinking bracket ([`safeguarded_newton`]).
     fn extremum(&self, sc: &Scan) -> Option<(f64, f64)> {
         if (sc.sa < 0.0 && sc.sb > 0.0) || (sc.sa > 0.0 && sc.sb < 0.0) {
-            let mid = 0.5 * (sc.a + sc.b);
-            let e = illinois(|s| self.slope(s, mid), sc.a, sc.sa, sc.b, sc.sb);
+            let e_slope = self.eps_slope(0.5 * (sc.a + sc.b));
+            let e = safeguarded_newton(
+                |s| {
+                    let (_, dv, ddv) = self.dte_slope_curvature(s);
+                    (dv - e_slope, ddv)
+                },
+                (sc.a, sc.sa),
+                (sc.b, sc.sb),
+            );
             Some((e, self.eval(e)))
         } else {
             None
@@ -198,10 +211,17 @@ impl<'a> Deflection<'a> {
                 }
             }
         }
-        for sc in scans {
-            if sc.sa < 0.0
-                && sc.sb > 0.0
-                && sc.da.min(sc.db) - sc.dip() < best.1
+        // the intervals that could hold an interior minimum below the grid's, lowest
+        // bound first: once the lowest is refined, most others no longer could
+        let mut candidates: Vec<(f64, &Scan)> = scans
+            .iter()
+            .filter(|sc| sc.sa < 0.0 && sc.sb > 0.0)
+            .map(|sc| (sc.da.min(sc.db) - sc.dip(), sc))
+            .filter(|(bound, _)| *bound < best.1)
+            .collect();
+        candidates.sort_by(|x, y| x.0.total_cmp(&y.0));
+        for (bound, sc) in candidates {
+            if bound < best.1
                 && let Some((s, v)) = self.extremum(sc)
                 && v < best.1
             {
@@ -246,32 +266,16 @@ impl<'a> Deflection<'a> {
     /// The root of `d = level` in `[a, b]` (`d − level` of opposite signs `fa`, `fb` at the
     /// ends, no interior extremum): Newton from the secant point, kept inside the
     /// shrinking bracket (bisection when a step leaves it).
-    fn root(&self, level: f64, mut a: f64, fa: f64, mut b: f64, fb: f64) -> f64 {
-        let mid = 0.5 * (a + b);
-        let up = fb > fa;
-        let mut s = a - fa * (b - a) / (fb - fa);
-        for _ in 0..ROOT_ITERATIONS {
-            let (v, dv) = self.dte_and_slope(s);
-            let g = v - self.eps_at(s) - level;
-            if g == 0.0 {
-                return s;
-            }
-            if (g > 0.0) == up {
-                b = s;
-            } else {
-                a = s;
-            }
-            let slope = dv - self.eps_slope(mid);
-            let mut next = s - g / slope;
-            if !(next > a && next < b) {
-                next = 0.5 * (a + b);
-            }
-            if (next - s).abs() <= ROOT_BRACKET || b - a <= ROOT_BRACKET {
-                return next;
-            }
-            s = next;
-        }
-        s
+    fn root(&self, level: f64, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
+        let e_slope = self.eps_slope(0.5 * (a + b));
+        safeguarded_newton(
+            |s| {
+                let (v, dv) = self.dte_and_slope(s);
+                (v - self.eps_at(s) - level, dv - e_slope)
+            },
+            (a, fa),
+            (b, fb),
+        )
     }
 
     /// The contact states over the period for backlash `b_l` (`∞`: no back flank), as
@@ -420,42 +424,37 @@ impl Scan {
     }
 }
 
-/// The root of `f` in `[a, b]` with `f(a) = fa`, `f(b) = fb` of opposite signs, by the
-/// Illinois variant of regula falsi, to a bracket of a few ulps.
-pub(crate) fn illinois(
-    f: impl Fn(f64) -> f64,
-    mut a: f64,
-    mut fa: f64,
-    mut b: f64,
-    mut fb: f64,
+/// The root of `g` in `[a, b]` (`g(a)`, `g(b)` given, of opposite signs, no other root
+/// inside): Newton's method from the secant point with `eval(s) = (g(s), g′(s))`, each
+/// step kept inside the bracket that the signs shrink (bisection when it would leave it),
+/// until a step or the bracket is a few ulps of `s ≈ 1`.
+fn safeguarded_newton(
+    eval: impl Fn(f64) -> (f64, f64),
+    (mut a, fa): (f64, f64),
+    (mut b, fb): (f64, f64),
 ) -> f64 {
-    let mut side = 0i8;
+    let up = fb > fa;
+    let mut s = a - fa * (b - a) / (fb - fa);
     for _ in 0..ROOT_ITERATIONS {
-        let mut c = b - fb * (b - a) / (fb - fa);
-        if !(c > a && c < b) {
-            c = 0.5 * (a + b);
+        let (g, slope) = eval(s);
+        if g == 0.0 {
+            return s;
         }
-        let fc = f(c);
-        if fc == 0.0 || (b - a) <= ROOT_BRACKET {
-            return c;
-        }
-        if (fc > 0.0) == (fa > 0.0) {
-            a = c;
-            fa = fc;
-            if side == -1 {
-                fb *= 0.5;
-            }
-            side = -1;
+        if (g > 0.0) == up {
+            b = s;
         } else {
-            b = c;
-            fb = fc;
-            if side == 1 {
-                fa *= 0.5;
-            }
-            side = 1;
+            a = s;
         }
+        let mut next = s - g / slope;
+        if !(next > a && next < b) {
+            next = 0.5 * (a + b);
+        }
+        if (next - s).abs() <= ROOT_BRACKET || b - a <= ROOT_BRACKET {
+            return next;
+        }
+        s = next;
     }
-    0.5 * (a + b)
+    s
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! Eq. 18–19), with the exact `k_i`, `c_i`, `s_i` whatever method found `δ`.
 
 use alloc::vec::Vec;
+use num_complex::Complex64;
 
 use crate::error::Result;
 use crate::model::GearModel;
@@ -24,11 +25,13 @@ pub struct LoadSeries {
     c_deps: Vec<Series>,
     sk_eps: Vec<Series>,
     sc_deps: Vec<Series>,
+    /// The coefficients' samples of the FFT route, kept between solutions.
+    samples: SampleCache,
 }
 
 mod product;
 
-use product::{Spectrum, modulate, sub};
+use product::{Product, SampleCache, Spectrum, modulate, modulate_all, sub};
 
 impl LoadSeries {
     /// Series for solutions of order up to `max_order` (ϑ-harmonics; with `ν > 1` fewer
@@ -46,6 +49,7 @@ impl LoadSeries {
             c_deps: Vec::new(),
             sk_eps: Vec::new(),
             sc_deps: Vec::new(),
+            samples: SampleCache::default(),
         };
         for p in &model.pairs {
             ls.k.push(p.k.fourier(3 * n));
@@ -69,20 +73,16 @@ impl LoadSeries {
         self.max_order
     }
 
-    /// `f δ + g δ̇ − (f ε + g ε̇)` to harmonic `h`, times `scale`, with `δ̇ = Ω_f dδ/dϑ`.
-    #[allow(clippy::too_many_arguments)]
+    /// `z − (f ε + g ε̇)` to harmonic `h`, times `scale`, for `z` the harmonics of
+    /// `f δ + g δ̇` ([`modulate_all`]), with `δ̇ = Ω_f dδ/dϑ`.
     fn force(
-        f: &Series,
-        g: &Series,
+        mut z: Vec<Complex64>,
         f_eps: Option<&Series>,
         g_deps: Option<&Series>,
         sol: &Solution,
-        sp: &Spectrum,
-        h: usize,
         scale: f64,
     ) -> Series {
         let nu = sol.subharmonic;
-        let mut z = modulate(f, g, sp, nu, h);
         if let (Some(fe), Some(gd)) = (f_eps, g_deps) {
             let inv_tc = 1.0 / sol.mesh_period;
             for (q, zq) in z.iter_mut().enumerate() {
@@ -147,8 +147,24 @@ impl LoadSeries {
             Force::Friction => (&self.sk, &self.sc, &self.sk_eps, &self.sc_deps, self.mu, 3),
         };
         let h = h.min(top * sol.order);
-        (0..f.len())
-            .map(|i| Self::force(&f[i], &g[i], f_eps.get(i), g_deps.get(i), sol, sp, h, scale))
+        let first_key = match which {
+            Force::Mesh => 0,
+            Force::Friction => f.len(),
+        };
+        let products: Vec<Product<'_>> = f
+            .iter()
+            .zip(g)
+            .enumerate()
+            .map(|(i, (f, g))| Product {
+                f,
+                g,
+                key: Some(first_key + i),
+            })
+            .collect();
+        modulate_all(&products, sp, sol.subharmonic, h, Some(&self.samples))
+            .into_iter()
+            .enumerate()
+            .map(|(i, z)| Self::force(z, f_eps.get(i), g_deps.get(i), sol, scale))
             .collect()
     }
 }

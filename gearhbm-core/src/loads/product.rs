@@ -8,6 +8,8 @@
 //! onto `0..=h`. The FFT route is taken where its operation count is the smaller and
 //! `ν = 1`.
 
+#[cfg(feature = "std")]
+use alloc::sync::Arc;
 use alloc::vec::Vec;
 #[cfg(feature = "std")]
 use core::cell::RefCell;
@@ -128,6 +130,32 @@ pub(super) fn modulate(
     nu: usize,
     h: usize,
 ) -> Vec<Complex64> {
+    let mut out = modulate_all(&[Product { f, g, key: None }], sp, nu, h, None);
+    out.pop().unwrap_or_default()
+}
+
+/// One product of [`modulate_all`]: the coefficients `f`, `g` and, where they belong to
+/// a [`SampleCache`], their place in it (an index fixed per coefficient pair).
+pub(super) struct Product<'a> {
+    pub f: &'a Series,
+    pub g: &'a Series,
+    /// Without `std` there is no FFT route, so no samples to look up.
+    #[cfg_attr(not(feature = "std"), allow(dead_code))]
+    pub key: Option<usize>,
+}
+
+/// [`modulate`] of several coefficient pairs with the same `δ` and `h` (the pairs of one
+/// force: products of one size). On the FFT route the samples of each `(f, g)` come
+/// from `cache` where the product has a key (they do not depend on the speed), and the
+/// products go through the forward transforms two at a time, as the real and the
+/// imaginary part of one signal.
+pub(super) fn modulate_all(
+    products: &[Product<'_>],
+    sp: &Spectrum,
+    nu: usize,
+    h: usize,
+    #[allow(unused_variables)] cache: Option<&SampleCache>,
+) -> Vec<Vec<Complex64>> {
     #[cfg(feature = "std")]
     {
         let l = fft_length(2 * h + 2 * sp.nd + 1);
@@ -140,10 +168,164 @@ pub(super) fn modulate(
         // output's exact zeros (odd harmonics of a response with no subharmonic part)
         // must stay zeros rather than round-off: the direct sums keep them
         if nu == 1 && direct > fft {
-            return modulate_fft(f, g, sp, nu, h, l);
+            return modulate_fft(products, sp, h, l, cache);
         }
     }
-    modulate_direct(f, g, sp, nu, h)
+    products
+        .iter()
+        .map(|p| modulate_direct(p.f, p.g, sp, nu, h))
+        .collect()
+}
+
+/// The samples `f(t_j)` and `g(t_j)` on `L` uniform points of `f` and `g` truncated to
+/// harmonic `top` (the ones the products' sums use, so that the products do not alias
+/// onto `0..=h`), from one inverse FFT of `f_p + i s g_p`: `s` balances the two real
+/// signals (`s = max |f_p| / max |g_p|`), so neither's round-off is set by the other's
+/// size.
+#[cfg(feature = "std")]
+struct CoefficientSamples {
+    /// `f(t_j) + i s g(t_j)`.
+    fg: Vec<Complex64>,
+    /// `1/s`.
+    unscale: f64,
+}
+
+#[cfg(feature = "std")]
+impl CoefficientSamples {
+    fn new(f: &Series, g: &Series, top: usize, l: usize) -> Self {
+        let top = top as i64;
+        let largest = |s: &Series| {
+            (-top..=top)
+                .map(|p| s.complex(p).norm())
+                .fold(0.0, f64::max)
+        };
+        let (fmax, gmax) = (largest(f), largest(g));
+        let s = if fmax > 0.0 && gmax > 0.0 {
+            fmax / gmax
+        } else {
+            1.0
+        };
+        let mut z = alloc::vec![Complex64::new(0.0, 0.0); l];
+        for p in -top..=top {
+            let (a, b) = (f.complex(p), g.complex(p) * s);
+            z[p.rem_euclid(l as i64) as usize] = Complex64::new(a.re - b.im, a.im + b.re);
+        }
+        crate::fft_plans::inverse(l).process(&mut z);
+        CoefficientSamples {
+            fg: z,
+            unscale: 1.0 / s,
+        }
+    }
+}
+
+/// A product's key, the highest harmonic `top` of its coefficients and the length `L`.
+#[cfg(feature = "std")]
+type SampleKey = (usize, usize, usize);
+
+/// The coefficient samples of a [`super::LoadSeries`] by (product key, `top`, `L`):
+/// the same for every speed, so a sweep computes each once. A copy starts empty, and the
+/// cache is no part of the value it belongs to (equal whatever it holds).
+#[cfg(feature = "std")]
+#[derive(Default)]
+pub(super) struct SampleCache {
+    entries: std::sync::RwLock<Vec<(SampleKey, Arc<CoefficientSamples>)>>,
+}
+
+/// Without `std` there is no FFT route and nothing to keep.
+#[cfg(not(feature = "std"))]
+#[derive(Default)]
+pub(super) struct SampleCache;
+
+#[cfg(feature = "std")]
+impl SampleCache {
+    fn get(
+        &self,
+        key: (usize, usize, usize),
+        make: impl FnOnce() -> CoefficientSamples,
+    ) -> Arc<CoefficientSamples> {
+        let found = self.entries.read().ok().and_then(|e| {
+            e.iter()
+                .find(|(k, _)| *k == key)
+                .map(|(_, v)| Arc::clone(v))
+        });
+        if let Some(v) = found {
+            return v;
+        }
+        let v = Arc::new(make());
+        if let Ok(mut e) = self.entries.write()
+            && !e.iter().any(|(k, _)| *k == key)
+        {
+            e.push((key, Arc::clone(&v)));
+        }
+        v
+    }
+}
+
+impl Clone for SampleCache {
+    fn clone(&self) -> Self {
+        SampleCache::default()
+    }
+}
+
+impl PartialEq for SampleCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl core::fmt::Debug for SampleCache {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("SampleCache")
+    }
+}
+
+/// [`modulate_all`] by FFT on `l ≥ 2h + 2N + 1` points: with the samples `x_j` of
+/// `δ + i δ̇/ω` and those of each product's coefficients, the real products
+/// `f δ + g δ̇ = f Re x + ω g Im x` pointwise, two of them packed as `r_a + i r_b` into one
+/// forward FFT, whose conjugate-symmetric parts are their transforms:
+/// `A_q = (Z_q + Z̄_{L−q})/2`, `B_q = (Z_q − Z̄_{L−q})/(2i)`.
+#[cfg(feature = "std")]
+fn modulate_fft(
+    products: &[Product<'_>],
+    sp: &Spectrum,
+    h: usize,
+    l: usize,
+    cache: Option<&SampleCache>,
+) -> Vec<Vec<Complex64>> {
+    let x = sp.samples(l);
+    let top = h + sp.nd;
+    let samples = |p: &Product<'_>| match (cache, p.key) {
+        (Some(c), Some(k)) => c.get((k, top, l), || CoefficientSamples::new(p.f, p.g, top, l)),
+        _ => Arc::new(CoefficientSamples::new(p.f, p.g, top, l)),
+    };
+    let real_product = |c: &CoefficientSamples, j: usize| {
+        let w = sp.w * c.unscale;
+        c.fg[j].re * x[j].re + w * c.fg[j].im * x[j].im
+    };
+    let scale = 1.0 / l as f64;
+    let forward = crate::fft_plans::forward(l);
+    let mut out = Vec::with_capacity(products.len());
+    let mut z = alloc::vec![Complex64::new(0.0, 0.0); l];
+    for two in products.chunks(2) {
+        let a = samples(&two[0]);
+        let b = two.get(1).map(samples);
+        for (j, zj) in z.iter_mut().enumerate() {
+            let im = b.as_ref().map_or(0.0, |b| real_product(b, j));
+            *zj = Complex64::new(real_product(&a, j), im);
+        }
+        forward.process(&mut z);
+        let mirror = |q: usize| z[(l - q) % l].conj();
+        out.push(
+            (0..=h)
+                .map(|q| (z[q] + mirror(q)) * (0.5 * scale))
+                .collect(),
+        );
+        if b.is_some() {
+            let half_i = Complex64::new(0.0, -0.5 * scale); // 1/(2i) = −i/2
+            out.push((0..=h).map(|q| (z[q] - mirror(q)) * half_i).collect());
+        }
+    }
+    out
 }
 
 /// The smallest `2^a 3^b ≥ n` (lengths whose FFTs are fastest).
@@ -160,38 +342,6 @@ fn fft_length(n: usize) -> usize {
         p3 *= 3;
     }
     best
-}
-
-/// [`modulate`] by FFT on `l ≥ 2h + 2N + 1` points: `f + i ω g` from one inverse FFT of
-/// their harmonics `|p| ≤ h + N` (the ones the sums use), the pointwise product
-/// `f δ + (ω g)(δ̇/ω)` with the samples of `δ + i δ̇/ω`, one forward FFT.
-#[cfg(feature = "std")]
-fn modulate_fft(
-    f: &Series,
-    g: &Series,
-    sp: &Spectrum,
-    nu: usize,
-    h: usize,
-    l: usize,
-) -> Vec<Complex64> {
-    let x = sp.samples(l);
-    let top = (h + sp.nd) as i64;
-    let mut z = alloc::vec![Complex64::new(0.0, 0.0); l];
-    for p in -top..=top {
-        let (a, b) = (sub(f, p, nu), sub(g, p, nu) * sp.w);
-        z[p.rem_euclid(l as i64) as usize] = Complex64::new(a.re - b.im, a.im + b.re);
-    }
-    crate::fft_plans::inverse(l).process(&mut z);
-    for (zj, xj) in z.iter_mut().zip(x.iter()) {
-        *zj = Complex64::new(zj.re * xj.re + zj.im * xj.im, 0.0);
-    }
-    crate::fft_plans::forward(l).process(&mut z);
-    let scale = 1.0 / l as f64;
-    z.truncate(h + 1);
-    for zq in &mut z {
-        *zq *= scale;
-    }
-    z
 }
 
 /// [`modulate`] by the direct sums.
@@ -233,24 +383,42 @@ mod tests {
 
     /// The FFT route gives the direct sums to round-off: the products' terms are of
     /// order one and there are `2N + 1` of them per harmonic, `log₂ L ≈ 10` rounding
-    /// steps deep in the transforms.
+    /// steps deep in the transforms. Three products (two packed into one transform, one
+    /// alone) whose `g` is 10⁻⁵ of `f` (a damping beside a stiffness: the samples are
+    /// balanced), with and without the cache (the cached samples give the same bits).
     #[test]
     fn fft_route_equals_the_direct_sums() {
-        for (n, h, nu) in [(8, 24, 1), (64, 192, 1), (40, 17, 2), (33, 99, 3)] {
+        for (n, h) in [(8, 24), (64, 192), (40, 17), (33, 99)] {
             let d = series(n, 0.7);
-            let f = series(h + n, 1.3);
-            let g = series(h + n, 2.1);
-            let sp = Spectrum::of(&d, 3.7);
+            let fs: Vec<Series> = (0..3).map(|i| series(h + n, 1.3 + i as f64)).collect();
+            let gs: Vec<Series> = (0..3)
+                .map(|i| series(h + n, 2.1 + i as f64).scaled(1e-5))
+                .collect();
+            let sp = Spectrum::of(&d, 3.7e4);
             let l = fft_length(2 * h + 2 * n + 1);
             assert!(l > 2 * h + 2 * n);
-            let a = modulate_fft(&f, &g, &sp, nu, h, l);
-            let b = modulate_direct(&f, &g, &sp, nu, h);
-            let scale: f64 = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
-            for (q, (x, y)) in a.iter().zip(&b).enumerate() {
-                assert!(
-                    (x - y).norm() <= 1e-13 * scale,
-                    "N {n} h {h} ν {nu} q {q}: {x} vs {y}"
-                );
+            let products: Vec<Product<'_>> = (0..3)
+                .map(|i| Product {
+                    f: &fs[i],
+                    g: &gs[i],
+                    key: Some(i),
+                })
+                .collect();
+            let cache = SampleCache::default();
+            let a = modulate_fft(&products, &sp, h, l, None);
+            let cached = modulate_fft(&products, &sp, h, l, Some(&cache));
+            let again = modulate_fft(&products, &sp, h, l, Some(&cache));
+            assert_eq!(a, cached);
+            assert_eq!(a, again);
+            for (i, p) in products.iter().enumerate() {
+                let b = modulate_direct(p.f, p.g, &sp, 1, h);
+                let scale: f64 = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                for (q, (x, y)) in a[i].iter().zip(&b).enumerate() {
+                    assert!(
+                        (x - y).norm() <= 1e-13 * scale,
+                        "N {n} h {h} product {i} q {q}: {x} vs {y}"
+                    );
+                }
             }
         }
     }
