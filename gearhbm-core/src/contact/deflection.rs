@@ -426,12 +426,15 @@ impl Scan {
 
 /// The root of `g` in `[a, b]` (`g(a)`, `g(b)` given, of opposite signs, no other root
 /// inside): Newton's method from the secant point with `eval(s) = (g(s), g′(s))`, each
-/// step kept inside the bracket that the signs shrink (bisection when it would leave it),
-/// until a step or the bracket is a few ulps of `s ≈ 1`.
+/// step kept inside the bracket that the signs shrink, until a step or the bracket is a
+/// few ulps of `s ≈ 1`. A Newton step that would leave the bracket is replaced by the
+/// secant point of the bracket's ends; where that rounds onto an end too, the root is
+/// within round-off of that end, which is returned. (Bisection there, as before, took
+/// some forty halvings toward the end: measured, 30 % of a sweep's extrema did.)
 fn safeguarded_newton(
     eval: impl Fn(f64) -> (f64, f64),
-    (mut a, fa): (f64, f64),
-    (mut b, fb): (f64, f64),
+    (mut a, mut fa): (f64, f64),
+    (mut b, mut fb): (f64, f64),
 ) -> f64 {
     let up = fb > fa;
     let mut s = a - fa * (b - a) / (fb - fa);
@@ -441,13 +444,20 @@ fn safeguarded_newton(
             return s;
         }
         if (g > 0.0) == up {
-            b = s;
+            (b, fb) = (s, g);
         } else {
-            a = s;
+            (a, fa) = (s, g);
         }
         let mut next = s - g / slope;
         if !(next > a && next < b) {
-            next = 0.5 * (a + b);
+            next = a - fa * (b - a) / (fb - fa);
+            if next <= a || next >= b {
+                // the secant point rounds onto an end: the root is within round-off of it
+                return next.clamp(a, b);
+            }
+            if next.is_nan() {
+                next = 0.5 * (a + b);
+            }
         }
         if (next - s).abs() <= ROOT_BRACKET || b - a <= ROOT_BRACKET {
             return next;
