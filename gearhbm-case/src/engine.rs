@@ -86,13 +86,36 @@ impl<'a> Engine<'a> {
                 order,
                 subharmonic,
             } => {
-                let orbit = reference.orbit(rpm, &OrbitGuess::Linear, *subharmonic)?;
+                let orbit = reference_orbit(reference, rpm, *subharmonic)?;
                 let (s, c) = orbit_solution(&orbit, reference.law(), *order);
                 Ok((s, Some(c)))
             }
         }
     }
 }
+
+/// The periodic orbit the shooting reference reports at one speed: Newton from the linear
+/// model's periodic state (stable or not); where Newton does not converge from there —
+/// near a fold or inside the range where the resonance leans over, the linear state is
+/// far from every orbit — the stable orbit the motion from that state settles on
+/// ([`BacklashReference::settle`], at most [`MAX_TRANSIENT_CYCLES`] mesh cycles).
+pub(crate) fn reference_orbit(
+    reference: &BacklashReference<'_>,
+    rpm: f64,
+    subharmonic: usize,
+) -> Result<ContactOrbit> {
+    match reference.orbit(rpm, &OrbitGuess::Linear, subharmonic) {
+        // a start far from every orbit shows as Newton failing in one of these ways
+        Err(Error::Convergence { .. } | Error::Time(_) | Error::Singular { .. }) => {
+            reference.settle(rpm, &OrbitGuess::Linear, subharmonic, MAX_TRANSIENT_CYCLES)
+        }
+        found => found,
+    }
+}
+
+/// Mesh cycles a transient may take to settle on a stable orbit (after a jump, or from
+/// the linear state).
+pub(crate) const MAX_TRANSIENT_CYCLES: usize = gearhbm_core::contact::shooting::MAX_SETTLE_CYCLES;
 
 /// The shooting reference of the backlash model reporting `order` harmonics.
 pub(crate) fn reference(

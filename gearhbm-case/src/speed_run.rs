@@ -10,11 +10,8 @@ use gearhbm_core::response::{Responder, Response};
 use gearhbm_core::solution::Solution;
 
 use crate::case::Case;
-use crate::engine::{Engine, orbit_solution, reference};
+use crate::engine::{Engine, MAX_TRANSIENT_CYCLES, orbit_solution, reference};
 use crate::error::{CaseError, Result};
-
-/// Mesh cycles a transient may take to settle on a stable orbit after a jump.
-const MAX_TRANSIENT_CYCLES: usize = 4000;
 
 /// Harmonics of the shooting orbits that seed the harmonic balance after a jump (Newton
 /// then converges at the solver's own order).

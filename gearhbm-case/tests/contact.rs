@@ -2,7 +2,8 @@
 //! backlash model by harmonic balance and by shooting, continuation through the folds.
 
 use gearhbm_case::{Case, OrderValue, SolverOverrides};
-use gearhbm_core::contact::Impact;
+use gearhbm_core::contact::shooting::{BacklashReference, OrbitGuess};
+use gearhbm_core::contact::{BacklashSolver, ContactModel, Impact, Start};
 use gearhbm_core::hbm::Method;
 
 fn nasa() -> Case {
@@ -103,6 +104,96 @@ fn backlash_harmonic_balance_against_shooting() {
     let mean = |r: &gearhbm_case::Response| r.loads.iter().map(|l| l.mean).sum::<f64>();
     assert!(mean(&hbm) > 0.0 && (mean(&hbm) - mean(&lin)).abs() > 1e-3 * mean(&lin));
 }
+
+/// Just above the fold where nasa-like's resonance leans over (0.1 mm backlash, 14,000
+/// rpm), Newton from the linear state does not converge; the shooting reference then
+/// reports the stable orbit the motion from that state settles on, and it is the one the
+/// harmonic balance reaches: harmonics 1–4 within 1e-4 of `|δ₁|` (both resolve the orbit
+/// to better than 1e-4 of `|δ₁|`: the automatic order's estimate, and shooting's ~1e-15),
+/// separated fraction within 1e-3, both stable.
+#[test]
+fn shooting_settles_where_newton_from_the_linear_state_fails() {
+    let rpm = 14_000.0;
+    let c = backlash(&nasa(), 1.0e-4);
+    let ContactModel::Backlash(law) = c.contact() else {
+        panic!("a backlash case")
+    };
+    let reference =
+        BacklashReference::new(c.model(), *law, Default::default(), Default::default()).unwrap();
+    assert!(reference.orbit(rpm, &OrbitGuess::Linear, 1).is_err());
+    let time = with_order(&c, Method::Time, 8).solve(rpm).unwrap();
+    let hbm = c.solve(rpm).unwrap();
+    let (a, b) = (&hbm.solution.dte, &time.solution.dte);
+    let d1 = b.amplitude(1);
+    for n in 1..=4 {
+        let (x, y) = (a.coef(n), b.coef(n));
+        let e = (x.0 - y.0).hypot(x.1 - y.1) / d1;
+        assert!(e < 1e-4, "order {n}: {e:e}");
+    }
+    assert!(time.contact.separated_fraction > 0.3);
+    assert!((hbm.contact.separated_fraction - time.contact.separated_fraction).abs() < 1e-3);
+    assert!(time.solution.stability.as_ref().is_some_and(|s| s.stable));
+}
+
+/// A 39/72 pair (rectangular stiffness, static error, 0.1 mm backlash) drawn at random by
+/// an outside check of the backlash model, at 3,727.5 rpm: Newton from the linear
+/// solution fails, and the homotopy from the linear model ends at θ ≈ 0.74 (its path
+/// meets a kink of the piecewise-smooth residual). The harmonic balance then starts from
+/// the orbit the motion from the linear state settles on, and its answer is the shooting
+/// reference's: harmonics 1–4 within 1e-4 of `|δ₁|` (the automatic order's tolerance),
+/// both stable.
+#[test]
+fn harmonic_balance_starts_from_the_transient_where_the_homotopy_stops() {
+    let rpm = 3_727.524;
+    let c = Case::parse(RANDOM_PAIR, "random pair", std::path::Path::new(".")).unwrap();
+    let ContactModel::Backlash(law) = c.contact() else {
+        panic!("a backlash case")
+    };
+    let solver = BacklashSolver::new(c.model(), *law, c.options()).unwrap();
+    let hbm = solver.solve_with_stability(rpm).unwrap();
+    assert_eq!(hbm.start, Start::Transient);
+    let time = with_order(&c, Method::Time, 8).solve(rpm).unwrap();
+    let (a, b) = (&hbm.solution.dte, &time.solution.dte);
+    let d1 = b.amplitude(1);
+    for n in 1..=4 {
+        let (x, y) = (a.coef(n), b.coef(n));
+        let e = (x.0 - y.0).hypot(x.1 - y.1) / d1;
+        assert!(e < 1e-4, "order {n}: {e:e}");
+    }
+    assert!((hbm.contact.separated_fraction - time.contact.separated_fraction).abs() < 1e-3);
+    assert!(hbm.solution.stability.as_ref().is_some_and(|s| s.stable));
+    assert!(time.solution.stability.as_ref().is_some_and(|s| s.stable));
+}
+
+const RANDOM_PAIR: &str = r#"[pair]
+pinion_teeth = 39
+gear_teeth = 72
+base_radius_pinion = 0.06050726913771925
+base_radius_gear = 0.1117057276388663
+outside_radius_pinion = 0.07014311663421383
+outside_radius_gear = 0.12663436522929694
+center_distance = 0.19001601800164325
+pressure_angle_deg = 25.0
+inertia_pinion = 0.004292038698209779
+inertia_gear = 0.04985803827377358
+mass_pinion = 1.925883191372649
+mass_gear = 6.563956912607371
+[load]
+torque_pinion = 350.5979621943707
+[mesh]
+friction_coefficient = 0.0643408751564831
+damping_ratio = 0.056817462259884266
+[mesh.stiffness]
+kind = "rectangular"
+k = 215791906.3441188
+[mesh.static_error]
+tau = [0.0, 0.25, 0.5, 0.75]
+e = [-2.990004718542647e-06, 7.453972911225014e-07, 2.8682426708961184e-06, -7.940678374945828e-07]
+[contact]
+model = "backlash"
+backlash = 0.0001
+damping = "contact"
+"#;
 
 /// Continuation by harmonic balance at a fixed order turns at two folds on nasa-like
 /// with 0.1 mm of backlash (the resonance leans to lower speeds), stability changing at

@@ -7,6 +7,7 @@ use alloc::format;
 use nalgebra::DVector;
 
 use super::harmonic_balance::{BacklashHbm, NewtonSolution, resize, to_series};
+use super::shooting::{BacklashReference, MAX_SETTLE_CYCLES, OrbitGuess};
 use super::stability::{VariationalCoefficients, orbit_shooting_options, orbit_stability};
 use super::{Backlash, ContactModel, ContactSummary};
 use crate::continuation::{
@@ -19,6 +20,7 @@ use crate::model::{GearModel, check_speed};
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
 use crate::time::ShootingOptions;
+use crate::time::switched::OrbitOptions;
 
 /// How the solution was reached from the linear one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -31,6 +33,10 @@ pub enum Start {
     /// Newton from a given start ([`BacklashSolver::solve_from`], e.g. the solution at
     /// the previous speed of a run) converged.
     Given,
+    /// Newton and the homotopy failed; Newton converged from the stable orbit that the
+    /// motion from the linear model's periodic state settles on (integrated in time with
+    /// the contact switches as events, [`BacklashReference::settle`]).
+    Transient,
 }
 
 /// One speed of the backlash model.
@@ -129,7 +135,7 @@ impl<'a> BacklashSolver<'a> {
         let nu = self.hbm.subharmonic();
         let (delta, n, iterations, start, estimate) = match self.order {
             Order::Given(n) => {
-                let (s, start) = self.reach(n, t_c, given)?;
+                let (s, start) = self.reach(n, rpm, t_c, given)?;
                 (s.delta, n, s.iterations, start, None)
             }
             Order::Auto {
@@ -146,7 +152,7 @@ impl<'a> BacklashSolver<'a> {
                 for &n in &list {
                     let s = match &prev {
                         None => {
-                            let (s, st) = self.reach(n, t_c, given)?;
+                            let (s, st) = self.reach(n, rpm, t_c, given)?;
                             start = st;
                             s
                         }
@@ -212,8 +218,14 @@ impl<'a> BacklashSolver<'a> {
     }
 
     /// Newton from `given` at order `n`; without it, Newton from the linear solution,
-    /// else the homotopy.
-    fn reach(&self, n: usize, t_c: f64, given: Option<&Series>) -> Result<(NewtonSolution, Start)> {
+    /// else the homotopy, else Newton from the orbit a transient settles on.
+    fn reach(
+        &self,
+        n: usize,
+        rpm: f64,
+        t_c: f64,
+        given: Option<&Series>,
+    ) -> Result<(NewtonSolution, Start)> {
         if let Some(g) = given {
             let guess = resize(&DVector::from_vec(g.to_vec()), n);
             return Ok((self.hbm.solve_from(n, t_c, &guess)?, Start::Given));
@@ -221,10 +233,41 @@ impl<'a> BacklashSolver<'a> {
         match self.hbm.solve(n, t_c) {
             Ok(s) => Ok((s, Start::Newton)),
             Err(Error::Convergence { .. }) | Err(Error::Singular { .. }) => {
-                Ok((homotopy(&self.hbm, n, t_c)?, Start::Homotopy))
+                match homotopy(&self.hbm, n, t_c) {
+                    Ok(s) => Ok((s, Start::Homotopy)),
+                    // the homotopy path can end at a kink of the piecewise-smooth
+                    // residual (a switch appearing); the motion itself gets past it
+                    Err(h) => match self.from_transient(n, rpm, t_c) {
+                        Ok(s) => Ok((s, Start::Transient)),
+                        Err(e) => Err(Error::convergence(
+                            "nonlinear harmonic balance",
+                            format!("{h}; and from the transient: {e}"),
+                        )),
+                    },
+                }
             }
             Err(e) => Err(e),
         }
+    }
+
+    /// Newton at order `n` from the stable orbit the motion from the linear model's
+    /// periodic state settles on (at most [`MAX_SETTLE_CYCLES`] mesh cycles, the orbit
+    /// integrator's settings of the stability check, `n` harmonics).
+    fn from_transient(&self, n: usize, rpm: f64, t_c: f64) -> Result<NewtonSolution> {
+        let shooting = ShootingOptions {
+            harmonics: n,
+            ..self.shooting.clone()
+        };
+        let reference = BacklashReference::new(
+            self.hbm.model(),
+            *self.hbm.law(),
+            shooting,
+            OrbitOptions::default(),
+        )?;
+        let nu = self.hbm.subharmonic();
+        let orbit = reference.settle(rpm, &OrbitGuess::Linear, nu, MAX_SETTLE_CYCLES)?;
+        let guess = resize(&DVector::from_vec(orbit.dte.to_vec()), n);
+        self.hbm.solve_from(n, t_c, &guess)
     }
 }
 

@@ -35,6 +35,7 @@ pub use continuation::{
     ShootingBranch, ShootingContinuationOptions, ShootingPoint, SpecialPoint, SpecialPointKind,
 };
 pub use orbit::{ContactFlow, ContactOrbit, ContactSwitch, OrbitGuess};
+pub use settle::MAX_SETTLE_CYCLES;
 pub use system::BacklashSystem;
 
 use alloc::vec::Vec;

@@ -4,6 +4,11 @@
 use super::{BacklashReference, ContactOrbit, OrbitGuess};
 use crate::error::{Error, Result};
 
+/// Mesh cycles a transient is followed at most before [`BacklashReference::settle`] is
+/// given up: the callers' limit (run-up/run-down after a jump, the shooting reference
+/// and the harmonic balance where Newton from the linear state fails).
+pub const MAX_SETTLE_CYCLES: usize = 4000;
+
 /// Periods `ν t_c` integrated between two attempts to close the orbit by Newton.
 const CHUNK: usize = 8;
 /// The transient's state must be this close to the stable orbit Newton reaches from it
