@@ -195,6 +195,29 @@ backlash = 0.0001
 damping = "contact"
 "#;
 
+/// The automatic order's per-point error estimates of a branch run on all cores; the
+/// branch and its estimate are the same bit for bit with one thread and with two.
+#[test]
+fn auto_order_branch_does_not_depend_on_the_thread_count() {
+    let c = backlash(&nasa(), 1.0e-4);
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| c.continue_branch(17_000.0, 18_000.0, &mut |_| true))
+            .unwrap()
+    };
+    let (one, two) = (run(1), run(2));
+    assert!(one.error_estimate.is_some_and(|e| e > 0.0));
+    assert_eq!(one.error_estimate, two.error_estimate);
+    assert_eq!(one.points.len(), two.points.len());
+    for (a, b) in one.points.iter().zip(&two.points) {
+        assert_eq!(a.speed_rpm, b.speed_rpm);
+        assert_eq!(a.dte, b.dte);
+    }
+}
+
 /// Continuation by harmonic balance at a fixed order turns at two folds on nasa-like
 /// with 0.1 mm of backlash (the resonance leans to lower speeds), stability changing at
 /// each.

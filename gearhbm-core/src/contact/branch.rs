@@ -236,38 +236,48 @@ impl SpeedBranch {
                 ),
             ));
         }
-        let mut problem = SpeedProblem::new(hbm, m, self.delta_scale, self.rpm_scale);
+        // Newton converges quadratically from the order-N point: stopping at a last step
+        // of 1e-7 (scaled by the deflection) leaves an error of ~1e-14, far below the
+        // changes estimated (1e-6 and up)
         let opts = ContinuationOptions {
             max_iterations: 12,
+            tolerance: 1e-7,
             ..Default::default()
         };
         let nu = self.subharmonic;
-        Ok(self
-            .points
-            .iter()
-            .map(|p| {
-                let u = super::harmonic_balance::resize(&DVector::from_vec(p.dte.to_vec()), m)
-                    / self.delta_scale;
-                let lambda = p.speed_rpm / self.rpm_scale;
-                let k = p.tangent.len() - 1;
-                let mut border = DVector::zeros(2 * m + 2);
-                border.rows_mut(0, k).copy_from(&p.tangent.rows(0, k));
-                border[2 * m + 1] = p.tangent[k];
-                let (u2, l2, _) = crate::continuation::correct_on_hyperplane(
-                    &mut problem,
-                    &u,
-                    lambda,
-                    &border,
-                    &opts,
-                )
-                .ok()?;
-                let fine = to_series(&(u2 * self.delta_scale));
-                Some(PointError {
-                    change: 2.0 * crate::hbm::auto::change_estimate(&p.dte, &fine, nu),
-                    speed_shift: 2.0 * (l2 - lambda).abs() / lambda,
-                })
+        let estimate = |problem: &mut SpeedProblem<'_, '_>, p: &SpeedPoint| {
+            let u = super::harmonic_balance::resize(&DVector::from_vec(p.dte.to_vec()), m)
+                / self.delta_scale;
+            let lambda = p.speed_rpm / self.rpm_scale;
+            let k = p.tangent.len() - 1;
+            let mut border = DVector::zeros(2 * m + 2);
+            border.rows_mut(0, k).copy_from(&p.tangent.rows(0, k));
+            border[2 * m + 1] = p.tangent[k];
+            let (u2, l2, _) =
+                crate::continuation::correct_on_hyperplane(problem, &u, lambda, &border, &opts)
+                    .ok()?;
+            let fine = to_series(&(u2 * self.delta_scale));
+            Some(PointError {
+                change: 2.0 * crate::hbm::auto::change_estimate(&p.dte, &fine, nu),
+                speed_shift: 2.0 * (l2 - lambda).abs() / lambda,
             })
-            .collect())
+        };
+        let problem = || SpeedProblem::new(hbm, m, self.delta_scale, self.rpm_scale);
+        // the points are independent, and each one's correction the same on any thread
+        #[cfg(feature = "std")]
+        {
+            use rayon::prelude::*;
+            Ok(self
+                .points
+                .par_iter()
+                .map_init(problem, |pr, p| estimate(pr, p))
+                .collect())
+        }
+        #[cfg(not(feature = "std"))]
+        {
+            let mut pr = problem();
+            Ok(self.points.iter().map(|p| estimate(&mut pr, p)).collect())
+        }
     }
 }
 
