@@ -225,6 +225,44 @@ impl SpeedBranch {
     /// at the folds where a correction at fixed speed would not. `None` where that
     /// Newton fails.
     pub fn error_estimates(&self, hbm: &BacklashHbm<'_>) -> Result<Vec<Option<PointError>>> {
+        let all: Vec<usize> = (0..self.points.len()).collect();
+        self.estimates_at(hbm, &all)
+    }
+
+    /// [`SpeedBranch::error_estimates`], given up (`Ok(None)`) as soon as one point's
+    /// estimate (its `change` or its `speed_shift`), or its Newton, fails `tolerance`:
+    /// the folds and every eighth point are estimated first, where a branch whose order
+    /// is too low shows it, then the rest. `Some` holds every point's estimate, each the
+    /// one [`SpeedBranch::error_estimates`] gives.
+    pub fn error_estimates_below(
+        &self,
+        hbm: &BacklashHbm<'_>,
+        tolerance: f64,
+    ) -> Result<Option<Vec<Option<PointError>>>> {
+        let probe = |i: usize| self.points[i].fold || i % 8 == 0;
+        let (first, rest): (Vec<usize>, Vec<usize>) =
+            (0..self.points.len()).partition(|&i| probe(i));
+        let fails =
+            |e: &Option<PointError>| e.is_none_or(|e| !(e.change.max(e.speed_shift) < tolerance));
+        let mut out = alloc::vec![None; self.points.len()];
+        for group in [first, rest] {
+            let estimates = self.estimates_at(hbm, &group)?;
+            if estimates.iter().any(fails) {
+                return Ok(None);
+            }
+            for (i, e) in group.into_iter().zip(estimates) {
+                out[i] = e;
+            }
+        }
+        Ok(Some(out))
+    }
+
+    /// The estimates of the points `indices`.
+    fn estimates_at(
+        &self,
+        hbm: &BacklashHbm<'_>,
+        indices: &[usize],
+    ) -> Result<Vec<Option<PointError>>> {
         let n = self.order;
         let m = 2 * n;
         if hbm.max_order() < m || hbm.subharmonic() != self.subharmonic {
@@ -267,16 +305,18 @@ impl SpeedBranch {
         #[cfg(feature = "std")]
         {
             use rayon::prelude::*;
-            Ok(self
-                .points
+            Ok(indices
                 .par_iter()
-                .map_init(problem, |pr, p| estimate(pr, p))
+                .map_init(problem, |pr, &i| estimate(pr, &self.points[i]))
                 .collect())
         }
         #[cfg(not(feature = "std"))]
         {
             let mut pr = problem();
-            Ok(self.points.iter().map(|p| estimate(&mut pr, p)).collect())
+            Ok(indices
+                .iter()
+                .map(|&i| estimate(&mut pr, &self.points[i]))
+                .collect())
         }
     }
 }
@@ -510,6 +550,8 @@ pub struct AutoBranch {
 /// change of the mesh orders 0..4 relative to `|δ₁|` and the relative speed shift, which
 /// is the fold-speed error at a fold — is below `tolerance`. Stability (when asked for)
 /// is computed for the accepted branch only; `progress` sees the points of every pass.
+/// A pass below the last order stops estimating at its first failing point
+/// ([`SpeedBranch::error_estimates_below`]); the accepted pass has every point's estimate.
 #[allow(clippy::too_many_arguments)]
 pub fn continue_speed_auto(
     model: &crate::model::GearModel,
@@ -545,13 +587,23 @@ pub fn continue_speed_auto(
             ..options.clone()
         };
         let mut branch = continue_speed_from(&hbm, start, from_rpm, to_rpm, &opts, None, progress)?;
-        let estimates = branch.error_estimates(&fine)?;
+        let last = 4 * n > max_order;
+        // below the last order a pass is given up at its first failing estimate
+        let estimates = if last {
+            Some(branch.error_estimates(&fine)?)
+        } else {
+            branch.error_estimates_below(&fine, tolerance)?
+        };
+        let Some(estimates) = estimates else {
+            n *= 2;
+            continue;
+        };
         let worst = estimates
             .iter()
             .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
             .fold(0.0, f64::max);
         let converged = worst < tolerance;
-        if converged || 4 * n > max_order {
+        if converged || last {
             if let Some(oracle) = stability {
                 branch.attach_stability(&hbm, oracle);
             }

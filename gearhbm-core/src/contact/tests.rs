@@ -257,3 +257,35 @@ fn period_doubling_of_the_parametric_instability() {
     }
     assert!(b.period_doublings[0].speed_rpm > 30000.0 && b.period_doublings[1].speed_rpm < 33000.0);
 }
+
+/// The early-ending estimate of an automatic-order pass: with a tolerance above every
+/// point's estimate it returns all of them, equal to the full estimate's; with one below
+/// the largest it gives up.
+#[test]
+fn estimates_below_a_tolerance_end_at_the_first_failure() {
+    use super::branch::*;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&m, law, 8, 1).unwrap();
+    let fine = BacklashHbm::new(&m, law, 16, 1).unwrap();
+    let opts = SpeedBranchOptions {
+        order: 8,
+        ..SpeedBranchOptions::default()
+    };
+    let b = continue_speed(&hbm, 17000.0, 18000.0, &opts, None, &mut |_| true).unwrap();
+    let all = b.error_estimates(&fine).unwrap();
+    let worst = all
+        .iter()
+        .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
+        .fold(0.0, f64::max);
+    assert!(
+        worst.is_finite() && worst > 0.0 && all.len() > 8,
+        "{worst} {}",
+        all.len()
+    );
+    assert_eq!(
+        b.error_estimates_below(&fine, 2.0 * worst).unwrap(),
+        Some(all)
+    );
+    assert_eq!(b.error_estimates_below(&fine, 0.5 * worst).unwrap(), None);
+}
