@@ -239,11 +239,15 @@ impl SpeedBranch {
         hbm: &BacklashHbm<'_>,
         tolerance: f64,
     ) -> Result<Option<Vec<Option<PointError>>>> {
-        let probe = |i: usize| self.points[i].fold || i % 8 == 0;
+        let probe = |i: usize| self.points[i].fold || i.is_multiple_of(8);
         let (first, rest): (Vec<usize>, Vec<usize>) =
             (0..self.points.len()).partition(|&i| probe(i));
-        let fails =
-            |e: &Option<PointError>| e.is_none_or(|e| !(e.change.max(e.speed_shift) < tolerance));
+        let fails = |e: &Option<PointError>| {
+            e.is_none_or(|e| {
+                e.change.max(e.speed_shift).partial_cmp(&tolerance)
+                    != Some(core::cmp::Ordering::Less)
+            })
+        };
         let mut out = alloc::vec![None; self.points.len()];
         for group in [first, rest] {
             let estimates = self.estimates_at(hbm, &group)?;

@@ -237,7 +237,7 @@ impl<'a> BacklashSolver<'a> {
                     Ok(s) => Ok((s, Start::Homotopy)),
                     // the homotopy path can end at a kink of the piecewise-smooth
                     // residual (a switch appearing); the motion itself gets past it
-                    Err(h) => match self.from_transient(n, rpm, t_c) {
+                    Err(h) => match self.newton_after_transient(n, rpm, t_c) {
                         Ok(s) => Ok((s, Start::Transient)),
                         Err(e) => Err(Error::convergence(
                             "nonlinear harmonic balance",
@@ -253,7 +253,7 @@ impl<'a> BacklashSolver<'a> {
     /// Newton at order `n` from the stable orbit the motion from the linear model's
     /// periodic state settles on (at most [`MAX_SETTLE_CYCLES`] mesh cycles, the orbit
     /// integrator's settings of the stability check, `n` harmonics).
-    fn from_transient(&self, n: usize, rpm: f64, t_c: f64) -> Result<NewtonSolution> {
+    fn newton_after_transient(&self, n: usize, rpm: f64, t_c: f64) -> Result<NewtonSolution> {
         let shooting = ShootingOptions {
             harmonics: n,
             ..self.shooting.clone()
