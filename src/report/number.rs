@@ -16,7 +16,7 @@ pub fn number(x: f64) -> String {
 /// and `1e-4 ≤ |x| < 1e16`, else as `d.ddde−n` — written by `ryu`, several times faster
 /// than `core::fmt` and without allocating. The two find the same shortest digits (each
 /// the candidate nearest to `x`) except where two candidates are equally near, which
-/// needs an exact decimal value of few digits ([`is_short`]: those go to `core::fmt`),
+/// needs an exact decimal value of few digits (`is_short`: those go to `core::fmt`),
 /// and lay them out alike except on `1e-5 ≤ |x| < 1e-4`, where `ryu` writes `0.0000ddd`
 /// and `core::fmt` `d.dde-5`. Checked against `format!("{x:?}")` on 10⁵ random bit
 /// patterns and the edge values (tests below).
