@@ -2,7 +2,9 @@
 //! backlash model the nonlinear harmonic balance or the event-located shooting
 //! reference (docs/contact.md).
 
-use gearhbm_core::contact::shooting::{BacklashReference, ContactOrbit, OrbitGuess};
+use gearhbm_core::contact::shooting::{
+    BacklashReference, ContactOrbit, MAX_SETTLE_CYCLES, OrbitGuess,
+};
 use gearhbm_core::contact::{Backlash, BacklashSolver, ContactModel, ContactSummary, Impact};
 use gearhbm_core::error::{Error, Result};
 use gearhbm_core::hbm::{Method, Order, SolverOptions};
@@ -98,24 +100,30 @@ impl<'a> Engine<'a> {
 /// model's periodic state (stable or not); where Newton does not converge from there —
 /// near a fold or inside the range where the resonance leans over, the linear state is
 /// far from every orbit — the stable orbit the motion from that state settles on
-/// ([`BacklashReference::settle`], at most [`MAX_TRANSIENT_CYCLES`] mesh cycles).
-pub(crate) fn reference_orbit(
+/// ([`BacklashReference::settle`], at most [`MAX_SETTLE_CYCLES`] mesh cycles).
+fn reference_orbit(
     reference: &BacklashReference<'_>,
     rpm: f64,
     subharmonic: usize,
 ) -> Result<ContactOrbit> {
+    use gearhbm_core::time::TimeError;
     match reference.orbit(rpm, &OrbitGuess::Linear, subharmonic) {
-        // a start far from every orbit shows as Newton failing in one of these ways
-        Err(Error::Convergence { .. } | Error::Time(_) | Error::Singular { .. }) => {
-            reference.settle(rpm, &OrbitGuess::Linear, subharmonic, MAX_TRANSIENT_CYCLES)
-        }
+        // the ways a start far from every orbit makes Newton fail; input and set-up
+        // errors are not among them and are returned as they are
+        Err(
+            Error::Convergence { .. }
+            | Error::Singular { .. }
+            | Error::Time(
+                TimeError::NoConvergence { .. }
+                | TimeError::SingularMonodromy { .. }
+                | TimeError::Tangency { .. }
+                | TimeError::TooManyEvents { .. }
+                | TimeError::Eigenvalues,
+            ),
+        ) => reference.settle(rpm, &OrbitGuess::Linear, subharmonic, MAX_SETTLE_CYCLES),
         found => found,
     }
 }
-
-/// Mesh cycles a transient may take to settle on a stable orbit (after a jump, or from
-/// the linear state).
-pub(crate) const MAX_TRANSIENT_CYCLES: usize = gearhbm_core::contact::shooting::MAX_SETTLE_CYCLES;
 
 /// The shooting reference of the backlash model reporting `order` harmonics.
 pub(crate) fn reference(

@@ -3,14 +3,16 @@
 //! responses coexist (between the folds of a backlash resonance, docs/contact.md) the run
 //! stays on the one it is on and jumps only where that one ends.
 
-use gearhbm_core::contact::shooting::{BacklashReference, ContactOrbit, OrbitGuess};
+use gearhbm_core::contact::shooting::{
+    BacklashReference, ContactOrbit, MAX_SETTLE_CYCLES, OrbitGuess,
+};
 use gearhbm_core::contact::{BacklashSolution, BacklashSolver};
 use gearhbm_core::error::{Error, Result as CoreResult};
 use gearhbm_core::response::{Responder, Response};
 use gearhbm_core::solution::Solution;
 
 use crate::case::Case;
-use crate::engine::{Engine, MAX_TRANSIENT_CYCLES, orbit_solution, reference};
+use crate::engine::{Engine, orbit_solution, reference};
 use crate::error::{CaseError, Result};
 
 /// Harmonics of the shooting orbits that seed the harmonic balance after a jump (Newton
@@ -147,7 +149,7 @@ fn hbm_step(
         (None, Ok(s)) => OrbitGuess::Series(s.solution.dte.clone()),
         (None, Err(_)) => OrbitGuess::Linear,
     };
-    let orbit = transient.settle(rpm, &from, nu, MAX_TRANSIENT_CYCLES)?;
+    let orbit = transient.settle(rpm, &from, nu, MAX_SETTLE_CYCLES)?;
     let s = solver.solve_from_with_stability(rpm, &orbit.dte)?;
     if stable(&s.solution) {
         Ok(s)
@@ -178,5 +180,5 @@ fn time_step(
         (None, Ok(o)) => OrbitGuess::State(o.x0),
         (None, Err(_)) => OrbitGuess::Linear,
     };
-    reference.settle(rpm, &from, nu, MAX_TRANSIENT_CYCLES)
+    reference.settle(rpm, &from, nu, MAX_SETTLE_CYCLES)
 }

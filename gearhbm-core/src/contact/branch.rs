@@ -229,11 +229,11 @@ impl SpeedBranch {
         self.estimates_at(hbm, &all)
     }
 
-    /// [`SpeedBranch::error_estimates`], given up (`Ok(None)`) as soon as one point's
-    /// estimate (its `change` or its `speed_shift`), or its Newton, fails `tolerance`:
-    /// the folds and every eighth point are estimated first, where a branch whose order
-    /// is too low shows it, then the rest. `Some` holds every point's estimate, each the
-    /// one [`SpeedBranch::error_estimates`] gives.
+    /// [`SpeedBranch::error_estimates`] in two batches — the folds and every eighth point,
+    /// where a branch whose order is too low shows it, then the rest — given up
+    /// (`Ok(None)`) after the first batch in which one point's estimate (its `change` or
+    /// its `speed_shift`), or its Newton, fails `tolerance`. `Some` holds every point's
+    /// estimate, each the one [`SpeedBranch::error_estimates`] gives.
     pub fn error_estimates_below(
         &self,
         hbm: &BacklashHbm<'_>,
@@ -554,8 +554,9 @@ pub struct AutoBranch {
 /// change of the mesh orders 0..4 relative to `|δ₁|` and the relative speed shift, which
 /// is the fold-speed error at a fold — is below `tolerance`. Stability (when asked for)
 /// is computed for the accepted branch only; `progress` sees the points of every pass.
-/// A pass below the last order stops estimating at its first failing point
-/// ([`SpeedBranch::error_estimates_below`]); the accepted pass has every point's estimate.
+/// A pass below the last order stops estimating after the first batch of points with a
+/// failing estimate ([`SpeedBranch::error_estimates_below`]); the accepted pass has
+/// every point's estimate.
 #[allow(clippy::too_many_arguments)]
 pub fn continue_speed_auto(
     model: &crate::model::GearModel,
@@ -592,7 +593,8 @@ pub fn continue_speed_auto(
         };
         let mut branch = continue_speed_from(&hbm, start, from_rpm, to_rpm, &opts, None, progress)?;
         let last = 4 * n > max_order;
-        // below the last order a pass is given up at its first failing estimate
+        // a failing pass need not correct all its points at twice the order, most of
+        // its cost; the last pass reports its worst estimate, so it needs them all
         let estimates = if last {
             Some(branch.error_estimates(&fine)?)
         } else {

@@ -24,6 +24,7 @@ use crate::time::switched::OrbitOptions;
 
 /// How the solution was reached from the linear one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Start {
     /// Newton's method from the linear solution converged.
     Newton,
@@ -237,13 +238,17 @@ impl<'a> BacklashSolver<'a> {
                     Ok(s) => Ok((s, Start::Homotopy)),
                     // the homotopy path can end at a kink of the piecewise-smooth
                     // residual (a switch appearing); the motion itself gets past it
-                    Err(h) => match self.newton_after_transient(n, rpm, t_c) {
-                        Ok(s) => Ok((s, Start::Transient)),
-                        Err(e) => Err(Error::convergence(
-                            "nonlinear harmonic balance",
-                            format!("{h}; and from the transient: {e}"),
-                        )),
-                    },
+                    Err(h @ (Error::Convergence { .. } | Error::Singular { .. })) => {
+                        match self.newton_after_transient(n, rpm, t_c) {
+                            Ok(s) => Ok((s, Start::Transient)),
+                            Err(e @ Error::Invalid { .. }) => Err(e),
+                            Err(e) => Err(Error::convergence(
+                                "nonlinear harmonic balance",
+                                format!("{h}; and from the transient: {e}"),
+                            )),
+                        }
+                    }
+                    Err(e) => Err(e),
                 }
             }
             Err(e) => Err(e),
