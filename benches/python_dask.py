@@ -9,7 +9,8 @@ Each task is `--chunk` variants' sweeps, one after the other on one thread
 LocalCluster (`local_cluster`: worker processes, Dask's background work tuned down).
 Printed per configuration: wall time, sweeps per second, the speed-up over one worker,
 and the overhead per variant = (wall × workers / variants) − the mean seconds a sweep
-took inside the workers (scheduling, pickling the cases and the arrays, transfer). An empty task's round trip is timed too.
+took inside the workers (scheduling, pickling the cases and the arrays, transfer). An
+empty task's round trip is timed too.
 """
 
 import argparse

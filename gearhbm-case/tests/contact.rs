@@ -3,7 +3,7 @@
 
 use gearhbm_case::{Case, OrderValue, SolverOverrides};
 use gearhbm_core::contact::shooting::{BacklashReference, OrbitGuess};
-use gearhbm_core::contact::{BacklashSolver, ContactModel, Impact, Start};
+use gearhbm_core::contact::{Backlash, BacklashSolver, ContactModel, Impact, Start};
 use gearhbm_core::hbm::Method;
 
 fn nasa() -> Case {
@@ -29,6 +29,25 @@ fn with_order(c: &Case, method: Method, n: i64) -> Case {
         ..Default::default()
     })
     .unwrap()
+}
+
+/// Mesh orders 1–4 of `a` within 1e-4 of `|δ₁|` of the reference `b` (the automatic
+/// order's tolerance; shooting resolves its orbit to ~1e-15).
+fn assert_orders_agree(a: &gearhbm_core::series::Series, b: &gearhbm_core::series::Series) {
+    let d1 = b.amplitude(1);
+    for n in 1..=4 {
+        let (x, y) = (a.coef(n), b.coef(n));
+        let e = (x.0 - y.0).hypot(x.1 - y.1) / d1;
+        assert!(e < 1e-4, "order {n}: {e:e}");
+    }
+}
+
+/// The contact law of a backlash case.
+fn law_of(c: &Case) -> Backlash {
+    let ContactModel::Backlash(law) = c.contact() else {
+        panic!("a backlash case")
+    };
+    *law
 }
 
 /// The linear model says where it does not hold: nasa-like loses contact over about
@@ -84,13 +103,7 @@ fn backlash_harmonic_balance_against_shooting() {
     let hbm = c.solve(15_500.0).unwrap();
     let time = with_order(&c, Method::Time, 16).solve(15_500.0).unwrap();
     assert_eq!(time.solution.method, Method::Time);
-    let (a, b) = (&hbm.solution.dte, &time.solution.dte);
-    let d1 = b.amplitude(1);
-    for n in 1..=4 {
-        let (x, y) = (a.coef(n), b.coef(n));
-        let e = (x.0 - y.0).hypot(x.1 - y.1) / d1;
-        assert!(e < 1e-4, "order {n}: {e:e}");
-    }
+    assert_orders_agree(&hbm.solution.dte, &time.solution.dte);
     assert!(hbm.contact.separated_fraction > 0.05);
     assert!((hbm.contact.separated_fraction - time.contact.separated_fraction).abs() < 1e-3);
     assert_eq!(
@@ -115,21 +128,13 @@ fn backlash_harmonic_balance_against_shooting() {
 fn shooting_settles_where_newton_from_the_linear_state_fails() {
     let rpm = 14_000.0;
     let c = backlash(&nasa(), 1.0e-4);
-    let ContactModel::Backlash(law) = c.contact() else {
-        panic!("a backlash case")
-    };
+    let law = law_of(&c);
     let reference =
-        BacklashReference::new(c.model(), *law, Default::default(), Default::default()).unwrap();
+        BacklashReference::new(c.model(), law, Default::default(), Default::default()).unwrap();
     assert!(reference.orbit(rpm, &OrbitGuess::Linear, 1).is_err());
     let time = with_order(&c, Method::Time, 8).solve(rpm).unwrap();
     let hbm = c.solve(rpm).unwrap();
-    let (a, b) = (&hbm.solution.dte, &time.solution.dte);
-    let d1 = b.amplitude(1);
-    for n in 1..=4 {
-        let (x, y) = (a.coef(n), b.coef(n));
-        let e = (x.0 - y.0).hypot(x.1 - y.1) / d1;
-        assert!(e < 1e-4, "order {n}: {e:e}");
-    }
+    assert_orders_agree(&hbm.solution.dte, &time.solution.dte);
     assert!(time.contact.separated_fraction > 0.3);
     assert!((hbm.contact.separated_fraction - time.contact.separated_fraction).abs() < 1e-3);
     assert!(time.solution.stability.as_ref().is_some_and(|s| s.stable));
@@ -146,20 +151,12 @@ fn shooting_settles_where_newton_from_the_linear_state_fails() {
 fn harmonic_balance_starts_from_the_transient_where_the_homotopy_stops() {
     let rpm = 3_727.524;
     let c = Case::parse(RANDOM_PAIR, "random pair", std::path::Path::new(".")).unwrap();
-    let ContactModel::Backlash(law) = c.contact() else {
-        panic!("a backlash case")
-    };
-    let solver = BacklashSolver::new(c.model(), *law, c.options()).unwrap();
+    let law = law_of(&c);
+    let solver = BacklashSolver::new(c.model(), law, c.options()).unwrap();
     let hbm = solver.solve_with_stability(rpm).unwrap();
     assert_eq!(hbm.start, Start::Transient);
     let time = with_order(&c, Method::Time, 8).solve(rpm).unwrap();
-    let (a, b) = (&hbm.solution.dte, &time.solution.dte);
-    let d1 = b.amplitude(1);
-    for n in 1..=4 {
-        let (x, y) = (a.coef(n), b.coef(n));
-        let e = (x.0 - y.0).hypot(x.1 - y.1) / d1;
-        assert!(e < 1e-4, "order {n}: {e:e}");
-    }
+    assert_orders_agree(&hbm.solution.dte, &time.solution.dte);
     assert!((hbm.contact.separated_fraction - time.contact.separated_fraction).abs() < 1e-3);
     assert!(hbm.solution.stability.as_ref().is_some_and(|s| s.stable));
     assert!(time.solution.stability.as_ref().is_some_and(|s| s.stable));

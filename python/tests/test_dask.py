@@ -1,6 +1,6 @@
 """The robustness study of examples/python/robustness_study.py on its LocalCluster of
-two worker processes (with the study's quiet Dask configuration): the variants travel pickled, come back as arrays, and equal the
-same sweeps run here."""
+two worker processes (with the study's quiet Dask configuration): the variants travel
+pickled, come back as arrays, and equal the same sweeps run here."""
 
 import importlib.util
 import pathlib

@@ -20,7 +20,7 @@ use crate::series::Series;
 const POINTS_PER_WAVE: usize = 4;
 /// Fewest grid points per period.
 const MIN_POINTS: usize = 64;
-/// Newton iterations at most (a bisection step where Newton's would leave the bracket).
+/// Newton iterations at most (a secant step of the bracket where Newton's would leave it).
 const ROOT_ITERATIONS: usize = 100;
 /// Bracket width (in periods) at which a root counts as found: a few ulps of `s ≈ 1`.
 const ROOT_BRACKET: f64 = 1e-15;
@@ -265,7 +265,7 @@ impl<'a> Deflection<'a> {
 
     /// The root of `d = level` in `[a, b]` (`d − level` of opposite signs `fa`, `fb` at the
     /// ends, no interior extremum): Newton from the secant point, kept inside the
-    /// shrinking bracket (bisection when a step leaves it).
+    /// shrinking bracket ([`safeguarded_newton`]).
     fn root(&self, level: f64, a: f64, fa: f64, b: f64, fb: f64) -> f64 {
         let e_slope = self.eps_slope(0.5 * (a + b));
         safeguarded_newton(
@@ -429,8 +429,8 @@ impl Scan {
 /// step kept inside the bracket that the signs shrink, until a step or the bracket is a
 /// few ulps of `s ≈ 1`. A Newton step that would leave the bracket is replaced by the
 /// secant point of the bracket's ends; where that rounds onto an end too, the root is
-/// within round-off of that end, which is returned. (Bisection there, as before, took
-/// some forty halvings toward the end: measured, 30 % of a sweep's extrema did.)
+/// within round-off of that end, which is returned (bisecting toward it instead took
+/// some forty halvings, for 30 % of a sweep's extrema, measured).
 fn safeguarded_newton(
     eval: impl Fn(f64) -> (f64, f64),
     (mut a, mut fa): (f64, f64),
