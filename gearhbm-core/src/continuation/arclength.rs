@@ -5,6 +5,7 @@ use alloc::format;
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};
 
+use super::factor::Factored;
 use super::{
     Branch, BranchPoint, ContinuationOptions, ContinuationProblem, Linearization, StopReason,
 };
@@ -44,8 +45,7 @@ fn bordered(lin: &Linearization, border: &DVector<f64>) -> DMatrix<f64> {
 
 /// LU solve; `None` for a singular matrix or a non-finite result.
 fn lu_solve(a: DMatrix<f64>, b: &DVector<f64>) -> Option<DVector<f64>> {
-    let x = a.lu().solve(b)?;
-    x.iter().all(|v| v.is_finite()).then_some(x)
+    Factored::new(a).solve(b)
 }
 
 fn check_linearization(lin: &Linearization, n: usize) -> bool {
@@ -129,10 +129,8 @@ fn correct_on_plane<P: ContinuationProblem + ?Sized>(
         let mut f = DVector::zeros(n + 1);
         f.rows_mut(0, n).copy_from(&lin.residual);
         f[n] = border.dot(&(&x - x_p));
-        let lu = bordered(&lin, border).lu();
-        let dx = lu
-            .solve(&(-f))
-            .filter(|v| v.iter().all(|e| e.is_finite()))?;
+        let lu = Factored::new(bordered(&lin, border));
+        let dx = lu.solve(&(-f))?;
         x += &dx;
         if (&x - x_p).norm() > reach {
             return None;
@@ -140,7 +138,7 @@ fn correct_on_plane<P: ContinuationProblem + ?Sized>(
         if inf_norm(&dx) <= opts.tolerance * (1.0 + inf_norm(&x)) {
             let mut e = DVector::zeros(n + 1);
             e[n] = 1.0;
-            let tangent = lu.solve(&e).filter(|v| v.iter().all(|e| e.is_finite()));
+            let tangent = lu.solve(&e);
             return Some(Corrected {
                 x,
                 lin,

@@ -25,6 +25,7 @@
 
 mod arclength;
 mod branch;
+mod factor;
 mod options;
 
 #[cfg(test)]
