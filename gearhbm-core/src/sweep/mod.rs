@@ -17,6 +17,7 @@
 //! falls back to a dense LU per speed. Speeds run in parallel (rayon) with
 //! deterministic per-speed work, so the result is bit-identical to the serial run.
 
+mod expected;
 pub mod outputs;
 pub mod pencil;
 pub mod resonance;
@@ -41,6 +42,7 @@ use crate::model::{GearModel, check_speed};
 use crate::series::Series;
 use crate::solution::Solution;
 use crate::solver::Solver;
+use expected::{expected_speeds, possible_orders};
 use outputs::{Layout, OutputSpec, estimate_functional, functional};
 use pencil::{Functional, Pencil, Residues};
 
@@ -124,7 +126,9 @@ pub struct OrderReport {
     /// `ITERATIVE_FROM` on): fewer speeds use the order than a decomposition is worth, or
     /// the decomposition or its check failed.
     pub poles: bool,
-    /// Speeds expected to use this order (its share of the sweep).
+    /// Speeds expected to use this order (its share of the sweep): all of them for a
+    /// given order; with the automatic order, estimated from the rule run at a few
+    /// sampled speeds (`docs/performance.md`, "Sweeps").
     pub expected_speeds: usize,
     /// Largest relative disagreement with the direct solves at the check speeds (`None`
     /// when the decomposition failed).
@@ -277,8 +281,7 @@ impl<'a> SweepPlan<'a> {
             Order::Given(_) => None,
         };
         let possible = possible_orders(options);
-        let expected = expected_speeds(model, options, speeds, &possible);
-        let ctx = Context {
+        let mut ctx = Context {
             model,
             options: *options,
             layout,
@@ -286,8 +289,9 @@ impl<'a> SweepPlan<'a> {
             exact,
             checks: check_speeds(speeds),
             levels: possible.iter().map(|&n| (n, OnceLock::new())).collect(),
-            expected,
+            expected: Vec::new(),
         };
+        ctx.expected = expected_speeds(&ctx, speeds, parallel);
         // the decompositions the speeds will use, built side by side (largest first, one
         // per task: the largest alone takes most of the time, and the others should not
         // queue behind it on the same thread)
@@ -378,51 +382,6 @@ fn check_speeds(speeds: &[f64]) -> Vec<f64> {
         }
     }
     out
-}
-
-/// How many speeds will use each order of `possible`: a given order, all; the automatic
-/// order, the first three of each speed's sequence (where it usually stops).
-fn expected_speeds(
-    model: &GearModel,
-    options: &SolverOptions,
-    speeds: &[f64],
-    possible: &[usize],
-) -> Vec<usize> {
-    let mut count = alloc::vec![0usize; possible.len()];
-    match options.order {
-        Order::Given(_) => count.iter_mut().for_each(|c| *c = speeds.len()),
-        Order::Auto { max_order, .. } => {
-            let nu = options.subharmonic;
-            let k_m = model.mean_mesh_stiffness();
-            for &rpm in speeds {
-                let h = natural_harmonic(k_m, model.m_e, model.mesh_period_rpm(rpm)) * nu as f64;
-                for n in orders(h, nu, max_order).into_iter().take(3) {
-                    if let Some(i) = possible.iter().position(|&m| m == n) {
-                        count[i] += 1;
-                    }
-                }
-            }
-        }
-    }
-    count
-}
-
-/// Every order the options can use: the given one, or powers of two up to the maximum
-/// and the maximum.
-fn possible_orders(options: &SolverOptions) -> Vec<usize> {
-    match options.order {
-        Order::Given(n) => alloc::vec![n],
-        Order::Auto { max_order, .. } => {
-            let mut v = Vec::new();
-            let mut n = 1;
-            while n < max_order {
-                v.push(n);
-                n *= 2;
-            }
-            v.push(max_order);
-            v
-        }
-    }
 }
 
 impl Context<'_> {

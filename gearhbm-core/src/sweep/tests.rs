@@ -196,3 +196,39 @@ fn too_many_load_harmonics_are_refused() {
         .unwrap();
     assert!(e.to_string().contains("harmonics"), "{e}");
 }
+
+/// A sweep whose speeds mostly need a fourth order (nasa-like at 2,000–6,000 rpm: the
+/// sequence starts at N = 4, the tolerance is met at N = 32 by most speeds, at 16 by
+/// some) decomposes that order rather than solving it at every speed: the samples of the
+/// plan found where the speeds stop, and expected at least the speeds that did stop
+/// there. Without the samples (fewer speeds than `SAMPLE_FROM`), the plan expects the
+/// first three orders only.
+#[test]
+fn the_plan_decomposes_the_order_the_speeds_stop_at() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let options = SweepOptions {
+        harmonics: usize::MAX,
+        loads: false,
+        parallel: false,
+        route: Route::Cheapest,
+    };
+    let speeds = crate::solver::speed_grid(2000.0, 6000.0, expected::SAMPLE_FROM);
+    let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
+    let points = plan.points(&speeds).unwrap();
+    let at_32 = points.iter().filter(|p| p.solution.order == 32).count();
+    assert!(
+        at_32 > speeds.len() / 2 && points.iter().all(|p| p.solution.order >= 16),
+        "{at_32} of {} speeds at N = 32",
+        speeds.len()
+    );
+    let orders = plan.orders();
+    let at = |n: usize| orders.iter().find(|o| o.order == n).unwrap();
+    assert!(at(32).poles, "{orders:?}");
+    assert!(at(32).expected_speeds >= at_32, "{orders:?}");
+    let few = &speeds[..expected::SAMPLE_FROM - 1];
+    let plan = SweepPlan::new(&model, &SolverOptions::default(), few, &options).unwrap();
+    plan.points(few).unwrap();
+    let orders = plan.orders();
+    let at = |n: usize| orders.iter().find(|o| o.order == n).unwrap();
+    assert_eq!(at(32).expected_speeds, 0, "{orders:?}");
+}
