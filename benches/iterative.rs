@@ -1,6 +1,6 @@
-//! `K_h Δ = rhs` by BiCGStab with FFT products and the mean-part preconditioner
+//! `K_h Δ = rhs` by BiCGStab with FFT products and the banded preconditioner
 //! (`gearhbm_core::hbm::iterative`) against the dense LU (assembly + checked solve), on
-//! nasa-like at 300 and 500 rpm (where the automatic order needs N = 64–128), N = 64 …
+//! nasa-like at 150, 300 and 500 rpm (where the automatic order needs N = 64–256), N = 32 …
 //! 1024 (the dense LU only up to 512: at 1024 one solve takes seconds).
 //!
 //! A pre-pass prints, per N, the iterations, the relative residual and the difference
@@ -17,7 +17,7 @@ use gearhbm::core::hbm::galerkin::theta_coef;
 use gearhbm::core::hbm::iterative::FftOperator;
 
 const CASE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cases/nasa-like.toml");
-const ORDERS: [usize; 5] = [64, 128, 256, 512, 1024];
+const ORDERS: [usize; 6] = [32, 64, 128, 256, 512, 1024];
 const DENSE_UP_TO: usize = 512;
 
 fn main() {
@@ -29,7 +29,7 @@ fn main() {
         .measurement_time(Duration::from_secs(2))
         .sample_size(10)
         .configure_from_args();
-    for rpm in [500.0, 300.0] {
+    for rpm in [500.0, 300.0, 150.0] {
         let t_c = model.mesh_period_rpm(rpm);
         let w = std::f64::consts::TAU / t_c;
         println!("\n== {rpm} rpm: N, iterations, relative residual, |Δ_iter − Δ_LU| / |δ_1| ==");

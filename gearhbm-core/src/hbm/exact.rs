@@ -18,12 +18,13 @@ use super::projection::{harmonic_matrix, projection_vector};
 use crate::error::Result;
 use crate::model::GearModel;
 
-/// Order from which [`ExactSeries::solve`] goes iterative: measured on nasa-like
-/// (`benches/iterative.rs`), BiCGStab needs 30–45 iterations at every order; at N = 128
-/// it is about as fast as faer's dense LU (0.42–0.58 against 0.53–0.58 ms), 2.6–6×
-/// faster at 256, slower at 64. A 10⁴-speed sweep 100–20,000 rpm with the LU at N = 128
-/// measured no faster.
-pub const ITERATIVE_FROM: usize = 128;
+/// Order from which [`ExactSeries::solve`] goes iterative: measured on nasa-like at 150,
+/// 300 and 500 rpm (`benches/iterative.rs`, 2026-12-23), BiCGStab with the banded
+/// preconditioner needs 5–7 iterations at every order, and with its FFT products it is
+/// faster than faer's dense LU (assembly included) from N = 64 on: 0.13–0.15 against
+/// 0.18 ms at 64, 0.26–0.28 against 0.85 ms at 128, 0.54–0.61 against 4.6–6.9 ms at 256;
+/// at N = 32 the LU is faster (0.045 against 0.057–0.070 ms).
+pub const ITERATIVE_FROM: usize = 64;
 
 #[cfg(feature = "std")]
 type Cell<T> = std::sync::RwLock<T>;
@@ -111,7 +112,8 @@ impl<'a> ExactSeries<'a> {
 
     /// `δ` of order `n` with subharmonic index `nu` at mesh period `t_c` (s): from
     /// [`ITERATIVE_FROM`] on (with feature `std`, and damping) by BiCGStab with FFT
-    /// products ([`super::iterative`]), 2–80× faster than the dense LU at N = 128–512;
+    /// products ([`super::iterative`]), 1.4× faster than the dense LU at N = 64, 3× at
+    /// 128, 8–13× at 256, 30× at 512;
     /// otherwise, or when BiCGStab does not converge, by the checked dense LU.
     pub fn solve(&self, n: usize, nu: usize, t_c: f64) -> Result<crate::series::Series> {
         self.solve_from(n, nu, t_c, None)

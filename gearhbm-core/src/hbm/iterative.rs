@@ -8,7 +8,15 @@
 //! of the product from aliasing onto `0..N`, so the product is exact, not a collocation.
 //! A product costs `O(N log N)` instead of `O(N²)`, and nothing of size `N²` is stored.
 //!
-//! The preconditioner is `K_h` of the mean coefficients, block-diagonal per harmonic:
+//! The preconditioner is the part of `K_h` that couples harmonics at most [`BAND`]
+//! apart (the entries `(m, n)` with `|m − n| ≤ BAND` of `P[K] + w P[C] D − m_e w² D²`),
+//! factored once per solve by a banded LU with partial pivoting in `O(N BAND²)`. Near a
+//! resonance of a high harmonic `q` the diagonal block of `q` is nearly singular and the
+//! parametric coupling to `q ± 1, q ± 2` (through the first harmonics of the mesh
+//! stiffness) decides the response, which a block-diagonal (mean-part) preconditioner
+//! leaves to the iterations: on nasa-like at 150 rpm (N = 128 and 256) BiCGStab did not
+//! converge in 400 iterations with it, and takes 7 with the band. Should the banded
+//! factorisation meet a zero pivot, the mean part is used:
 //! `[[k̄ − m_e w² q², w q c̄], [−w q c̄, k̄ − m_e w² q²]]` on `(A_q, B_q)`, `k̄` on `A_0`.
 
 use alloc::sync::Arc;
@@ -19,6 +27,15 @@ use faer::matrix_free::{InitialGuessStatus, LinOp, Precond};
 use faer::{MatMut, MatRef, Par};
 use num_complex::Complex64;
 use rustfft::Fft;
+
+use super::banded::BandedLu;
+use super::projection::harmonic_band;
+
+/// Harmonics apart whose couplings the preconditioner keeps: enough for the first
+/// harmonics of a mesh stiffness, whose couplings dominate (4 took 6–8 iterations on
+/// nasa-like at 120–300 rpm), and cheap beside the FFT products (a banded LU of
+/// bandwidth 2·4 + 1).
+pub const BAND: usize = 4;
 
 /// Relative residual at which BiCGStab stops: the solution is then accurate to about
 /// this times the condition number of `K_h`, below 1e-9 even a few damping bandwidths
@@ -37,6 +54,9 @@ pub struct FftOperator {
     c: Vec<f64>,
     mean_k: f64,
     mean_c: f64,
+    /// `K_h`'s couplings of harmonics at most [`BAND`] apart, factored (`None` when the
+    /// factorisation met a zero pivot: the mean part is used instead).
+    band: Option<BandedLu>,
     forward: Arc<dyn Fft<f64>>,
     inverse: Arc<dyn Fft<f64>>,
 }
@@ -77,7 +97,15 @@ impl FftOperator {
         let m = (4 * order + 1).next_power_of_two();
         let forward = crate::fft_plans::forward(m);
         let inverse = crate::fft_plans::inverse(m);
+        let kc: Vec<(f64, f64)> = (0..=2 * order).map(k).collect();
+        let cc: Vec<(f64, f64)> = (0..=2 * order).map(c).collect();
+        let width = 2 * BAND + 1;
+        let mut band = BandedLu::zeros(2 * order + 1, width, width);
+        harmonic_band(order, BAND, &kc, &cc, w, m_e, |r, col, v| {
+            band.set(r, col, v)
+        });
         FftOperator {
+            band: band.factor().then_some(band),
             order,
             m,
             w,
@@ -116,8 +144,13 @@ impl FftOperator {
         }
     }
 
-    /// The preconditioner (inverse of the mean part) applied to `x` in place.
+    /// The preconditioner (inverse of the banded part, or of the mean part) applied to
+    /// `x` in place.
     fn precondition(&self, x: &mut [f64]) {
+        if let Some(band) = &self.band {
+            band.solve(x);
+            return;
+        }
         x[0] /= self.mean_k;
         for q in 1..=self.order {
             let wq = self.w * q as f64;
@@ -131,9 +164,9 @@ impl FftOperator {
     }
 }
 
-/// The mean-part preconditioner as a faer operator.
+/// The preconditioner ([`FftOperator::precondition`]) as a faer operator.
 #[derive(Debug)]
-struct MeanPart<'a>(&'a FftOperator);
+struct Preconditioner<'a>(&'a FftOperator);
 
 fn each_column(out: MatMut<'_, f64>, rhs: MatRef<'_, f64>, f: impl Fn(&[f64], &mut [f64])) {
     let mut out = out;
@@ -169,7 +202,7 @@ impl LinOp<f64> for FftOperator {
     }
 }
 
-impl LinOp<f64> for MeanPart<'_> {
+impl LinOp<f64> for Preconditioner<'_> {
     fn apply_scratch(&self, _rhs_ncols: usize, _par: Par) -> StackReq {
         StackReq::EMPTY
     }
@@ -190,7 +223,7 @@ impl LinOp<f64> for MeanPart<'_> {
     }
 }
 
-impl Precond<f64> for MeanPart<'_> {}
+impl Precond<f64> for Preconditioner<'_> {}
 
 /// The result of an iterative solve.
 #[derive(Clone, Debug, PartialEq)]
@@ -220,7 +253,7 @@ impl FftOperator {
         let d = 2 * self.order + 1;
         let b = faer::Mat::<f64>::from_fn(d, 1, |i, _| rhs[i]);
         let mut x = faer::Mat::<f64>::from_fn(d, 1, |i, _| guess.get(i).copied().unwrap_or(0.0));
-        let pre = MeanPart(self);
+        let pre = Preconditioner(self);
         let ident = faer::matrix_free::IdentityPrecond { dim: d };
         let mut mem = MemBuffer::new(bicgstab_scratch(&ident, &pre, self, 1, Par::Seq));
         let params = BicgParams {
@@ -289,6 +322,39 @@ mod tests {
         }
         let rhs: Vec<f64> = (0..2 * n + 1).map(|i| 1.0 / (1.0 + i as f64)).collect();
         let sol = op.solve(&rhs).unwrap();
+        let exact = dense
+            .lu()
+            .solve(&nalgebra::DVector::from_column_slice(&rhs))
+            .unwrap();
+        for (a, b) in sol.delta.iter().zip(exact.iter()) {
+            assert!((a - b).abs() < 1e-10 * exact.amax(), "{a} vs {b}");
+        }
+    }
+
+    /// The banded part is `K_h` within the band: for coefficients with at most [`BAND`]
+    /// harmonics (whose `K_h` has no entry outside it) the preconditioner is `K_h`'s
+    /// inverse, so BiCGStab is done after one iteration, even with the 20th harmonic
+    /// at a lightly damped resonance (`k̄ = m_e w² 20²`, where the mean-part
+    /// preconditioner left the parametric coupling to the iterations).
+    #[test]
+    fn banded_part_is_the_matrix_within_the_band() {
+        let n = 40;
+        let (w, m) = (1.0, 1.0);
+        let mean = m * (w * 20.0) * (w * 20.0);
+        let k = Series::from_slice(&[mean, 0.3 * mean, 0.1 * mean, 0.05 * mean, 0.02 * mean]);
+        let c = Series::from_slice(&[0.02, 0.004, 0.001]);
+        let dense = harmonic_matrix(n, &|q| k.coef(q), &|q| c.coef(q), w, m);
+        let (kc, cc): (Vec<_>, Vec<_>) = (0..=2 * n).map(|q| (k.coef(q), c.coef(q))).unzip();
+        let mut worst: f64 = 0.0;
+        harmonic_band(n, BAND, &kc, &cc, w, m, |r, col, v| {
+            worst = worst.max((v - dense[(r, col)]).abs());
+        });
+        assert!(worst <= 1e-12 * dense.amax(), "{worst:e}");
+        let op = FftOperator::new(n, &|q| k.coef(q), &|q| c.coef(q), w, m);
+        assert!(op.band.is_some());
+        let rhs: Vec<f64> = (0..2 * n + 1).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let sol = op.solve(&rhs).unwrap();
+        assert!(sol.iterations <= 1, "{} iterations", sol.iterations);
         let exact = dense
             .lu()
             .solve(&nalgebra::DVector::from_column_slice(&rhs))

@@ -4,6 +4,8 @@
 
 pub mod auto;
 #[cfg(feature = "std")]
+mod banded;
+#[cfg(feature = "std")]
 pub mod collocation;
 pub mod exact;
 pub mod galerkin;

@@ -19,6 +19,70 @@
 
 use nalgebra::{DMatrix, DVector};
 
+/// `[(A_m, A_n), (A_m, B_n), (B_m, A_n), (B_m, B_n)]` of `P[X]` from the coefficients
+/// `c[q] = (A_q, B_q)` (the table above); row 0 and column 0 have one entry per harmonic
+/// (the others are left zero).
+fn block(c: &[(f64, f64)], m: usize, n: usize) -> [f64; 4] {
+    match (m, n) {
+        (0, 0) => [c[0].0, 0.0, 0.0, 0.0],
+        (0, n) => [0.5 * c[n].0, 0.5 * c[n].1, 0.0, 0.0],
+        (m, 0) => [c[m].0, 0.0, c[m].1, 0.0],
+        (m, n) => {
+            let d = m.abs_diff(n);
+            let abar = if d == 0 { 2.0 * c[0].0 } else { c[d].0 };
+            // b_{m−n} with b_{−q} = −b_q
+            let b_diff = if m >= n { c[d].1 } else { -c[d].1 };
+            let (a_sum, b_sum) = c[m + n];
+            [
+                0.5 * (abar + a_sum),
+                0.5 * (b_sum - b_diff),
+                0.5 * (b_sum + b_diff),
+                0.5 * (abar - a_sum),
+            ]
+        }
+    }
+}
+
+/// The block of harmonics `(m, n)` of `P[X] + s P[Y] D`, placed by `put(row, column,
+/// value)` (one entry for `(0, 0)`, two for row or column 0, four otherwise).
+fn product_block(
+    m: usize,
+    n: usize,
+    x: &[(f64, f64)],
+    y: Option<(&[(f64, f64)], f64)>,
+    put: &mut impl FnMut(usize, usize, f64),
+) {
+    let mut v = block(x, m, n);
+    if let Some((y, s)) = y
+        && n > 0
+    {
+        // (P[Y] D)[:, A_n] = −n P[Y][:, B_n], (P[Y] D)[:, B_n] = n P[Y][:, A_n]
+        let b = block(y, m, n);
+        let sn = s * n as f64;
+        v[0] -= sn * b[1];
+        v[1] += sn * b[0];
+        v[2] -= sn * b[3];
+        v[3] += sn * b[2];
+    }
+    match (m, n) {
+        (0, 0) => put(0, 0, v[0]),
+        (0, n) => {
+            put(0, 2 * n - 1, v[0]);
+            put(0, 2 * n, v[1]);
+        }
+        (m, 0) => {
+            put(2 * m - 1, 0, v[0]);
+            put(2 * m, 0, v[2]);
+        }
+        (m, n) => {
+            put(2 * m - 1, 2 * n - 1, v[0]);
+            put(2 * m - 1, 2 * n, v[1]);
+            put(2 * m, 2 * n - 1, v[2]);
+            put(2 * m, 2 * n, v[3]);
+        }
+    }
+}
+
 /// `P[X] + s P[Y] D` (`2H+1` rows for harmonics `0..=H`, `2N+1` columns) from the
 /// coefficients `x[q] = (A_q, B_q)` of `X` and, when given, `(y, s)`; both must reach
 /// harmonic `H + N`. Filled by 2×2 blocks of harmonics `(m, n)`, each from four
@@ -29,63 +93,43 @@ fn product_matrix(
     x: &[(f64, f64)],
     y: Option<(&[(f64, f64)], f64)>,
 ) -> DMatrix<f64> {
-    // [(A_m, A_n), (A_m, B_n), (B_m, A_n), (B_m, B_n)]; row 0 and column 0 have one
-    // entry per harmonic (the others are left zero)
-    let block = |c: &[(f64, f64)], m: usize, n: usize| -> [f64; 4] {
-        match (m, n) {
-            (0, 0) => [c[0].0, 0.0, 0.0, 0.0],
-            (0, n) => [0.5 * c[n].0, 0.5 * c[n].1, 0.0, 0.0],
-            (m, 0) => [c[m].0, 0.0, c[m].1, 0.0],
-            (m, n) => {
-                let d = m.abs_diff(n);
-                let abar = if d == 0 { 2.0 * c[0].0 } else { c[d].0 };
-                // b_{m−n} with b_{−q} = −b_q
-                let b_diff = if m >= n { c[d].1 } else { -c[d].1 };
-                let (a_sum, b_sum) = c[m + n];
-                [
-                    0.5 * (abar + a_sum),
-                    0.5 * (b_sum - b_diff),
-                    0.5 * (b_sum + b_diff),
-                    0.5 * (abar - a_sum),
-                ]
-            }
-        }
-    };
     let mut p = DMatrix::zeros(2 * rows + 1, 2 * order + 1);
+    let mut put = |r: usize, c: usize, v: f64| p[(r, c)] = v;
     for n in 0..=order {
         for m in 0..=rows {
-            let mut v = block(x, m, n);
-            if let Some((y, s)) = y
-                && n > 0
-            {
-                // (P[Y] D)[:, A_n] = −n P[Y][:, B_n], (P[Y] D)[:, B_n] = n P[Y][:, A_n]
-                let b = block(y, m, n);
-                let sn = s * n as f64;
-                v[0] -= sn * b[1];
-                v[1] += sn * b[0];
-                v[2] -= sn * b[3];
-                v[3] += sn * b[2];
-            }
-            match (m, n) {
-                (0, 0) => p[(0, 0)] = v[0],
-                (0, n) => {
-                    p[(0, 2 * n - 1)] = v[0];
-                    p[(0, 2 * n)] = v[1];
-                }
-                (m, 0) => {
-                    p[(2 * m - 1, 0)] = v[0];
-                    p[(2 * m, 0)] = v[2];
-                }
-                (m, n) => {
-                    p[(2 * m - 1, 2 * n - 1)] = v[0];
-                    p[(2 * m - 1, 2 * n)] = v[1];
-                    p[(2 * m, 2 * n - 1)] = v[2];
-                    p[(2 * m, 2 * n)] = v[3];
-                }
-            }
+            product_block(m, n, x, y, &mut put);
         }
     }
     p
+}
+
+/// The entries of `K_h = P[K] + w P[C] D − m_e w² diag(0, 1, 1, …, N², N²)` of order `N`
+/// that couple harmonics at most `band` apart, handed to `put(row, column, value)`: the
+/// banded part of `K_h`, from the coefficients `k[q]`, `c[q]` of `K` and `C`
+/// (`q = 0..=2N`).
+pub(crate) fn harmonic_band(
+    order: usize,
+    band: usize,
+    k: &[(f64, f64)],
+    c: &[(f64, f64)],
+    w: f64,
+    m_e: f64,
+    mut put: impl FnMut(usize, usize, f64),
+) {
+    let mut with_mass = |r: usize, col: usize, v: f64| {
+        if r == col && r > 0 {
+            // unknown r is A_h or B_h of harmonic h = (r + 1)/2
+            let wh = w * r.div_ceil(2) as f64;
+            put(r, col, v - m_e * wh * wh);
+        } else {
+            put(r, col, v);
+        }
+    };
+    for m in 0..=order {
+        for n in m.saturating_sub(band)..=(m + band).min(order) {
+            product_block(m, n, k, Some((c, w)), &mut with_mass);
+        }
+    }
 }
 
 fn coefficients(h: usize, coef: &dyn Fn(usize) -> (f64, f64)) -> alloc::vec::Vec<(f64, f64)> {

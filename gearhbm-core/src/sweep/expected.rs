@@ -21,11 +21,15 @@ use rayon::prelude::*;
 use super::{Context, direct};
 use crate::error::Result;
 use crate::hbm::auto::{natural_harmonic, orders, solve_auto_with};
-use crate::hbm::exact::ITERATIVE_FROM;
 use crate::hbm::{Order, SolverOptions};
 use crate::series::Series;
 
 use super::outputs::estimate_functional;
+
+/// Orders a sample solves (dense LUs of at most 129 unknowns, a fraction of a
+/// millisecond each); a sample whose rule would go on past them is counted as taking the
+/// next order too.
+pub const SAMPLED_BELOW: usize = 128;
 
 /// Speeds at which the automatic order is run before the plan is sized.
 pub const SAMPLES: usize = 9;
@@ -75,7 +79,7 @@ pub(super) fn expected_speeds(ctx: &Context<'_>, speeds: &[f64], parallel: bool)
         .filter(|&rpm| {
             sequence(ctx, rpm, max_order)
                 .get(3)
-                .is_none_or(|&n| n < ITERATIVE_FROM)
+                .is_none_or(|&n| n < SAMPLED_BELOW)
         })
         .collect();
     let samples = if speeds.len() >= SAMPLE_FROM && !cheap.is_empty() {
@@ -151,17 +155,17 @@ fn bracket(samples: &[f64], taken: &[Option<usize>], rpm: f64) -> Option<usize> 
 
 /// How many orders of its sequence the automatic rule takes at `rpm`, each solved
 /// directly by a dense LU; where the rule would go on to an order from
-/// [`ITERATIVE_FROM`] on, it is counted as taking that order too.
+/// [`SAMPLED_BELOW`] on, it is counted as taking that order too.
 fn orders_taken(ctx: &Context<'_>, rpm: f64, tolerance: f64, max_order: usize) -> Result<usize> {
     let nu = ctx.options.subharmonic;
     let (t_c, w) = ctx.periods(rpm);
     let whole = sequence(ctx, rpm, max_order);
-    // the orders solved by BiCGStab cost a sweep's worth of the cheap ones: a sample
-    // that gets there is taken to use the first of them
+    // the higher orders cost a sweep's worth of the cheap ones: a sample that gets
+    // there is taken to use the first of them
     let list: Vec<usize> = whole
         .iter()
         .copied()
-        .take_while(|&n| n < ITERATIVE_FROM)
+        .take_while(|&n| n < SAMPLED_BELOW)
         .collect();
     if list.len() < whole.len() && list.len() < 3 {
         return Ok(list.len() + 1);

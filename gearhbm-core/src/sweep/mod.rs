@@ -63,7 +63,7 @@ pub const MAX_LOAD_HARMONICS: usize = 3 * crate::limits::MAX_ORDER;
 /// companion matrix, a dense LU of `K_h`, and BiCGStab with FFT products.
 const EIGEN_SECONDS_PER_CUBE: f64 = 2e-9;
 const LU_SECONDS_PER_CUBE: f64 = 2.5e-10;
-const ITERATIVE_SECONDS_PER_ORDER: f64 = 1.2e-5;
+const ITERATIVE_SECONDS_PER_ORDER: f64 = 2.1e-6;
 
 /// What a sweep returns besides `δ`.
 #[derive(Clone, Copy, Debug, PartialEq)]
