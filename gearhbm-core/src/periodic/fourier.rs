@@ -59,8 +59,16 @@ const GL16_W: [f64; 16] = [
 /// Taylor series of the exponential for `|ωh| < 2` (where integration by parts would
 /// cancel catastrophically), otherwise the forward recurrence
 /// `M_k = −h^k e^{−iωh}/(iω) + (k/(iω)) M_{k−1}`, which is stable for `k < |ωh|`-ish and
-/// the low degrees used here.
-pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Complex64>) {
+/// the low degrees used here. `phasor` gives `e^{−iωh}` (called only where the
+/// recurrence needs it), so that a caller running over the harmonics can take it from a
+/// recurrence instead of a sine and cosine per harmonic.
+pub(crate) fn monomial_moments(
+    omega: f64,
+    h: f64,
+    deg: usize,
+    phasor: impl FnOnce() -> Complex64,
+    out: &mut Vec<Complex64>,
+) {
     out.clear();
     let wh = omega * h;
     if wh.abs() < 2.0 {
@@ -81,7 +89,7 @@ pub(crate) fn monomial_moments(omega: f64, h: f64, deg: usize, out: &mut Vec<Com
             out.push(sum);
         }
     } else {
-        let e = Complex64::from_polar(1.0, -wh);
+        let e = phasor();
         let inv_iw = Complex64::new(0.0, -1.0 / omega); // 1/(iω)
         let mut m = (Complex64::new(1.0, 0.0) - e) * inv_iw;
         out.push(m);
@@ -269,16 +277,32 @@ fn accumulate_poly(
         return;
     }
     let deg = p.len() - 1;
+    // e^{−iω_n len} and e^{−iω_n start} by recurrence in n, each restarted from its exact
+    // value every PHASOR_RESYNC harmonics (round-off below PHASOR_RESYNC · ε)
+    let (step_len, step_start) = (
+        Complex64::from_polar(1.0, -omega1 * len),
+        Complex64::from_polar(1.0, -omega1 * start),
+    );
+    let (mut e_len, mut e_start) = (Complex64::new(1.0, 0.0), Complex64::new(1.0, 0.0));
     for (n, a) in acc.iter_mut().enumerate() {
         let w = omega1 * n as f64;
-        monomial_moments(w, len, deg, moments);
+        if n % PHASOR_RESYNC == 0 {
+            e_len = Complex64::from_polar(1.0, -w * len);
+            e_start = Complex64::from_polar(1.0, -w * start);
+        }
+        monomial_moments(w, len, deg, || e_len, moments);
         let mut s = Complex64::new(0.0, 0.0);
         for (c, m) in p.iter().zip(moments.iter()) {
             s += m * *c;
         }
-        *a += s * Complex64::from_polar(1.0, -w * start);
+        *a += s * e_start;
+        e_len *= step_len;
+        e_start *= step_start;
     }
 }
+
+/// Harmonics between exact restarts of [`accumulate_poly`]'s phasor recurrences.
+const PHASOR_RESYNC: usize = 16;
 
 /// Adds `∫_seg v(τ) e^{−iω_n τ} dτ`, `ω_n = n ω_1`, for `n = 0..=h` to `acc[n]`, for
 /// segment `[start, start + len)`, segment by segment (`ω_1 = 2π` for the mesh harmonics;
@@ -597,8 +621,20 @@ mod tests {
         // Both branches at |ωh| = 2 must agree.
         let mut a = Vec::new();
         let mut b = Vec::new();
-        monomial_moments(2.0 - 1e-12, 1.0, 4, &mut a);
-        monomial_moments(2.0 + 1e-12, 1.0, 4, &mut b);
+        monomial_moments(
+            2.0 - 1e-12,
+            1.0,
+            4,
+            || Complex64::from_polar(1.0, -(2.0 - 1e-12)),
+            &mut a,
+        );
+        monomial_moments(
+            2.0 + 1e-12,
+            1.0,
+            4,
+            || Complex64::from_polar(1.0, -(2.0 + 1e-12)),
+            &mut b,
+        );
         for (x, y) in a.iter().zip(&b) {
             assert!((x - y).norm() < 1e-11, "{x} vs {y}");
         }
