@@ -1,6 +1,7 @@
 //! Dynamic mesh loads and friction forces from a solved `δ` (docs/model.md §8,
 //! Eq. 18–19), with the exact `k_i`, `c_i`, `s_i` whatever method found `δ`.
 
+use alloc::borrow::Cow;
 use alloc::vec::Vec;
 use num_complex::Complex64;
 
@@ -51,19 +52,45 @@ impl LoadSeries {
             sc_deps: Vec::new(),
             samples: SampleCache::default(),
         };
+        // every series is an exact transform of its own (O(knots · harmonics), the
+        // whole cost of a large order's set-up): taken side by side, each the same on
+        // any thread
+        let mut jobs: Vec<(Cow<'_, PeriodicFn>, usize)> = Vec::new();
         for p in &model.pairs {
-            ls.k.push(p.k.fourier(3 * n));
-            ls.c.push(p.c.fourier(3 * n));
             let sk = p.s.mul(&p.k)?;
             let sc = p.s.mul(&p.c)?;
-            ls.sk.push(sk.fourier(4 * n));
-            ls.sc.push(sc.fourier(4 * n));
             if let Some((e, de)) = &model.static_error {
-                ls.k_eps.push(p.k.mul(e)?.fourier(2 * n));
-                ls.c_deps.push(p.c.mul(de)?.fourier(2 * n));
-                ls.sk_eps.push(sk.mul(e)?.fourier(3 * n));
-                ls.sc_deps.push(sc.mul(de)?.fourier(3 * n));
+                jobs.push((Cow::Owned(p.k.mul(e)?), 2 * n));
+                jobs.push((Cow::Owned(p.c.mul(de)?), 2 * n));
+                jobs.push((Cow::Owned(sk.mul(e)?), 3 * n));
+                jobs.push((Cow::Owned(sc.mul(de)?), 3 * n));
             }
+            jobs.push((Cow::Borrowed(&p.k), 3 * n));
+            jobs.push((Cow::Borrowed(&p.c), 3 * n));
+            jobs.push((Cow::Owned(sk), 4 * n));
+            jobs.push((Cow::Owned(sc), 4 * n));
+        }
+        let transform = |(f, h): &(Cow<'_, PeriodicFn>, usize)| f.fourier(*h);
+        #[cfg(feature = "std")]
+        let series: Vec<Series> = {
+            use rayon::prelude::*;
+            jobs.par_iter().with_max_len(1).map(transform).collect()
+        };
+        #[cfg(not(feature = "std"))]
+        let series: Vec<Series> = jobs.iter().map(transform).collect();
+        let mut series = series.into_iter();
+        for _ in &model.pairs {
+            let mut next = || series.next().unwrap_or_else(|| Series::zeros(0));
+            if model.static_error.is_some() {
+                ls.k_eps.push(next());
+                ls.c_deps.push(next());
+                ls.sk_eps.push(next());
+                ls.sc_deps.push(next());
+            }
+            ls.k.push(next());
+            ls.c.push(next());
+            ls.sk.push(next());
+            ls.sc.push(next());
         }
         Ok(ls)
     }
