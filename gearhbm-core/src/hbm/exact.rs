@@ -43,6 +43,10 @@ type Cell<T> = core::cell::RefCell<T>;
 pub struct ExactSeries<'a> {
     model: &'a GearModel,
     cell: Cell<Vec<(usize, Arc<CoefficientSeries>)>>,
+    /// The speed-independent `P[K]`, `P[C] D` per `(order, ν)` below [`ITERATIVE_FROM`]
+    /// (at most `2 (2N+1)²` numbers each), so that a solve at another speed only
+    /// combines them (`O(N²)` additions instead of the products' assembly).
+    operators: Cell<Vec<((usize, usize), Arc<HarmonicOperator>)>>,
 }
 
 impl<'a> ExactSeries<'a> {
@@ -52,6 +56,7 @@ impl<'a> ExactSeries<'a> {
         Ok(ExactSeries {
             model,
             cell: Cell::new(alloc::vec![(1, Arc::new(s))]),
+            operators: Cell::new(Vec::new()),
         })
     }
 
@@ -91,9 +96,44 @@ impl<'a> ExactSeries<'a> {
         Ok(new)
     }
 
+    /// The operator of order `n` with subharmonic index `nu` ([`ExactSeries::operator`]),
+    /// built on first use and kept.
+    fn kept_operator(&self, n: usize, nu: usize) -> Result<Arc<HarmonicOperator>> {
+        let key = (n, nu);
+        {
+            #[cfg(feature = "std")]
+            let v = self
+                .operators
+                .read()
+                .unwrap_or_else(|poisoned| poisoned.into_inner());
+            #[cfg(not(feature = "std"))]
+            let v = self.operators.borrow();
+            if let Some((_, op)) = v.iter().find(|(k, _)| *k == key) {
+                return Ok(op.clone());
+            }
+        }
+        let new = Arc::new(self.operator(n, nu)?);
+        #[cfg(feature = "std")]
+        let mut v = self
+            .operators
+            .write()
+            .unwrap_or_else(|poisoned| poisoned.into_inner());
+        #[cfg(not(feature = "std"))]
+        let mut v = self.operators.borrow_mut();
+        if !v.iter().any(|(k, _)| *k == key) {
+            v.push((key, new.clone()));
+        }
+        Ok(new)
+    }
+
     /// `K_h` and rhs of order `n` (ϑ-harmonics) with subharmonic index `nu` at mesh period
-    /// `t_c` (s), assembled in one pass from the series (no `P[K]`, `P[C]` kept).
+    /// `t_c` (s): below [`ITERATIVE_FROM`] from the kept operator of that order (the same
+    /// matrices a sweep's direct route solves), from there on assembled in one pass from
+    /// the series (no `P[K]`, `P[C]` of that size kept).
     pub fn system(&self, n: usize, nu: usize, t_c: f64) -> Result<HarmonicSystem> {
+        if n < ITERATIVE_FROM {
+            return Ok(self.kept_operator(n, nu)?.at(t_c));
+        }
         let s = self.to_harmonic(n.div_ceil(nu))?;
         let sub = |x: &crate::series::Series, q: usize| theta_coef(x, q, nu);
         let w = core::f64::consts::TAU / (nu as f64 * t_c);
