@@ -46,8 +46,11 @@ pub struct ExactSeries<'a> {
     /// The speed-independent `P[K]`, `P[C] D` per `(order, ν)` below [`ITERATIVE_FROM`]
     /// (at most `2 (2N+1)²` numbers each), so that a solve at another speed only
     /// combines them (`O(N²)` additions instead of the products' assembly).
-    operators: Cell<Vec<((usize, usize), Arc<HarmonicOperator>)>>,
+    operators: Cell<Vec<KeptOperator>>,
 }
+
+/// An operator kept by [`ExactSeries`], with its `(order, ν)`.
+type KeptOperator = ((usize, usize), Arc<HarmonicOperator>);
 
 impl<'a> ExactSeries<'a> {
     /// Nothing computed yet; refuses a model whose products cannot be formed.
