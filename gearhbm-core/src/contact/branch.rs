@@ -278,12 +278,14 @@ impl SpeedBranch {
                 ),
             ));
         }
-        // Newton converges quadratically from the order-N point: stopping at a last step
-        // of 1e-7 (scaled by the deflection) leaves an error of ~1e-14, far below the
-        // changes estimated (1e-6 and up)
+        // Newton converges quadratically from the order-N point, and its first step is
+        // about the change being estimated (1e-6 and up of the scaled deflection): a last
+        // step below 1e-4 leaves an error of the order of its square, so the first step
+        // usually ends it. On nasa-like-backlash the worst estimate moved by 5.5e-5 of
+        // itself against a stop at 1e-7 (two steps), far inside the factor 2 below.
         let opts = ContinuationOptions {
             max_iterations: 12,
-            tolerance: 1e-7,
+            tolerance: 1e-4,
             ..Default::default()
         };
         let nu = self.subharmonic;
