@@ -107,6 +107,8 @@ pub mod stability;
 pub mod stiffness;
 #[cfg(feature = "std")]
 pub mod sweep;
+#[cfg(test)]
+mod test_random;
 #[cfg(feature = "alloc")]
 pub mod time;
 pub mod variant;

@@ -61,13 +61,8 @@ mod tests {
     #[test]
     fn both_factorisations_agree() {
         for n in [5, BLOCKED_FROM - 1, BLOCKED_FROM, 131] {
-            let mut state = 11u64;
-            let mut rnd = || {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-            };
+            let mut random = crate::test_random::TestRandom::new(11);
+            let mut rnd = || random.next_centered();
             let a = DMatrix::from_fn(n, n, |r, c| rnd() + if r == c { 3.0 } else { 0.0 });
             let b = DVector::from_fn(n, |_, _| rnd());
             let x = Factored::new(a.clone()).solve(&b).unwrap();

@@ -115,13 +115,8 @@ mod tests {
     #[test]
     fn solves_a_banded_system_with_pivoting() {
         let (n, kl, ku) = (40, 3, 2);
-        let mut state = 3u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut random = crate::test_random::TestRandom::new(3);
+        let mut rnd = || random.next_centered();
         let mut dense = alloc::vec![alloc::vec![0.0; n]; n];
         let mut lu = BandedLu::zeros(n, kl, ku);
         for (i, row) in dense.iter_mut().enumerate() {

@@ -12,6 +12,7 @@ use alloc::sync::Arc;
 use alloc::vec::Vec;
 
 use super::galerkin::{CoefficientSeries, theta_coef};
+use super::memo::Memo;
 use super::operator::{HarmonicOperator, HarmonicSystem};
 use super::options::Variant;
 use super::projection::{harmonic_matrix, projection_vector};
@@ -26,11 +27,6 @@ use crate::model::GearModel;
 /// at N = 32 the LU is faster (0.045 against 0.057–0.070 ms).
 pub const ITERATIVE_FROM: usize = 64;
 
-#[cfg(feature = "std")]
-type Cell<T> = std::sync::RwLock<T>;
-#[cfg(not(feature = "std"))]
-type Cell<T> = core::cell::RefCell<T>;
-
 /// The exact series of `K`, `C` (to `2h` mesh harmonics) and `K ε`, `C ε′` (to `h`), for
 /// `h` the powers of two that the orders asked for need, each computed once. Thread-safe
 /// with feature `std`.
@@ -42,15 +38,13 @@ type Cell<T> = core::cell::RefCell<T>;
 /// parallel is bit-identical to the serial one, and to single solves).
 pub struct ExactSeries<'a> {
     model: &'a GearModel,
-    cell: Cell<Vec<(usize, Arc<CoefficientSeries>)>>,
+    /// The series by their power of two `h`.
+    series: Memo<usize, CoefficientSeries>,
     /// The speed-independent `P[K]`, `P[C] D` per `(order, ν)` below [`ITERATIVE_FROM`]
     /// (at most `2 (2N+1)²` numbers each), so that a solve at another speed only
     /// combines them (`O(N²)` additions instead of the products' assembly).
-    operators: Cell<Vec<KeptOperator>>,
+    operators: Memo<(usize, usize), HarmonicOperator>,
 }
-
-/// An operator kept by [`ExactSeries`], with its `(order, ν)`.
-type KeptOperator = ((usize, usize), Arc<HarmonicOperator>);
 
 impl<'a> ExactSeries<'a> {
     /// Nothing computed yet; refuses a model whose products cannot be formed.
@@ -58,8 +52,8 @@ impl<'a> ExactSeries<'a> {
         let s = CoefficientSeries::new(model, Variant::Exact, 1)?;
         Ok(ExactSeries {
             model,
-            cell: Cell::new(alloc::vec![(1, Arc::new(s))]),
-            operators: Cell::new(Vec::new()),
+            series: Memo::with(alloc::vec![(1, Arc::new(s))]),
+            operators: Memo::with(Vec::new()),
         })
     }
 
@@ -68,65 +62,11 @@ impl<'a> ExactSeries<'a> {
         self.model
     }
 
-    fn find(&self, h: usize) -> Option<Arc<CoefficientSeries>> {
-        #[cfg(feature = "std")]
-        let v = self
-            .cell
-            .read()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        #[cfg(not(feature = "std"))]
-        let v = self.cell.borrow();
-        v.iter().find(|(k, _)| *k == h).map(|(_, s)| s.clone())
-    }
-
     /// The series to mesh harmonic `h.next_power_of_two()` (`K`, `C` to twice that).
     pub fn to_harmonic(&self, h: usize) -> Result<Arc<CoefficientSeries>> {
         let h = h.max(1).next_power_of_two();
-        if let Some(s) = self.find(h) {
-            return Ok(s);
-        }
-        let new = Arc::new(CoefficientSeries::new(self.model, Variant::Exact, h)?);
-        #[cfg(feature = "std")]
-        let mut v = self
-            .cell
-            .write()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        #[cfg(not(feature = "std"))]
-        let mut v = self.cell.borrow_mut();
-        if !v.iter().any(|(k, _)| *k == h) {
-            v.push((h, new.clone()));
-        }
-        Ok(new)
-    }
-
-    /// The operator of order `n` with subharmonic index `nu` ([`ExactSeries::operator`]),
-    /// built on first use and kept.
-    fn kept_operator(&self, n: usize, nu: usize) -> Result<Arc<HarmonicOperator>> {
-        let key = (n, nu);
-        {
-            #[cfg(feature = "std")]
-            let v = self
-                .operators
-                .read()
-                .unwrap_or_else(|poisoned| poisoned.into_inner());
-            #[cfg(not(feature = "std"))]
-            let v = self.operators.borrow();
-            if let Some((_, op)) = v.iter().find(|(k, _)| *k == key) {
-                return Ok(op.clone());
-            }
-        }
-        let new = Arc::new(self.operator(n, nu)?);
-        #[cfg(feature = "std")]
-        let mut v = self
-            .operators
-            .write()
-            .unwrap_or_else(|poisoned| poisoned.into_inner());
-        #[cfg(not(feature = "std"))]
-        let mut v = self.operators.borrow_mut();
-        if !v.iter().any(|(k, _)| *k == key) {
-            v.push((key, new.clone()));
-        }
-        Ok(new)
+        self.series
+            .get_or_make(h, || CoefficientSeries::new(self.model, Variant::Exact, h))
     }
 
     /// `K_h` and rhs of order `n` (ϑ-harmonics) with subharmonic index `nu` at mesh period
@@ -135,7 +75,10 @@ impl<'a> ExactSeries<'a> {
     /// the series (no `P[K]`, `P[C]` of that size kept).
     pub fn system(&self, n: usize, nu: usize, t_c: f64) -> Result<HarmonicSystem> {
         if n < ITERATIVE_FROM {
-            return Ok(self.kept_operator(n, nu)?.at(t_c));
+            let op = self
+                .operators
+                .get_or_make((n, nu), || self.operator(n, nu))?;
+            return Ok(op.at(t_c));
         }
         let s = self.to_harmonic(n.div_ceil(nu))?;
         let sub = |x: &crate::series::Series, q: usize| theta_coef(x, q, nu);

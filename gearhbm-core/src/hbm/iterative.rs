@@ -295,6 +295,22 @@ mod tests {
     use crate::hbm::projection::harmonic_matrix;
     use crate::series::Series;
 
+    /// BiCGStab's solution of `K_h Δ = rhs` (a fixed `rhs`) equals the dense LU's to
+    /// 1e-10 of its largest entry; returns the iterations.
+    fn solves_like_the_dense_lu(op: &FftOperator, dense: &nalgebra::DMatrix<f64>) -> usize {
+        let rhs: Vec<f64> = (0..dense.nrows()).map(|i| 1.0 / (1.0 + i as f64)).collect();
+        let sol = op.solve(&rhs).unwrap();
+        let exact = dense
+            .clone()
+            .lu()
+            .solve(&nalgebra::DVector::from_column_slice(&rhs))
+            .unwrap();
+        for (a, b) in sol.delta.iter().zip(exact.iter()) {
+            assert!((a - b).abs() < 1e-10 * exact.amax(), "{a} vs {b}");
+        }
+        sol.iterations
+    }
+
     /// The FFT product equals the dense `K_h` to round-off, and the solve reproduces the
     /// dense LU.
     #[test]
@@ -320,15 +336,7 @@ mod tests {
         for (a, b) in y.iter().zip(want.iter()) {
             assert!((a - b).abs() < 1e-12 * want.amax(), "{a} vs {b}");
         }
-        let rhs: Vec<f64> = (0..2 * n + 1).map(|i| 1.0 / (1.0 + i as f64)).collect();
-        let sol = op.solve(&rhs).unwrap();
-        let exact = dense
-            .lu()
-            .solve(&nalgebra::DVector::from_column_slice(&rhs))
-            .unwrap();
-        for (a, b) in sol.delta.iter().zip(exact.iter()) {
-            assert!((a - b).abs() < 1e-10 * exact.amax(), "{a} vs {b}");
-        }
+        solves_like_the_dense_lu(&op, &dense);
     }
 
     /// The banded part is `K_h` within the band: for coefficients with at most [`BAND`]
@@ -352,15 +360,7 @@ mod tests {
         assert!(worst <= 1e-12 * dense.amax(), "{worst:e}");
         let op = FftOperator::new(n, &|q| k.coef(q), &|q| c.coef(q), w, m);
         assert!(op.band.is_some());
-        let rhs: Vec<f64> = (0..2 * n + 1).map(|i| 1.0 / (1.0 + i as f64)).collect();
-        let sol = op.solve(&rhs).unwrap();
-        assert!(sol.iterations <= 1, "{} iterations", sol.iterations);
-        let exact = dense
-            .lu()
-            .solve(&nalgebra::DVector::from_column_slice(&rhs))
-            .unwrap();
-        for (a, b) in sol.delta.iter().zip(exact.iter()) {
-            assert!((a - b).abs() < 1e-10 * exact.amax(), "{a} vs {b}");
-        }
+        let iterations = solves_like_the_dense_lu(&op, &dense);
+        assert!(iterations <= 1, "{iterations} iterations");
     }
 }

@@ -97,13 +97,8 @@ mod tests {
     #[test]
     fn faer_route_equals_the_scalar_lu() {
         for n in [FAER_FROM - 1, FAER_FROM, 97] {
-            let mut state = 7u64;
-            let mut rnd = || {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-            };
+            let mut random = crate::test_random::TestRandom::new(7);
+            let mut rnd = || random.next_centered();
             let a = DMatrix::from_fn(n, n, |r, c| rnd() + if r == c { 3.0 } else { 0.0 });
             let b = DVector::from_fn(n, |_, _| rnd());
             let x = solve_checked(a.clone(), &b, "K_h").unwrap();

@@ -12,6 +12,7 @@ pub mod galerkin;
 #[cfg(feature = "std")]
 pub mod iterative;
 pub mod linsolve;
+mod memo;
 pub mod operator;
 pub mod options;
 pub mod projection;

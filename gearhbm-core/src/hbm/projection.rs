@@ -107,6 +107,7 @@ fn product_matrix(
 /// that couple harmonics at most `band` apart, handed to `put(row, column, value)`: the
 /// banded part of `K_h`, from the coefficients `k[q]`, `c[q]` of `K` and `C`
 /// (`q = 0..=2N`).
+#[cfg(feature = "std")]
 pub(crate) fn harmonic_band(
     order: usize,
     band: usize,

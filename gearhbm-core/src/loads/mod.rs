@@ -72,25 +72,28 @@ impl LoadSeries {
         }
         let transform = |(f, h): &(Cow<'_, PeriodicFn>, usize)| f.fourier(*h);
         #[cfg(feature = "std")]
-        let series: Vec<Series> = {
+        let mut series: Vec<Series> = {
             use rayon::prelude::*;
             jobs.par_iter().with_max_len(1).map(transform).collect()
         };
         #[cfg(not(feature = "std"))]
-        let series: Vec<Series> = jobs.iter().map(transform).collect();
-        let mut series = series.into_iter();
-        for _ in &model.pairs {
-            let mut next = || series.next().unwrap_or_else(|| Series::zeros(0));
-            if model.static_error.is_some() {
-                ls.k_eps.push(next());
-                ls.c_deps.push(next());
-                ls.sk_eps.push(next());
-                ls.sc_deps.push(next());
+        let mut series: Vec<Series> = jobs.iter().map(transform).collect();
+        // the jobs of a pair, in the order they were pushed: [ε terms,] k, c, sk, sc
+        let per_pair = if model.static_error.is_some() { 8 } else { 4 };
+        for pair in series.chunks_exact_mut(per_pair) {
+            let (eps, own) = pair.split_at_mut(per_pair - 4);
+            if let [k_eps, c_deps, sk_eps, sc_deps] = eps {
+                ls.k_eps.push(core::mem::take(k_eps));
+                ls.c_deps.push(core::mem::take(c_deps));
+                ls.sk_eps.push(core::mem::take(sk_eps));
+                ls.sc_deps.push(core::mem::take(sc_deps));
             }
-            ls.k.push(next());
-            ls.c.push(next());
-            ls.sk.push(next());
-            ls.sc.push(next());
+            if let [k, c, sk, sc] = own {
+                ls.k.push(core::mem::take(k));
+                ls.c.push(core::mem::take(c));
+                ls.sk.push(core::mem::take(sk));
+                ls.sc.push(core::mem::take(sc));
+            }
         }
         Ok(ls)
     }

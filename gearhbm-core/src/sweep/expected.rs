@@ -18,9 +18,10 @@ use alloc::vec::Vec;
 
 use rayon::prelude::*;
 
-use super::{Context, direct};
+use super::Context;
 use crate::error::Result;
 use crate::hbm::auto::{natural_harmonic, orders, solve_auto_with};
+use crate::hbm::linsolve::solve_checked;
 use crate::hbm::{Order, SolverOptions};
 use crate::series::Series;
 
@@ -73,14 +74,15 @@ pub(super) fn expected_speeds(ctx: &Context<'_>, speeds: &[f64], parallel: bool)
     // within three orders; the samples are for the speeds whose fourth order is still
     // cheap to solve directly (high speeds start at the lowest order and need more
     // doublings), which keeps the samples a small part of the sweep
+    let lists: Vec<Vec<usize>> = speeds
+        .iter()
+        .map(|&rpm| sequence(ctx, rpm, max_order))
+        .collect();
     let cheap: Vec<f64> = speeds
         .iter()
-        .copied()
-        .filter(|&rpm| {
-            sequence(ctx, rpm, max_order)
-                .get(3)
-                .is_none_or(|&n| n < SAMPLED_BELOW)
-        })
+        .zip(&lists)
+        .filter(|(_, list)| list.get(3).is_none_or(|&n| n < SAMPLED_BELOW))
+        .map(|(&rpm, _)| rpm)
         .collect();
     let samples = if speeds.len() >= SAMPLE_FROM && !cheap.is_empty() {
         sample_speeds(&cheap)
@@ -93,8 +95,7 @@ pub(super) fn expected_speeds(ctx: &Context<'_>, speeds: &[f64], parallel: bool)
     } else {
         samples.iter().map(run).collect()
     };
-    for &rpm in speeds {
-        let list = sequence(ctx, rpm, max_order);
+    for (&rpm, list) in speeds.iter().zip(&lists) {
         let used = match samples.first() {
             Some(&low) if rpm >= low => bracket(&samples, &taken, rpm).map_or(3, |k| k.max(3)),
             _ => 3,
@@ -171,7 +172,12 @@ fn orders_taken(ctx: &Context<'_>, rpm: f64, tolerance: f64, max_order: usize) -
         return Ok(list.len() + 1);
     }
     let auto = solve_auto_with(&list, nu, tolerance, |n, _| {
-        let delta = direct(&ctx.operator(n)?, t_c)?;
+        // the exact series keep the operators of these orders, so the samples share them
+        let system = match &ctx.exact {
+            Some(ex) => ex.system(n, nu, t_c)?,
+            None => ctx.operator(n)?.at(t_c),
+        };
+        let delta = solve_checked(system.matrix, &system.rhs, "K_h")?;
         Ok(Series::from_slice(
             estimate_functional(n, nu).apply(w, &delta).as_slice(),
         ))
