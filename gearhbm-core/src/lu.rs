@@ -127,6 +127,350 @@ pub fn lu_solve_rows(
     checked_rcond(norm1, norm_b, norm_r, norm_x, norm_y)
 }
 
+/// Solves `a x = b` for a fixed size `D` by the same elimination and singularity
+/// criterion as [`lu_solve_rows`], on a padded copy: `a` is left as it is, on return `b`
+/// holds `x`. `W` is the padded row width, `D + 2` (the right-hand side and the probe
+/// ride along as two extra columns) rounded up to a multiple of 4.
+///
+/// The fixed-order solvers call this one. Each step updates its rows in whole blocks
+/// of 4 columns starting at the block that holds the column after the pivot, so the
+/// inner loops have no remainder and vectorise to full SIMD registers. Columns before
+/// that are never read again, and the update overwrites them with rounding residue.
+/// The multiplier is `a_ik · (1/a_kk)`, one division per step instead of one per row.
+/// With `std` on x86-64 the elimination runs in a copy compiled for AVX2 when the CPU
+/// has it ([`pulp::Arch`]). No fused multiply–add is formed (Rust does not contract
+/// floating-point expressions), so both copies give bit-identical results.
+///
+/// Measured against [`lu_solve`] on random diagonally dominant systems (one run, this
+/// 2-core x86-64 machine): 1.5× faster at `D = 9` with SSE2, 1.8–1.9× at `D = 9…17` with
+/// AVX2.
+///
+/// # Panics
+/// At compile time, if `W < D + 2` or `W` is not a multiple of 4.
+#[inline]
+pub fn lu_solve_padded<const D: usize, const W: usize>(
+    a: &[[f64; D]; D],
+    b: &mut [f64; D],
+) -> Result<f64, SingularMatrix> {
+    const {
+        assert!(
+            W >= D + 2 && W.is_multiple_of(4),
+            "lu_solve_padded: W must be D + 2 rounded up to a multiple of 4"
+        )
+    };
+    #[cfg(feature = "std")]
+    {
+        simd_arch().dispatch(Elimination::<D, W> { a, b })
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        padded_elimination::<D, W>(a, b)
+    }
+}
+
+/// [`lu_solve_padded`] for a size known only at run time, `n = b.len()`: `a` is the
+/// `n × n` matrix stored column by column (nalgebra's layout), left as it is; on return
+/// `b` holds `x`. The same elimination, criterion and SIMD dispatch, on a padded copy
+/// on the heap.
+///
+/// # Panics
+/// If `a.len() != n²` (a programming error, not user data).
+#[cfg(feature = "alloc")]
+pub fn lu_solve_columns(a: &[f64], b: &mut [f64]) -> Result<f64, SingularMatrix> {
+    let n = b.len();
+    assert!(a.len() == n * n, "lu_solve_columns: sizes");
+    // the orders of the fixed solvers (2N + 1 unknowns, N ≤ 8) through their unrolled
+    // copies: at these sizes the loop overheads of a run-time size outweigh the work
+    macro_rules! fixed_sizes {
+        ($($d:literal),*) => {
+            match n {
+                $($d => {
+                    let x: &mut [f64; $d] = b.try_into().expect("length checked by the match");
+                    return ColumnsElimination::<$d, { padded_width($d) }> { a, b: x }.dispatch();
+                })*
+                _ => {}
+            }
+        };
+    }
+    fixed_sizes!(3, 5, 7, 9, 11, 13, 15, 17);
+    let singular = SingularMatrix { rcond: 0.0 };
+    let norm1 = column_norm1(a, n);
+    if !norm1.is_finite() || norm1 == 0.0 {
+        return Err(singular);
+    }
+    let w = padded_width(n);
+    let mut m = alloc::vec![0.0; n * w];
+    for (j, col) in a.chunks_exact(n).enumerate() {
+        for (i, v) in col.iter().enumerate() {
+            m[i * w + j] = *v;
+        }
+    }
+    let mut probe = alloc::vec![0.0; n];
+    fill_probe(&mut probe);
+    for (i, row) in m.chunks_exact_mut(w).enumerate() {
+        row[n] = b[i];
+        row[n + 1] = probe[i];
+    }
+    let norm_b: f64 = b.iter().map(|v| abs(*v)).sum();
+    let elimination = RowsElimination {
+        m: &mut m,
+        w,
+        x: b,
+        y: &mut probe,
+    };
+    #[cfg(feature = "std")]
+    let regular = simd_arch().dispatch(elimination);
+    #[cfg(not(feature = "std"))]
+    let regular = elimination.run();
+    if !regular {
+        return Err(singular);
+    }
+    let norm_x: f64 = b.iter().map(|v| abs(*v)).sum();
+    let norm_y: f64 = probe.iter().map(|v| abs(*v)).sum();
+    checked_rcond(norm1, norm_b, n as f64, norm_x, norm_y)
+}
+
+/// The arguments of [`padded_solve`] from a column-major slice of a fixed size.
+#[cfg(feature = "alloc")]
+struct ColumnsElimination<'a, const D: usize, const W: usize> {
+    a: &'a [f64],
+    b: &'a mut [f64; D],
+}
+
+#[cfg(feature = "alloc")]
+impl<const D: usize, const W: usize> ColumnsElimination<'_, D, W> {
+    #[inline(always)]
+    fn run(self) -> Result<f64, SingularMatrix> {
+        let a = self.a;
+        padded_solve::<D, W>(|i, j| a[j * D + i], self.b)
+    }
+
+    fn dispatch(self) -> Result<f64, SingularMatrix> {
+        #[cfg(feature = "std")]
+        {
+            simd_arch().dispatch(self)
+        }
+        #[cfg(not(feature = "std"))]
+        {
+            self.run()
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl<const D: usize, const W: usize> pulp::WithSimd for ColumnsElimination<'_, D, W> {
+    type Output = Result<f64, SingularMatrix>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        self.run()
+    }
+}
+
+/// The arguments of [`eliminate`] at a size known only at run time.
+#[cfg(feature = "alloc")]
+struct RowsElimination<'a> {
+    m: &'a mut [f64],
+    w: usize,
+    x: &'a mut [f64],
+    y: &'a mut [f64],
+}
+
+#[cfg(feature = "alloc")]
+impl RowsElimination<'_> {
+    #[inline(always)]
+    fn run(self) -> bool {
+        eliminate(self.m, self.w, self.x, self.y)
+    }
+}
+
+#[cfg(feature = "std")]
+impl pulp::WithSimd for RowsElimination<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> bool {
+        self.run()
+    }
+}
+
+/// `‖A‖₁ = max_j Σ_i |a_ij|` of the `n × n` matrix stored column by column in `a`, each
+/// column summed in four interleaved partial sums (vectorised, and four independent
+/// chains of additions instead of one). NaN entries are lost by the maximum: callers
+/// check them separately.
+pub fn column_norm1(a: &[f64], n: usize) -> f64 {
+    a.chunks_exact(n.max(1))
+        .map(|col| abs_sum(n, |i| col[i]))
+        .fold(0.0, f64::max)
+}
+
+/// `Σ_i |value(i)|`, `i < len`, in the order of [`column_norm1`] (so that every path of
+/// the criterion computes the same `‖A‖₁` to the bit).
+#[inline(always)]
+fn abs_sum(len: usize, value: impl Fn(usize) -> f64) -> f64 {
+    let whole = len / 4 * 4;
+    let mut lanes = [0.0f64; 4];
+    for i in (0..whole).step_by(4) {
+        for (l, lane) in lanes.iter_mut().enumerate() {
+            *lane += abs(value(i + l));
+        }
+    }
+    let tail: f64 = (whole..len).map(|i| abs(value(i))).sum();
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
+/// The row width `W` of [`lu_solve_padded`] for `D` unknowns: `D + 2` rounded up to a
+/// multiple of 4.
+pub const fn padded_width(d: usize) -> usize {
+    (d + 2).div_ceil(4) * 4
+}
+
+/// The best instruction set of this CPU, detected once.
+#[cfg(feature = "std")]
+fn simd_arch() -> pulp::Arch {
+    static ARCH: std::sync::OnceLock<pulp::Arch> = std::sync::OnceLock::new();
+    *ARCH.get_or_init(pulp::Arch::new)
+}
+
+/// The arguments of [`padded_elimination`] for [`pulp::Arch::dispatch`]: a closure would
+/// be compiled on its own, without the CPU features, once it is too large to inline.
+#[cfg(feature = "std")]
+struct Elimination<'a, const D: usize, const W: usize> {
+    a: &'a [[f64; D]; D],
+    b: &'a mut [f64; D],
+}
+
+#[cfg(feature = "std")]
+impl<const D: usize, const W: usize> pulp::WithSimd for Elimination<'_, D, W> {
+    type Output = Result<f64, SingularMatrix>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        padded_elimination::<D, W>(self.a, self.b)
+    }
+}
+
+// always inlined: in `lu_solve_padded` it must land inside the AVX2 copy
+#[inline(always)]
+fn padded_elimination<const D: usize, const W: usize>(
+    a: &[[f64; D]; D],
+    b: &mut [f64; D],
+) -> Result<f64, SingularMatrix> {
+    padded_solve::<D, W>(|i, j| a[i][j], b)
+}
+
+/// [`lu_solve_padded`] of the matrix with entries `entry(i, j)`.
+#[inline(always)]
+fn padded_solve<const D: usize, const W: usize>(
+    entry: impl Fn(usize, usize) -> f64,
+    b: &mut [f64; D],
+) -> Result<f64, SingularMatrix> {
+    let singular = SingularMatrix { rcond: 0.0 };
+    let norm1 = (0..D)
+        .map(|j| abs_sum(D, |i| entry(i, j)))
+        .fold(0.0, f64::max);
+    if !norm1.is_finite() || norm1 == 0.0 {
+        return Err(singular);
+    }
+    let mut probe = [0.0; D];
+    fill_probe(&mut probe);
+    let norm_b: f64 = b.iter().map(|v| abs(*v)).sum();
+    let mut m = [[0.0; W]; D];
+    for (i, row) in m.iter_mut().enumerate() {
+        for (j, v) in row[..D].iter_mut().enumerate() {
+            *v = entry(i, j);
+        }
+        row[D] = b[i];
+        row[D + 1] = probe[i];
+    }
+    if !eliminate(m.as_flattened_mut(), W, b, &mut probe) {
+        return Err(singular);
+    }
+    let norm_x: f64 = b.iter().map(|v| abs(*v)).sum();
+    let norm_y: f64 = probe.iter().map(|v| abs(*v)).sum();
+    checked_rcond(norm1, norm_b, D as f64, norm_x, norm_y)
+}
+
+/// Gaussian elimination with partial pivoting on `m`, `n = x.len()` rows of width `w`
+/// (a multiple of 4, at least `n + 2`) holding `[A | b | r | 0…]`, then back
+/// substitution: on return `x = A⁻¹b`, `y = A⁻¹r`. `false` on an exactly zero pivot.
+/// The contents of `m` are consumed.
+// always inlined: with constant `n` and `w` (the fixed solvers) the loops unroll, and
+// under `pulp::Arch::dispatch` it must land inside the AVX2 copy
+#[inline(always)]
+fn eliminate(m: &mut [f64], w: usize, x: &mut [f64], y: &mut [f64]) -> bool {
+    let n = x.len();
+    for k in 0..n {
+        // selects instead of a branch: which row wins is data, unpredictable
+        let (mut p, mut best) = (k, abs(m[k * w + k]));
+        for (i, row) in m.chunks_exact(w).enumerate().take(n).skip(k + 1) {
+            let v = abs(row[k]);
+            let better = v > best;
+            p = if better { i } else { p };
+            best = if better { v } else { best };
+        }
+        if best == 0.0 {
+            return false;
+        }
+        if p != k {
+            let (top, bottom) = m.split_at_mut(p * w);
+            let from = k & !3;
+            swap_blocks(&mut top[k * w + from..(k + 1) * w], &mut bottom[from..w]);
+        }
+        let start = (k + 1) & !3;
+        let (top, bottom) = m.split_at_mut((k + 1) * w);
+        let row_k = &top[k * w..];
+        let inv = 1.0 / row_k[k];
+        for row in bottom.chunks_exact_mut(w).take(n - k - 1) {
+            let f = row[k] * inv;
+            if f != 0.0 {
+                subtract_blocks(&mut row[start..], &row_k[start..], f);
+            }
+        }
+    }
+    // column by column: the updates of the rows above are independent of each other,
+    // where a row's dot product would be one chain of dependent additions
+    for k in (0..n).rev() {
+        let (top, rest) = m.split_at_mut(k * w);
+        let row_k = &rest[..w];
+        let (xk, yk) = (row_k[n] / row_k[k], row_k[n + 1] / row_k[k]);
+        x[k] = xk;
+        y[k] = yk;
+        for row in top.chunks_exact_mut(w) {
+            let u = row[k];
+            row[n] -= u * xk;
+            row[n + 1] -= u * yk;
+        }
+    }
+    true
+}
+
+/// `row -= f · pivot_row`, four columns at a time. All loads of a block come before its
+/// stores, so the compiler packs each block into vector registers although it cannot
+/// prove that the two rows (of one array) do not overlap.
+#[inline(always)]
+fn subtract_blocks(row: &mut [f64], pivot_row: &[f64], f: f64) {
+    for (r, p) in row.chunks_exact_mut(4).zip(pivot_row.chunks_exact(4)) {
+        let (p0, p1, p2, p3) = (p[0], p[1], p[2], p[3]);
+        let (r0, r1, r2, r3) = (r[0], r[1], r[2], r[3]);
+        r[0] = r0 - f * p0;
+        r[1] = r1 - f * p1;
+        r[2] = r2 - f * p2;
+        r[3] = r3 - f * p3;
+    }
+}
+
+/// Exchanges two row tails, four columns at a time (see [`subtract_blocks`]).
+#[inline(always)]
+fn swap_blocks(x: &mut [f64], y: &mut [f64]) {
+    for (u, v) in x.chunks_exact_mut(4).zip(y.chunks_exact_mut(4)) {
+        let (u0, u1, u2, u3) = (u[0], u[1], u[2], u[3]);
+        let (v0, v1, v2, v3) = (v[0], v[1], v[2], v[3]);
+        u.copy_from_slice(&[v0, v1, v2, v3]);
+        v.copy_from_slice(&[u0, u1, u2, u3]);
+    }
+}
+
 /// The probe `r` of [`lu_solve_rows`]: a fixed pseudo-random sequence of signs (xorshift),
 /// the same for every solver that applies the criterion.
 #[inline(always)]
@@ -191,6 +535,84 @@ mod tests {
         let rcond = lu_solve(&mut a, &mut b).unwrap();
         assert!((b[0] - 0.8).abs() < 1e-15 && (b[1] - 1.4).abs() < 1e-15);
         assert!((5.0 / 16.0 - 1e-15..=1.0).contains(&rcond), "{rcond}");
+    }
+
+    /// A random `D×D` system, with `dominance` added to the diagonal.
+    fn random_system<const D: usize>(seed: u64, dominance: f64) -> ([[f64; D]; D], [f64; D]) {
+        let mut rng = crate::test_random::TestRandom::new(seed);
+        let mut a = [[0.0; D]; D];
+        for (i, row) in a.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = rng.next_centered() + if i == j { dominance } else { 0.0 };
+            }
+        }
+        let b = core::array::from_fn(|_| rng.next_centered());
+        (a, b)
+    }
+
+    fn padded_against_rows<const D: usize, const W: usize>() {
+        // dominance 0 makes pivoting happen at almost every step
+        for (seed, dominance) in [(1, 0.0), (2, 0.0), (3, 2.0)] {
+            let (a, b) = random_system::<D>(seed, dominance);
+            let (mut lu, mut x) = (a, b);
+            let rcond = lu_solve(&mut lu, &mut x).unwrap();
+            let mut y = b;
+            let rcond_padded = lu_solve_padded::<D, W>(&a, &mut y).unwrap();
+            // the same elimination up to the rounding of `a_ik/a_kk` against
+            // `a_ik·(1/a_kk)`: differences of a few ulps times the condition number
+            let scale = x.iter().map(|v| v.abs()).fold(0.0, f64::max);
+            for (u, v) in x.iter().zip(&y) {
+                assert!(
+                    (u - v).abs() <= 1e3 * f64::EPSILON * scale / rcond,
+                    "D = {D}: {u} {v}"
+                );
+            }
+            assert!(
+                (rcond / rcond_padded - 1.0).abs() < 1e-6,
+                "{rcond} {rcond_padded}"
+            );
+            // the dispatched (SIMD) copy and the portable one agree bit for bit
+            let mut z = b;
+            assert_eq!(padded_elimination::<D, W>(&a, &mut z), Ok(rcond_padded));
+            assert_eq!(z, y);
+            // and so does the run-time size, from the columns
+            let columns: alloc::vec::Vec<f64> = (0..D * D).map(|q| a[q % D][q / D]).collect();
+            let mut z = b;
+            assert_eq!(lu_solve_columns(&columns, &mut z), Ok(rcond_padded));
+            assert_eq!(z, y);
+        }
+    }
+
+    #[test]
+    fn padded_solve_matches_the_row_solve_at_every_block_alignment() {
+        padded_against_rows::<1, 4>();
+        padded_against_rows::<2, 4>();
+        padded_against_rows::<3, 8>();
+        padded_against_rows::<6, 8>();
+        padded_against_rows::<9, 12>();
+        padded_against_rows::<17, 20>();
+        padded_against_rows::<18, 20>();
+        padded_against_rows::<33, 36>();
+        assert_eq!(padded_width(17), 20);
+        assert_eq!(padded_width(18), 20);
+        assert_eq!(padded_width(19), 24);
+    }
+
+    #[test]
+    fn padded_solve_refuses_what_the_row_solve_refuses() {
+        let a = [[1.0, 2.0, 3.0], [2.0, 4.0, 6.0 + 1e-15], [0.0, 1.0, 1.0]];
+        assert!(lu_solve_padded::<3, 8>(&a, &mut [1.0, 2.0, 3.0]).is_err());
+        assert_eq!(
+            lu_solve_padded::<2, 4>(&[[0.0; 2]; 2], &mut [1.0, 1.0]),
+            Err(SingularMatrix { rcond: 0.0 })
+        );
+        // a zero pivot after elimination (rank 1, no round-off)
+        assert_eq!(
+            lu_solve_padded::<2, 4>(&[[1.0, 2.0], [2.0, 4.0]], &mut [1.0, 1.0]),
+            Err(SingularMatrix { rcond: 0.0 })
+        );
+        let a = [[1.0, f64::NAN], [0.0, 1.0]];
+        assert!(lu_solve_padded::<2, 4>(&a, &mut [1.0, 1.0]).is_err());
     }
 
     #[test]

@@ -30,7 +30,8 @@
 mod gear;
 pub mod paper;
 
-pub use crate::lu::{SingularMatrix, lu_solve};
+use crate::lu::padded_width;
+pub use crate::lu::{SingularMatrix, lu_solve, lu_solve_padded};
 pub use gear::*;
 
 /// Orders for which `method = "fixed"` is compiled in.
@@ -252,13 +253,13 @@ macro_rules! parts {
                             let mut m = [[0.0; $t::DIM]; $t::DIM];
                             let mut r = [0.0; $t::DIM];
                             p.assemble(t_c, &mut m, &mut r);
-                            finish($n, &m, &r)
+                            finish::<{ $t::DIM }, { padded_width($t::DIM) }>($n, &m, &r)
                         }
                         Parts::$ep(p) => {
                             let mut m = [[0.0; $e::DIM]; $e::DIM];
                             let mut r = [0.0; $e::DIM];
                             p.assemble(t_c, &mut m, &mut r);
-                            finish($n, &m, &r)
+                            finish::<{ $e::DIM }, { padded_width($e::DIM) }>($n, &m, &r)
                         }
                     )*
                 }
@@ -278,8 +279,9 @@ parts! {
     8 => GearT8, GearE8, GearT8Prepared, GearE8Prepared;
 }
 
-/// Copy an assembled `D×D` system into a [`FixedSolution`] and solve it.
-fn finish<const D: usize>(
+/// Copy an assembled `D×D` system into a [`FixedSolution`] and solve it (`W` the padded
+/// width of [`lu_solve_padded`]).
+fn finish<const D: usize, const W: usize>(
     order: usize,
     matrix: &[[f64; D]; D],
     rhs: &[f64; D],
@@ -295,9 +297,8 @@ fn finish<const D: usize>(
         dst[..D].copy_from_slice(src);
     }
     out.rhs[..D].copy_from_slice(rhs);
-    let mut lu = *matrix;
     let mut x = *rhs;
-    lu_solve(&mut lu, &mut x)?;
+    lu_solve_padded::<D, W>(matrix, &mut x)?;
     out.delta[..D].copy_from_slice(&x);
     Ok(out)
 }
@@ -329,14 +330,14 @@ pub fn solve_gear(
                         let mut m = [[0.0; $t::DIM]; $t::DIM];
                         let mut r = [0.0; $t::DIM];
                         sys.assemble(&mut m, &mut r);
-                        finish($n, &m, &r)
+                        finish::<{ $t::DIM }, { padded_width($t::DIM) }>($n, &m, &r)
                     }
                     ($n, Variant::Exact) => {
                         let sys = $e::from_inputs(inputs);
                         let mut m = [[0.0; $e::DIM]; $e::DIM];
                         let mut r = [0.0; $e::DIM];
                         sys.assemble(&mut m, &mut r);
-                        finish($n, &m, &r)
+                        finish::<{ $e::DIM }, { padded_width($e::DIM) }>($n, &m, &r)
                     }
                 )*
                 _ => Err(FixedError::UnsupportedOrder { order }),

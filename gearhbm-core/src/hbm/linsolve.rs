@@ -6,7 +6,7 @@ use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{Error, Result};
-use crate::lu::lu_solve_rows;
+use crate::lu::lu_solve_columns;
 
 pub use crate::lu::MIN_RCOND;
 
@@ -18,13 +18,19 @@ pub use crate::lu::MIN_RCOND;
 pub const FAER_FROM: usize = 48;
 
 /// Solves `A x = b` with partial pivoting, refused below [`MIN_RCOND`] by the estimated
-/// reciprocal condition number of [`crate::lu::lu_solve_rows`] (the same criterion, and
+/// reciprocal condition number of [`crate::lu::lu_solve_columns`] (the same criterion, and
 /// the same probe vector, as the fixed-order path); `what` names the matrix in the error.
 /// Below [`FAER_FROM`] unknowns (or without feature `std`) the factorisation is
-/// [`crate::lu::lu_solve_rows`], from there on faer's.
+/// [`crate::lu::lu_solve_columns`], from there on faer's.
 pub fn solve_checked(a: DMatrix<f64>, b: &DVector<f64>, what: &str) -> Result<DVector<f64>> {
     let n = a.nrows();
-    if a.iter().any(|v| !v.is_finite()) {
+    // over the storage, without an early exit: vectorised, where nalgebra's element
+    // iterator and `any` took a fifth of a single-speed solve at 65 unknowns
+    if !a
+        .as_slice()
+        .iter()
+        .fold(true, |finite, v| finite & v.is_finite())
+    {
         return Err(Error::invalid(what, "the matrix has non-finite entries"));
     }
     let singular = |e: crate::lu::SingularMatrix| Error::Singular {
@@ -35,11 +41,8 @@ pub fn solve_checked(a: DMatrix<f64>, b: &DVector<f64>, what: &str) -> Result<DV
     if n >= FAER_FROM {
         return solve_faer(&a, b).map_err(singular);
     }
-    // nalgebra stores columns; the transpose's storage is the rows of `a`
-    let mut rows = a.transpose();
     let mut x: Vec<f64> = b.iter().copied().collect();
-    let mut probe = vec![0.0; n];
-    lu_solve_rows(rows.as_mut_slice(), &mut x, &mut probe).map_err(singular)?;
+    lu_solve_columns(a.as_slice(), &mut x).map_err(singular)?;
     Ok(DVector::from_vec(x))
 }
 
@@ -52,10 +55,7 @@ fn solve_faer(
 ) -> core::result::Result<DVector<f64>, crate::lu::SingularMatrix> {
     use crate::lu::{SingularMatrix, checked_rcond, fill_probe};
     let n = a.nrows();
-    let norm1 = a
-        .column_iter()
-        .map(|c| c.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max);
+    let norm1 = crate::lu::column_norm1(a.as_slice(), n);
     if !norm1.is_finite() || norm1 == 0.0 {
         return Err(SingularMatrix { rcond: 0.0 });
     }
@@ -105,7 +105,7 @@ mod tests {
             let mut rows = a.transpose();
             let mut y: Vec<f64> = b.iter().copied().collect();
             let mut probe = vec![0.0; n];
-            let rcond = lu_solve_rows(rows.as_mut_slice(), &mut y, &mut probe).unwrap();
+            let rcond = crate::lu::lu_solve_rows(rows.as_mut_slice(), &mut y, &mut probe).unwrap();
             // a diagonally dominant matrix: rcond ~ 0.1, so both are exact to ~1e-15
             let err = x
                 .iter()
