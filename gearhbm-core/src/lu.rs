@@ -1,14 +1,18 @@
-//! The dense LU of every harmonic-balance solve, with its one singularity criterion:
-//! row-major, in place, no allocation, `no_std`. The generated fixed-order solvers call it on stack arrays
-//! ([`lu_solve`]), the run-time harmonic balance on its `K_h` and Jacobians
-//! ([`crate::hbm::linsolve::solve_checked`]), so a speed is refused as singular by the
-//! same rule whichever path solves it. (The time-domain integrator's stage systems, a
-//! few unknowns factored once for several right-hand sides, keep their own small LU in
+//! The dense LU of every harmonic-balance solve, with its one singularity criterion,
+//! `no_std`. The generated fixed-order solvers call [`lu_solve_padded`] on stack arrays,
+//! the run-time harmonic balance [`lu_solve_columns`] on its `K_h` and Jacobians (through
+//! [`crate::hbm::linsolve::solve_checked`], below its faer threshold), so a speed is
+//! refused as singular by the same rule whichever path solves it. [`lu_solve`] /
+//! [`lu_solve_rows`] are the plain row-by-row elimination, in place: the reference the
+//! padded copies are tested against. (The time-domain integrator's stage systems, a few
+//! unknowns factored once for several right-hand sides, keep their own small LU in
 //! `time`.)
 //!
 //! Written here rather than taken from nalgebra so that the generated solvers need
 //! nothing but `core` (no `libm` feature wiring, no `SMatrix` in the generated API) and
-//! their stack use is one `D×D` array.
+//! their stack use is one padded `D×W` array; and because at the sizes harmonic balance
+//! has (9–65 unknowns) the padded elimination is faster than nalgebra's LU (measured
+//! 1.3–1.4× at 17 and 33 unknowns) and no slower than faer's at 65.
 
 /// Below this estimated reciprocal condition number a solve is refused: the solution
 /// would have lost more than 12 of its 16 significant digits. In harmonic balance that
@@ -141,9 +145,9 @@ pub fn lu_solve_rows(
 /// has it ([`pulp::Arch`]). No fused multiply–add is formed (Rust does not contract
 /// floating-point expressions), so both copies give bit-identical results.
 ///
-/// Measured against [`lu_solve`] on random diagonally dominant systems (one run, this
-/// 2-core x86-64 machine): 1.5× faster at `D = 9` with SSE2, 1.8–1.9× at `D = 9…17` with
-/// AVX2.
+/// Measured against [`lu_solve`] at `D = 9…17` (random systems and nasa-like's `K_h`,
+/// one run each on a 2-core x86-64 machine): 1.2–1.5× faster with SSE2 only, 1.6–1.9×
+/// with AVX2.
 ///
 /// # Panics
 /// At compile time, if `W < D + 2` or `W` is not a multiple of 4.

@@ -1,7 +1,6 @@
 //! Dense linear solves that refuse singular or near-singular matrices.
 
 use alloc::string::String;
-use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};
 
@@ -10,12 +9,14 @@ use crate::lu::lu_solve_columns;
 
 pub use crate::lu::MIN_RCOND;
 
-/// Order from which [`solve_checked`] factors with faer (blocked, with the SIMD width
-/// the machine has) instead of the crate's scalar LU. Measured on a random diagonally
-/// dominant matrix, factor and two right-hand sides, copies included: faer 0.74× and
-/// 0.89× as fast at n = 17 and 33, 1.95× at 65, 1.4–1.6× at 129–257.
+/// Size from which [`solve_checked`] factors with faer (blocked, with the SIMD width the
+/// machine has) instead of the crate's padded LU ([`crate::lu::lu_solve_columns`]).
+/// Measured on `K_h` of nasa-like at 2,000 rpm (one run, this 2-core x86-64 machine with
+/// AVX2): the padded LU 1.3× faster than the scalar row LU at 33 unknowns, 1.5× at 47,
+/// and no slower than faer at 65; the automatic order at 2,000–4,000 rpm, whose last
+/// solve has 65 unknowns, 10–20 % faster with 65 below the threshold than above it.
 #[cfg(feature = "std")]
-pub const FAER_FROM: usize = 48;
+pub const FAER_FROM: usize = 96;
 
 /// Solves `A x = b` with partial pivoting, refused below [`MIN_RCOND`] by the estimated
 /// reciprocal condition number of [`crate::lu::lu_solve_columns`] (the same criterion, and
@@ -23,7 +24,6 @@ pub const FAER_FROM: usize = 48;
 /// Below [`FAER_FROM`] unknowns (or without feature `std`) the factorisation is
 /// [`crate::lu::lu_solve_columns`], from there on faer's.
 pub fn solve_checked(a: DMatrix<f64>, b: &DVector<f64>, what: &str) -> Result<DVector<f64>> {
-    let n = a.nrows();
     // over the storage, without an early exit: vectorised, where nalgebra's element
     // iterator and `any` took a fifth of a single-speed solve at 65 unknowns
     if !a
@@ -38,7 +38,7 @@ pub fn solve_checked(a: DMatrix<f64>, b: &DVector<f64>, what: &str) -> Result<DV
         rcond: e.rcond,
     };
     #[cfg(feature = "std")]
-    if n >= FAER_FROM {
+    if a.nrows() >= FAER_FROM {
         return solve_faer(&a, b).map_err(singular);
     }
     let mut x: Vec<f64> = b.iter().copied().collect();
@@ -59,7 +59,7 @@ fn solve_faer(
     if !norm1.is_finite() || norm1 == 0.0 {
         return Err(SingularMatrix { rcond: 0.0 });
     }
-    let mut probe = vec![0.0; n];
+    let mut probe = alloc::vec![0.0; n];
     fill_probe(&mut probe);
     let m = faer::MatRef::from_column_major_slice(a.as_slice(), n, n);
     let lu = m.partial_piv_lu();
@@ -104,7 +104,7 @@ mod tests {
             let x = solve_checked(a.clone(), &b, "K_h").unwrap();
             let mut rows = a.transpose();
             let mut y: Vec<f64> = b.iter().copied().collect();
-            let mut probe = vec![0.0; n];
+            let mut probe = alloc::vec![0.0; n];
             let rcond = crate::lu::lu_solve_rows(rows.as_mut_slice(), &mut y, &mut probe).unwrap();
             // a diagonally dominant matrix: rcond ~ 0.1, so both are exact to ~1e-15
             let err = x
