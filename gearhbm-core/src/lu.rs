@@ -12,7 +12,7 @@
 //! nothing but `core` (no `libm` feature wiring, no `SMatrix` in the generated API) and
 //! their stack use is one padded `D×W` array; and because at the sizes harmonic balance
 //! has (9–65 unknowns) the padded elimination is faster than nalgebra's LU (measured
-//! 1.3–1.4× at 17 and 33 unknowns) and no slower than faer's at 65.
+//! 1.2–1.4× at 17 and 33 unknowns, random systems) and no slower than faer's at 65.
 
 /// Below this estimated reciprocal condition number a solve is refused: the solution
 /// would have lost more than 12 of its 16 significant digits. In harmonic balance that
