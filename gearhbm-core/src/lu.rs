@@ -162,14 +162,10 @@ pub fn lu_solve_padded<const D: usize, const W: usize>(
             "lu_solve_padded: W must be D + 2 rounded up to a multiple of 4"
         )
     };
-    #[cfg(feature = "std")]
-    {
-        simd_arch().dispatch(Elimination::<D, W> { a, b })
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        padded_elimination::<D, W>(a, b)
-    }
+    dispatch(Padded::<D, W, _> {
+        entry: |i: usize, j: usize| a[i][j],
+        b,
+    })
 }
 
 /// [`lu_solve_padded`] for a size known only at run time, `n = b.len()`: `a` is the
@@ -189,113 +185,18 @@ pub fn lu_solve_columns(a: &[f64], b: &mut [f64]) -> Result<f64, SingularMatrix>
         ($($d:literal),*) => {
             match n {
                 $($d => {
-                    let x: &mut [f64; $d] = b.try_into().expect("length checked by the match");
-                    return ColumnsElimination::<$d, { padded_width($d) }> { a, b: x }.dispatch();
+                    let b: &mut [f64; $d] = b.try_into().expect("length checked by the match");
+                    return dispatch(Padded::<$d, { padded_width($d) }, _> {
+                        entry: |i: usize, j: usize| a[j * $d + i],
+                        b,
+                    });
                 })*
                 _ => {}
             }
         };
     }
     fixed_sizes!(3, 5, 7, 9, 11, 13, 15, 17);
-    let singular = SingularMatrix { rcond: 0.0 };
-    let norm1 = column_norm1(a, n);
-    if !norm1.is_finite() || norm1 == 0.0 {
-        return Err(singular);
-    }
-    let w = padded_width(n);
-    let mut m = alloc::vec![0.0; n * w];
-    for (j, col) in a.chunks_exact(n).enumerate() {
-        for (i, v) in col.iter().enumerate() {
-            m[i * w + j] = *v;
-        }
-    }
-    let mut probe = alloc::vec![0.0; n];
-    fill_probe(&mut probe);
-    for (i, row) in m.chunks_exact_mut(w).enumerate() {
-        row[n] = b[i];
-        row[n + 1] = probe[i];
-    }
-    let norm_b: f64 = b.iter().map(|v| abs(*v)).sum();
-    let elimination = RowsElimination {
-        m: &mut m,
-        w,
-        x: b,
-        y: &mut probe,
-    };
-    #[cfg(feature = "std")]
-    let regular = simd_arch().dispatch(elimination);
-    #[cfg(not(feature = "std"))]
-    let regular = elimination.run();
-    if !regular {
-        return Err(singular);
-    }
-    let norm_x: f64 = b.iter().map(|v| abs(*v)).sum();
-    let norm_y: f64 = probe.iter().map(|v| abs(*v)).sum();
-    checked_rcond(norm1, norm_b, n as f64, norm_x, norm_y)
-}
-
-/// The arguments of [`padded_solve`] from a column-major slice of a fixed size.
-#[cfg(feature = "alloc")]
-struct ColumnsElimination<'a, const D: usize, const W: usize> {
-    a: &'a [f64],
-    b: &'a mut [f64; D],
-}
-
-#[cfg(feature = "alloc")]
-impl<const D: usize, const W: usize> ColumnsElimination<'_, D, W> {
-    #[inline(always)]
-    fn run(self) -> Result<f64, SingularMatrix> {
-        let a = self.a;
-        padded_solve::<D, W>(|i, j| a[j * D + i], self.b)
-    }
-
-    fn dispatch(self) -> Result<f64, SingularMatrix> {
-        #[cfg(feature = "std")]
-        {
-            simd_arch().dispatch(self)
-        }
-        #[cfg(not(feature = "std"))]
-        {
-            self.run()
-        }
-    }
-}
-
-#[cfg(feature = "std")]
-impl<const D: usize, const W: usize> pulp::WithSimd for ColumnsElimination<'_, D, W> {
-    type Output = Result<f64, SingularMatrix>;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        self.run()
-    }
-}
-
-/// The arguments of [`eliminate`] at a size known only at run time.
-#[cfg(feature = "alloc")]
-struct RowsElimination<'a> {
-    m: &'a mut [f64],
-    w: usize,
-    x: &'a mut [f64],
-    y: &'a mut [f64],
-}
-
-#[cfg(feature = "alloc")]
-impl RowsElimination<'_> {
-    #[inline(always)]
-    fn run(self) -> bool {
-        eliminate(self.m, self.w, self.x, self.y)
-    }
-}
-
-#[cfg(feature = "std")]
-impl pulp::WithSimd for RowsElimination<'_> {
-    type Output = bool;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> bool {
-        self.run()
-    }
+    dispatch(OnHeap { a, b })
 }
 
 /// `‖A‖₁ = max_j Σ_i |a_ij|` of the `n × n` matrix stored column by column in `a`, each
@@ -303,24 +204,27 @@ impl pulp::WithSimd for RowsElimination<'_> {
 /// chains of additions instead of one). NaN entries are lost by the maximum: callers
 /// check them separately.
 pub fn column_norm1(a: &[f64], n: usize) -> f64 {
-    a.chunks_exact(n.max(1))
-        .map(|col| abs_sum(n, |i| col[i]))
-        .fold(0.0, f64::max)
+    norm1(n, |i, j| a[j * n + i])
 }
 
-/// `Σ_i |value(i)|`, `i < len`, in the order of [`column_norm1`] (so that every path of
-/// the criterion computes the same `‖A‖₁` to the bit).
+/// `‖A‖₁` of the `n × n` matrix with entries `entry(i, j)`, every column summed as
+/// [`column_norm1`] does, so that every path of the criterion has the same `‖A‖₁` to
+/// the bit.
 #[inline(always)]
-fn abs_sum(len: usize, value: impl Fn(usize) -> f64) -> f64 {
-    let whole = len / 4 * 4;
-    let mut lanes = [0.0f64; 4];
-    for i in (0..whole).step_by(4) {
-        for (l, lane) in lanes.iter_mut().enumerate() {
-            *lane += abs(value(i + l));
+fn norm1(n: usize, entry: impl Fn(usize, usize) -> f64) -> f64 {
+    let whole = n / 4 * 4;
+    let mut norm = 0.0f64;
+    for j in 0..n {
+        let mut lanes = [0.0f64; 4];
+        for i in (0..whole).step_by(4) {
+            for (l, lane) in lanes.iter_mut().enumerate() {
+                *lane += abs(entry(i + l, j));
+            }
         }
+        let tail: f64 = (whole..n).map(|i| abs(entry(i, j))).sum();
+        norm = norm.max((lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail);
     }
-    let tail: f64 = (whole..len).map(|i| abs(value(i))).sum();
-    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+    norm
 }
 
 /// The row width `W` of [`lu_solve_padded`] for `D` unknowns: `D + 2` rounded up to a
@@ -329,70 +233,116 @@ pub const fn padded_width(d: usize) -> usize {
     (d + 2).div_ceil(4) * 4
 }
 
-/// The best instruction set of this CPU, detected once.
-#[cfg(feature = "std")]
-fn simd_arch() -> pulp::Arch {
-    static ARCH: std::sync::OnceLock<pulp::Arch> = std::sync::OnceLock::new();
-    *ARCH.get_or_init(pulp::Arch::new)
+/// One padded solve, run by [`dispatch`] in the best copy for this CPU.
+trait Kernel {
+    type Output;
+    /// Must be `#[inline(always)]`: under [`pulp::Arch::dispatch`] the work has to land
+    /// inside the function compiled for the CPU's features. (A closure would not do: it
+    /// is compiled on its own, without them, once it is too large to inline.)
+    fn run(self) -> Self::Output;
 }
 
-/// The arguments of [`padded_elimination`] for [`pulp::Arch::dispatch`]: a closure would
-/// be compiled on its own, without the CPU features, once it is too large to inline.
-#[cfg(feature = "std")]
-struct Elimination<'a, const D: usize, const W: usize> {
-    a: &'a [[f64; D]; D],
-    b: &'a mut [f64; D],
+/// Runs `kernel` in the copy compiled for AVX2 when the CPU has it (std on x86-64; the
+/// instruction set is detected once per process), else in the portable copy.
+#[inline]
+fn dispatch<K: Kernel>(kernel: K) -> K::Output {
+    #[cfg(feature = "std")]
+    {
+        static ARCH: std::sync::OnceLock<pulp::Arch> = std::sync::OnceLock::new();
+        ARCH.get_or_init(pulp::Arch::new).dispatch(OnCpu(kernel))
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        kernel.run()
+    }
 }
 
+/// A [`Kernel`] as pulp's operation.
 #[cfg(feature = "std")]
-impl<const D: usize, const W: usize> pulp::WithSimd for Elimination<'_, D, W> {
-    type Output = Result<f64, SingularMatrix>;
+struct OnCpu<K>(K);
+
+#[cfg(feature = "std")]
+impl<K: Kernel> pulp::WithSimd for OnCpu<K> {
+    type Output = K::Output;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        padded_elimination::<D, W>(self.a, self.b)
+        self.0.run()
     }
 }
 
-// always inlined: in `lu_solve_padded` it must land inside the AVX2 copy
-#[inline(always)]
-fn padded_elimination<const D: usize, const W: usize>(
-    a: &[[f64; D]; D],
-    b: &mut [f64; D],
-) -> Result<f64, SingularMatrix> {
-    padded_solve::<D, W>(|i, j| a[i][j], b)
+/// A solve of fixed size `D` (padded width `W`) of the matrix with entries `entry(i, j)`,
+/// on the stack.
+struct Padded<'a, const D: usize, const W: usize, E> {
+    entry: E,
+    b: &'a mut [f64; D],
 }
 
-/// [`lu_solve_padded`] of the matrix with entries `entry(i, j)`.
+impl<const D: usize, const W: usize, E: Fn(usize, usize) -> f64> Kernel for Padded<'_, D, W, E> {
+    type Output = Result<f64, SingularMatrix>;
+
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        let mut m = [[0.0; W]; D];
+        let mut probe = [0.0; D];
+        solve_in(m.as_flattened_mut(), W, self.entry, self.b, &mut probe)
+    }
+}
+
+/// A solve of the column-major matrix `a` of a size known only at run time, on the heap.
+#[cfg(feature = "alloc")]
+struct OnHeap<'a> {
+    a: &'a [f64],
+    b: &'a mut [f64],
+}
+
+#[cfg(feature = "alloc")]
+impl Kernel for OnHeap<'_> {
+    type Output = Result<f64, SingularMatrix>;
+
+    #[inline(always)]
+    fn run(self) -> Self::Output {
+        let (a, n) = (self.a, self.b.len());
+        let w = padded_width(n);
+        let mut m = alloc::vec![0.0; n * w];
+        let mut probe = alloc::vec![0.0; n];
+        solve_in(&mut m, w, |i, j| a[j * n + i], self.b, &mut probe)
+    }
+}
+
+/// The padded solve of `A x = b` (`n = b.len()`, `A` given by `entry(i, j)`) in the
+/// scratch `m` (`n` rows of width `w`, zero) and `probe` (length `n`): the criterion of
+/// [`lu_solve_rows`] around [`eliminate`]. On return `b` holds `x`.
+// always inlined: with constant sizes (the fixed solvers) the loops unroll
 #[inline(always)]
-fn padded_solve<const D: usize, const W: usize>(
+fn solve_in(
+    m: &mut [f64],
+    w: usize,
     entry: impl Fn(usize, usize) -> f64,
-    b: &mut [f64; D],
+    b: &mut [f64],
+    probe: &mut [f64],
 ) -> Result<f64, SingularMatrix> {
+    let n = b.len();
     let singular = SingularMatrix { rcond: 0.0 };
-    let norm1 = (0..D)
-        .map(|j| abs_sum(D, |i| entry(i, j)))
-        .fold(0.0, f64::max);
-    if !norm1.is_finite() || norm1 == 0.0 {
+    let norm_a = norm1(n, &entry);
+    if !norm_a.is_finite() || norm_a == 0.0 {
         return Err(singular);
     }
-    let mut probe = [0.0; D];
-    fill_probe(&mut probe);
+    fill_probe(probe);
     let norm_b: f64 = b.iter().map(|v| abs(*v)).sum();
-    let mut m = [[0.0; W]; D];
-    for (i, row) in m.iter_mut().enumerate() {
-        for (j, v) in row[..D].iter_mut().enumerate() {
+    for (i, row) in m.chunks_exact_mut(w).enumerate() {
+        for (j, v) in row[..n].iter_mut().enumerate() {
             *v = entry(i, j);
         }
-        row[D] = b[i];
-        row[D + 1] = probe[i];
+        row[n] = b[i];
+        row[n + 1] = probe[i];
     }
-    if !eliminate(m.as_flattened_mut(), W, b, &mut probe) {
+    if !eliminate(m, w, b, probe) {
         return Err(singular);
     }
     let norm_x: f64 = b.iter().map(|v| abs(*v)).sum();
     let norm_y: f64 = probe.iter().map(|v| abs(*v)).sum();
-    checked_rcond(norm1, norm_b, D as f64, norm_x, norm_y)
+    checked_rcond(norm_a, norm_b, n as f64, norm_x, norm_y)
 }
 
 /// Gaussian elimination with partial pivoting on `m`, `n = x.len()` rows of width `w`
@@ -571,13 +521,18 @@ mod tests {
                     "D = {D}: {u} {v}"
                 );
             }
+            // (the estimate: the same norms of solutions that agree as above)
             assert!(
-                (rcond / rcond_padded - 1.0).abs() < 1e-6,
+                (rcond / rcond_padded - 1.0).abs() <= 1e3 * f64::EPSILON / rcond,
                 "{rcond} {rcond_padded}"
             );
             // the dispatched (SIMD) copy and the portable one agree bit for bit
             let mut z = b;
-            assert_eq!(padded_elimination::<D, W>(&a, &mut z), Ok(rcond_padded));
+            let portable = Padded::<D, W, _> {
+                entry: |i: usize, j: usize| a[i][j],
+                b: &mut z,
+            };
+            assert_eq!(portable.run(), Ok(rcond_padded));
             assert_eq!(z, y);
             // and so does the run-time size, from the columns
             let columns: alloc::vec::Vec<f64> = (0..D * D).map(|q| a[q % D][q / D]).collect();

@@ -3,7 +3,7 @@
 //! Generated code reaches everything through `$crate::private::…`, so it compiles in
 //! `no_std` crates, inside `gearhbm-core` and under a renamed dependency.
 
-pub use crate::lu::{SingularMatrix, lu_solve, lu_solve_padded, place_block};
+pub use crate::lu::{SingularMatrix, lu_solve_padded, padded_width, place_block};
 pub use gearhbm_macros::hbm_system_impl;
 pub use libm;
 

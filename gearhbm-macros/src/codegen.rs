@@ -484,7 +484,8 @@ fn prepared_items(
     let vis = &spec.vis;
     let dim = system.rhs.len();
     let dim_lit = Literal::usize_unsuffixed(dim);
-    let width_lit = Literal::usize_unsuffixed(padded_width(dim));
+    // the runtime's own rule for the padded LU's row width, not a copy of it
+    let width = quote!({ #krate::private::padded_width(#dim_lit) });
     let split_m: Vec<Vec<std::collections::BTreeMap<i32, Poly>>> = system
         .matrix
         .iter()
@@ -633,18 +634,12 @@ fn prepared_items(
                 let mut matrix = [[0.0; #dim_lit]; #dim_lit];
                 let mut rhs = [0.0; #dim_lit];
                 self.assemble(t, &mut matrix, &mut rhs);
-                #krate::private::lu_solve_padded::<#dim_lit, #width_lit>(&matrix, &mut rhs)?;
+                #krate::private::lu_solve_padded::<#dim_lit, #width>(&matrix, &mut rhs)?;
                 ::core::result::Result::Ok(rhs)
             }
         }
     };
     (ty, imp)
-}
-
-/// Row width of the padded LU (`lu_solve_padded`): `K_h`'s `dim` columns, the
-/// right-hand side and the condition probe, rounded up to whole blocks of 4.
-fn padded_width(dim: usize) -> usize {
-    (dim + 2).div_ceil(4) * 4
 }
 
 /// Suffix of the prepared block functions of power `e`: `_t0`, `_tm1`, `_tp2`.
@@ -668,7 +663,8 @@ pub fn generate(spec: &Spec, system: &System) -> TokenStream {
     let dim = 2 * n + 1;
     let n_lit = Literal::usize_unsuffixed(n);
     let dim_lit = Literal::usize_unsuffixed(dim);
-    let width_lit = Literal::usize_unsuffixed(padded_width(dim));
+    // the runtime's own rule for the padded LU's row width, not a copy of it
+    let width = quote!({ #krate::private::padded_width(#dim_lit) });
     let unknown = spec
         .unknown
         .as_ref()
@@ -744,7 +740,7 @@ pub fn generate(spec: &Spec, system: &System) -> TokenStream {
                     let mut matrix = [[0.0; #dim_lit]; #dim_lit];
                     let mut rhs = [0.0; #dim_lit];
                     self.assemble(&mut matrix, &mut rhs);
-                    #krate::private::lu_solve_padded::<#dim_lit, #width_lit>(&matrix, &mut rhs)?;
+                    #krate::private::lu_solve_padded::<#dim_lit, #width>(&matrix, &mut rhs)?;
                     ::core::result::Result::Ok(rhs)
                 }
 

@@ -31,7 +31,7 @@ mod gear;
 pub mod paper;
 
 use crate::lu::padded_width;
-pub use crate::lu::{SingularMatrix, lu_solve, lu_solve_padded};
+pub use crate::lu::{SingularMatrix, lu_solve_padded};
 pub use gear::*;
 
 /// Orders for which `method = "fixed"` is compiled in.

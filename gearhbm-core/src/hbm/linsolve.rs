@@ -14,7 +14,8 @@ pub use crate::lu::MIN_RCOND;
 /// Measured on `K_h` of nasa-like at 2,000 rpm (one run, this 2-core x86-64 machine with
 /// AVX2): the padded LU 1.3× faster than the scalar row LU at 33 unknowns, 1.5× at 47,
 /// and no slower than faer at 65; the automatic order at 2,000–4,000 rpm, whose last
-/// solve has 65 unknowns, 10–20 % faster with 65 below the threshold than above it.
+/// solve has 65 unknowns, 8–30 % faster with 65 below the threshold than above it (two
+/// alternating runs of both builds).
 #[cfg(feature = "std")]
 pub const FAER_FROM: usize = 96;
 
