@@ -29,6 +29,7 @@
 mod branch;
 mod build;
 mod case;
+mod chunks;
 mod contact_section;
 mod engine;
 mod error;
@@ -36,6 +37,7 @@ mod file;
 mod geometry_keys;
 mod keys;
 mod numbers;
+mod responders;
 mod run;
 mod solver_section;
 mod speed_run;

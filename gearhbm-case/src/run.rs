@@ -13,8 +13,10 @@ use gearhbm_core::sweep::resonance::{Resonance, resonances};
 use rayon::prelude::*;
 
 use crate::case::Case;
+use crate::chunks::Stages;
 use crate::engine::Engine;
 use crate::error::{CaseError, Result};
+use crate::responders::Responders;
 
 /// What a sweep computes per speed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,10 +75,6 @@ impl Default for SweepOptions {
         }
     }
 }
-
-/// Speeds solved together before their responses are handed on: enough for both cores,
-/// few enough that a long sweep holds little in memory.
-const CHUNK: usize = 256;
 
 impl Case {
     pub(crate) fn model_error(&self, source: Error) -> CaseError {
@@ -218,35 +216,14 @@ impl Case {
             Outputs::Truncated { harmonics } => harmonics,
             Outputs::All | Outputs::Dte => usize::MAX,
         };
-        let mut responder: Option<Responder<'_>> = None;
-        for chunk in speeds.chunks(CHUNK) {
-            let solved: Vec<Solved> = chunk
-                .par_iter()
-                .map(|&rpm| match &plan {
-                    Some(p) => planned(p, &engine, rpm, options.stability),
-                    None => solve_one(&engine, bearings, rpm, options),
-                })
-                .collect::<Result<_>>()?;
-            let order = solved.iter().map(Solved::order).max().unwrap_or(1);
-            if responder
-                .as_ref()
-                .is_none_or(|r| loads && r.max_order() < order)
-            {
-                // grow by powers of two so a sweep whose order rises rebuilds rarely
-                let max = if loads {
-                    order.next_power_of_two().min(max_order(&engine).max(order))
-                } else {
-                    1
-                };
-                responder = Some(
-                    Responder::new(self.model(), bearings, self.contact(), max)
-                        .map_err(|e| self.model_error(e))?,
-                );
+        let solve = |rpm: f64, wait: bool| -> Result<Option<Solved>> {
+            match &plan {
+                Some(p) => planned(p, &engine, rpm, options.stability, wait),
+                None => solve_one(&engine, bearings, rpm, options).map(Some),
             }
-            let Some(responder) = &responder else {
-                continue;
-            };
-            let responses: Vec<T> = solved
+        };
+        let respond = |solved: Vec<Solved>, responder: &Responder<'_>| -> Result<Vec<T>> {
+            solved
                 .into_par_iter()
                 .map(|s| {
                     let rpm = s.speed_rpm();
@@ -262,11 +239,23 @@ impl Case {
                     r.check_finite().map_err(err)?;
                     map(r).map_err(CaseError::Sink)
                 })
-                .collect::<Result<_>>()?;
-            for r in responses {
-                sink(r).map_err(CaseError::Sink)?;
-            }
-        }
+                .collect()
+        };
+        let stages = Stages {
+            case: self,
+            plan: plan.as_ref(),
+            solve: &solve,
+            respond: &respond,
+        };
+        // the 6DOF responses are always whole
+        let prepared = match options.model {
+            ModelKind::Sdof => truncated,
+            ModelKind::SixDof => usize::MAX,
+        };
+        let mut responders = Responders::new(self, bearings, loads, max_order(&engine), prepared);
+        stages.run(speeds, &mut responders, |r| {
+            sink(r).map_err(CaseError::Sink)
+        })?;
         Ok(())
     }
 
@@ -324,13 +313,13 @@ impl Case {
 }
 
 /// One speed's solution before the derived outputs.
-enum Solved {
+pub(crate) enum Solved {
     Sdof(Solution, Option<gearhbm_core::contact::ContactSummary>),
     SixDof(Box<gearhbm_core::sixdof::SixDofResponse>),
 }
 
 impl Solved {
-    fn order(&self) -> usize {
+    pub(crate) fn order(&self) -> usize {
         match self {
             Solved::Sdof(s, _) => s.order,
             Solved::SixDof(x) => x.order,
@@ -368,15 +357,30 @@ fn solve_one(
 }
 
 /// One speed of a plan, with the Floquet multipliers when asked (as
-/// [`Solver::solve_with_stability`] adds them).
-fn planned(plan: &SweepPlan<'_>, engine: &Engine<'_>, rpm: f64, stability: bool) -> Result<Solved> {
+/// [`Solver::solve_with_stability`] adds them); `None` when `wait` is false and the speed
+/// needs the plan's deferred decomposition before it is built.
+fn planned(
+    plan: &SweepPlan<'_>,
+    engine: &Engine<'_>,
+    rpm: f64,
+    stability: bool,
+    wait: bool,
+) -> Result<Option<Solved>> {
     let err = |source| CaseError::Solve { rpm, source };
-    let mut sol = plan.point(rpm).map_err(err)?.solution;
+    let point = if wait {
+        Some(plan.point(rpm).map_err(err)?)
+    } else {
+        plan.try_point(rpm).map_err(err)?
+    };
+    let Some(point) = point else {
+        return Ok(None);
+    };
+    let mut sol = point.solution;
     if stability && sol.stability.is_none() {
         sol.stability = Some(engine.linear().map_err(err)?.stability(rpm).map_err(err)?);
     }
     sol.check_finite().map_err(err)?;
-    Ok(Solved::Sdof(sol, None))
+    Ok(Some(Solved::Sdof(sol, None)))
 }
 
 /// The largest order the engine can return.

@@ -200,11 +200,14 @@ fn fastest_route_equals_direct_route_given_order_with_stability() {
 }
 
 /// One thread or two: the same responses bit for bit (every speed's work is
-/// deterministic and independent of which speed ran first).
+/// deterministic and independent of which speed ran first). Over 500–12,000 rpm the plan
+/// defers its largest decomposition, and with two threads the three chunks are taken
+/// while it is built: the first two wait for it at some speeds, the third (above 8,000
+/// rpm) does not and is answered before the first (seen in a debug print).
 #[test]
 fn thread_count_does_not_change_the_result() {
     let case = nasa();
-    let speeds = speed_grid(1500.0, 12000.0, 300);
+    let speeds = speed_grid(500.0, 12000.0, 600);
     let on = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -230,7 +233,11 @@ fn thread_count_does_not_change_the_result() {
 /// (measured: 1.3e-15 of the largest harmonic for every output), so the bearings are
 /// held to the loads' 1e-13; near a bearing resonance it can reach 1e2–1e3 (up to 5.9e-13
 /// between the FFT and the direct sums over 2,000 speeds 500–6,000 rpm). With ν = 2 the
-/// sums are direct, the same sums in the same order: bit for bit.
+/// sums are direct, the same sums in the same order, and differ only by the coefficient
+/// series: the truncated outputs' are computed to the harmonics their sums need
+/// (`Responder::new_to`), the whole ones' to more, and the quadrature of the damping's
+/// square-root terms takes its point count from the highest harmonic (4e-16 of the
+/// largest harmonic, gearhbm-core's loads tests).
 #[test]
 fn truncated_outputs_are_the_first_harmonics_of_the_whole_ones() {
     let speeds = [700.0, 2500.0, 9000.0];
@@ -259,13 +266,9 @@ fn truncated_outputs_are_the_first_harmonics_of_the_whole_ones() {
         for (a, c) in all.iter().zip(&cut) {
             assert_eq!(a.solution, c.solution);
             let h = h.min(a.solution.order);
-            let nu = a.solution.subharmonic;
             let same = |x: &Series, y: &Series, n: usize, tol: f64| {
                 assert_eq!(y.harmonics(), n, "kept harmonics");
                 let x = x.truncated(n);
-                if nu > 1 {
-                    assert_eq!(&x, y);
-                }
                 let err = x.add_scaled(-1.0, y).max_abs();
                 assert!(err <= tol * x.max_abs(), "{err:e} of {:e}", x.max_abs());
             };

@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 
 use crate::bearings::{BearingMotion, Bearings};
 use crate::contact::{ContactModel, ContactSummary};
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::loads::{ContactLoads, LoadSeries};
 use crate::model::GearModel;
 use crate::series::Series;
@@ -110,6 +110,20 @@ impl<'a> Responder<'a> {
         contact: &ContactModel,
         max_order: usize,
     ) -> Result<Self> {
+        Self::new_to(model, bearings, contact, max_order, max_order)
+    }
+
+    /// [`Responder::new`] for [`Responder::respond_to`] with at most `harmonics`
+    /// (`H`) only: the linear model's loads and `x` to `2H`, friction and `y` to `3H`
+    /// ([`LoadSeries::new_to`], which computes the series the products need, `2H + N`
+    /// and `3H + N` harmonics, instead of `3N` and `4N`). Asked for more, it refuses.
+    pub fn new_to(
+        model: &'a GearModel,
+        bearings: Option<&'a Bearings>,
+        contact: &ContactModel,
+        max_order: usize,
+        harmonics: usize,
+    ) -> Result<Self> {
         let contact_loads = match contact {
             ContactModel::Linear => None,
             ContactModel::Backlash(law) => Some(ContactLoads::new(model, *law)?),
@@ -118,7 +132,7 @@ impl<'a> Responder<'a> {
             model,
             bearings,
             contact: *contact,
-            series: LoadSeries::new(model, max_order.max(1))?,
+            series: LoadSeries::new_to(model, max_order.max(1), harmonics.max(1))?,
             contact_loads,
         })
     }
@@ -169,6 +183,15 @@ impl<'a> Responder<'a> {
             None => self.contact_summary(&solution)?,
         };
         let h = harmonics.min(solution.order);
+        if self.contact_loads.is_none() && h > self.series.harmonics() {
+            return Err(Error::invalid(
+                "harmonics",
+                alloc::format!(
+                    "{h} harmonics of the loads asked of a responder prepared for {}",
+                    self.series.harmonics()
+                ),
+            ));
+        }
         let (loads, friction) = match &self.contact_loads {
             Some(cl) => cl.forces(self.model, &solution),
             None => self.series.forces_to(&solution, 2 * h, 3 * h),
@@ -216,6 +239,16 @@ impl<'a> Responder<'a> {
     /// those of `δ_c` under the linear law (the 6DOF model is linear).
     pub fn respond_sixdof(&self, r: SixDofResponse) -> Result<Response> {
         let solution = r.solution();
+        if solution.order > self.series.harmonics() {
+            return Err(Error::invalid(
+                "harmonics",
+                alloc::format!(
+                    "the whole loads of order {} asked of a responder prepared for {} harmonics",
+                    solution.order,
+                    self.series.harmonics()
+                ),
+            ));
+        }
         let contact = ContactSummary::of(
             self.model,
             &ContactModel::Linear,
@@ -233,5 +266,28 @@ impl<'a> Responder<'a> {
             model: ModelKind::SixDof,
             contact,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hbm::{Method, SolverOptions, Variant};
+
+    /// A responder prepared for `H` harmonics answers tables of up to `H` and refuses
+    /// more, rather than returning loads whose higher harmonics lack terms.
+    #[test]
+    fn a_responder_for_h_harmonics_refuses_more() {
+        let model = GearModel::new(&crate::model::tests::nasa_input()).unwrap();
+        let opts = SolverOptions::given(Method::Galerkin, 16, Variant::Exact);
+        let sol = crate::solver::Solver::new(&model, opts)
+            .unwrap()
+            .solve(3000.0)
+            .unwrap();
+        let r = Responder::new_to(&model, None, &ContactModel::Linear, 32, 8).unwrap();
+        let ok = r.respond_to(sol.clone(), None, 8).unwrap();
+        assert_eq!(ok.loads[0].harmonics(), 16);
+        assert!(r.respond_to(sol.clone(), None, 9).is_err());
+        assert!(r.respond(sol, None).is_err());
     }
 }

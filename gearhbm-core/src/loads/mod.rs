@@ -17,6 +17,8 @@ use crate::solution::Solution;
 pub struct LoadSeries {
     mu: f64,
     max_order: usize,
+    /// `H`: the loads are served to harmonic `2H`, the friction forces to `3H`.
+    harmonics: usize,
     k: Vec<Series>,
     c: Vec<Series>,
     sk: Vec<Series>,
@@ -36,12 +38,26 @@ use product::{Product, SampleCache, Spectrum, modulate, modulate_all, sub};
 
 impl LoadSeries {
     /// Series for solutions of order up to `max_order` (ϑ-harmonics; with `ν > 1` fewer
-    /// mesh harmonics are needed, and these suffice).
+    /// mesh harmonics are needed, and these suffice), for their whole loads (harmonics to
+    /// `2N`) and friction forces (to `3N`).
     pub fn new(model: &GearModel, max_order: usize) -> Result<Self> {
+        Self::new_to(model, max_order, max_order)
+    }
+
+    /// [`LoadSeries::new`] for the loads only to harmonic `2H` and the friction forces to
+    /// `3H`, `H = min(harmonics, max_order)` ([`LoadSeries::forces_to`]): harmonic `q` of
+    /// `k_i δ` needs the harmonics of `k_i` up to `q + N`, so `k_i`, `c_i` are computed to
+    /// `2H + N` and `s_i k_i`, `s_i c_i` to `3H + N` instead of `3N` and `4N`. The series
+    /// of the square-root terms (the damping `c_i ∝ sqrt(k_i)`) cost as the square of
+    /// their harmonics, so a table of 8 harmonics of a solution of order 256 is served
+    /// about ten times cheaper.
+    pub fn new_to(model: &GearModel, max_order: usize, harmonics: usize) -> Result<Self> {
         let n = max_order;
+        let h = harmonics.min(max_order);
         let mut ls = LoadSeries {
             mu: model.input.friction_coefficient,
             max_order: n,
+            harmonics: h,
             k: Vec::new(),
             c: Vec::new(),
             sk: Vec::new(),
@@ -60,15 +76,15 @@ impl LoadSeries {
             let sk = p.s.mul(&p.k)?;
             let sc = p.s.mul(&p.c)?;
             if let Some((e, de)) = &model.static_error {
-                jobs.push((Cow::Owned(p.k.mul(e)?), 2 * n));
-                jobs.push((Cow::Owned(p.c.mul(de)?), 2 * n));
-                jobs.push((Cow::Owned(sk.mul(e)?), 3 * n));
-                jobs.push((Cow::Owned(sc.mul(de)?), 3 * n));
+                jobs.push((Cow::Owned(p.k.mul(e)?), 2 * h));
+                jobs.push((Cow::Owned(p.c.mul(de)?), 2 * h));
+                jobs.push((Cow::Owned(sk.mul(e)?), 3 * h));
+                jobs.push((Cow::Owned(sc.mul(de)?), 3 * h));
             }
-            jobs.push((Cow::Borrowed(&p.k), 3 * n));
-            jobs.push((Cow::Borrowed(&p.c), 3 * n));
-            jobs.push((Cow::Owned(sk), 4 * n));
-            jobs.push((Cow::Owned(sc), 4 * n));
+            jobs.push((Cow::Borrowed(&p.k), 2 * h + n));
+            jobs.push((Cow::Borrowed(&p.c), 2 * h + n));
+            jobs.push((Cow::Owned(sk), 3 * h + n));
+            jobs.push((Cow::Owned(sc), 3 * h + n));
         }
         let transform = |(f, h): &(Cow<'_, PeriodicFn>, usize)| f.fourier(*h);
         #[cfg(feature = "std")]
@@ -101,6 +117,12 @@ impl LoadSeries {
     /// The largest solution order these series serve.
     pub fn max_order(&self) -> usize {
         self.max_order
+    }
+
+    /// `H` of [`LoadSeries::new_to`]: the loads are exact to harmonic `2H`, the friction
+    /// forces to `3H` (`H = max_order` from [`LoadSeries::new`]).
+    pub fn harmonics(&self) -> usize {
+        self.harmonics
     }
 
     /// `z − (f ε + g ε̇)` to harmonic `h`, times `scale`, for `z` the harmonics of
@@ -432,6 +454,44 @@ mod tests {
             }
         }
         seen
+    }
+
+    /// Series computed only to the harmonics the first `2H` (`3H`) harmonics of the
+    /// products need (`new_to`) give the loads and friction forces of the whole series
+    /// (`new`) to the round-off of the coefficients' quadrature, whose point count
+    /// follows the highest harmonic computed: 1e-13 of each force's largest harmonic
+    /// leaves a wide margin over the 4e-16 seen. With a static error (its `ε` products)
+    /// and without, for solutions of order 16 and 32 with `H = 8`, and a solution of an
+    /// order below `H` (`H` is then the order).
+    #[test]
+    fn series_to_the_needed_harmonics_give_the_whole_ones() {
+        let mut with_error = crate::model::tests::nasa_input();
+        with_error.static_error = Some((alloc::vec![0.0, 0.4], alloc::vec![1.0e-6, -0.5e-6]));
+        for input in [crate::model::tests::nasa_input(), with_error] {
+            let model = GearModel::new(&input).unwrap();
+            let whole = LoadSeries::new(&model, 32).unwrap();
+            let cut = LoadSeries::new_to(&model, 32, 8).unwrap();
+            assert_eq!(cut.harmonics(), 8);
+            for (n, h) in [(16, 8), (32, 8), (4, 4)] {
+                let opts = SolverOptions::given(Method::Galerkin, n, Variant::Exact);
+                let sol = crate::solver::Solver::new(&model, opts)
+                    .unwrap()
+                    .solve(3000.0)
+                    .unwrap();
+                let (l, f) = cut.forces_to(&sol, 2 * h, 3 * h);
+                let (lw, fw) = (whole.mesh_loads(&sol), whole.friction_forces(&sol));
+                for (a, b) in l.iter().zip(&lw).chain(f.iter().zip(&fw)) {
+                    assert_eq!(a.harmonics(), b.harmonics().min(a.harmonics()));
+                    let b = b.truncated(a.harmonics());
+                    let err = a.add_scaled(-1.0, &b).max_abs();
+                    assert!(
+                        err <= 1e-13 * b.max_abs(),
+                        "N = {n}: {err:e} of {:e}",
+                        b.max_abs()
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -197,6 +197,9 @@ struct Context<'a> {
     levels: Vec<(usize, Slot)>,
     /// Speeds expected to use each order of `levels`.
     expected: Vec<usize>,
+    /// The order whose decomposition [`SweepPlan::new`] left to
+    /// [`SweepPlan::build_deferred`] (or to the first speed that needs it).
+    deferred: Option<usize>,
 }
 
 /// A sweep prepared for a list of speeds: the decompositions those speeds will use (by
@@ -204,6 +207,12 @@ struct Context<'a> {
 /// middle and highest speed. [`SweepPlan::point`] then solves any one speed, so a long
 /// sweep can be evaluated chunk by chunk without holding all of it; every speed's result
 /// depends only on the plan, not on which speeds were evaluated with it or in what order.
+///
+/// With the automatic order, the largest decomposition (the one the slowest speeds need,
+/// and the longest by far: `O(N³)`) is left out of [`SweepPlan::new`]: a caller builds
+/// it on one thread ([`SweepPlan::build_deferred`]) while the others solve the speeds
+/// that do not need it ([`SweepPlan::try_point`]). Which speeds used it, and when it was
+/// built, changes no result: it is built once, the same way, whoever builds it.
 pub struct SweepPlan<'a> {
     route: PlanRoute<'a>,
     parallel: bool,
@@ -290,6 +299,7 @@ impl<'a> SweepPlan<'a> {
             checks: check_speeds(speeds),
             levels: possible.iter().map(|&n| (n, OnceLock::new())).collect(),
             expected: Vec::new(),
+            deferred: None,
         };
         ctx.expected = expected_speeds(&ctx, speeds, parallel);
         // the decompositions the speeds will use, built side by side (largest first, one
@@ -303,6 +313,12 @@ impl<'a> SweepPlan<'a> {
             .map(|(slot, _)| slot.0)
             .collect();
         wanted.reverse();
+        // the largest is the sequential part of a parallel sweep (N = 64: about 40 ms
+        // against 1-10 ms for the others); with the automatic order the speeds that stop
+        // below it can run meanwhile
+        if matches!(options.order, Order::Auto { .. }) && wanted.len() >= 2 {
+            ctx.deferred = Some(wanted.remove(0));
+        }
         let build = |n: &usize| ctx.level(*n).map(|_| ());
         if parallel {
             wanted.par_iter().with_max_len(1).try_for_each(build)?;
@@ -315,23 +331,83 @@ impl<'a> SweepPlan<'a> {
         })
     }
 
-    /// One speed (rpm).
+    /// One speed (rpm). A speed that needs the deferred decomposition builds it, or
+    /// waits for the thread that does.
     pub fn point(&self, rpm: f64) -> Result<SweepPoint> {
         check_speed("speed_rpm", rpm)?;
         match &self.route {
-            PlanRoute::Orders(ctx) => ctx.point(rpm),
+            PlanRoute::Orders(ctx) => ctx
+                .point(rpm, true)?
+                .ok_or_else(|| Error::invalid("sweep", "a decomposition was not built")),
             PlanRoute::PerSpeed(p) => p.point(rpm),
         }
     }
 
-    /// Every speed of `speeds`, in order (in parallel with [`SweepOptions::parallel`]).
+    /// One speed (rpm) if it does not need the deferred decomposition while that is
+    /// not yet built (`None`: call [`SweepPlan::point`] once it is). The result is the
+    /// one [`SweepPlan::point`] gives.
+    pub fn try_point(&self, rpm: f64) -> Result<Option<SweepPoint>> {
+        check_speed("speed_rpm", rpm)?;
+        match &self.route {
+            PlanRoute::Orders(ctx) => ctx.point(rpm, false),
+            PlanRoute::PerSpeed(p) => p.point(rpm).map(Some),
+        }
+    }
+
+    /// Whether a decomposition is still to be built ([`SweepPlan::build_deferred`]).
+    pub fn is_deferred(&self) -> bool {
+        match &self.route {
+            PlanRoute::Orders(ctx) => ctx.deferred.is_some_and(|n| {
+                ctx.levels
+                    .iter()
+                    .any(|(m, slot)| *m == n && slot.get().is_none())
+            }),
+            PlanRoute::PerSpeed(_) => false,
+        }
+    }
+
+    /// Builds the decomposition [`SweepPlan::new`] deferred (none, or already built:
+    /// nothing to do; being built by another thread: waits for it). Its errors are those
+    /// [`SweepPlan::new`] would have returned.
+    pub fn build_deferred(&self) -> Result<()> {
+        match &self.route {
+            PlanRoute::Orders(ctx) => match ctx.deferred {
+                Some(n) => ctx.level(n).map(|_| ()),
+                None => Ok(()),
+            },
+            PlanRoute::PerSpeed(_) => Ok(()),
+        }
+    }
+
+    /// Every speed of `speeds`, in order (in parallel with [`SweepOptions::parallel`]:
+    /// the deferred decomposition on one thread while the other threads take the speeds
+    /// that do not need it).
     pub fn points(&self, speeds: &[f64]) -> Result<Vec<SweepPoint>> {
         let run = |rpm: &f64| self.point(*rpm);
-        if self.parallel {
-            speeds.par_iter().map(run).collect()
-        } else {
-            speeds.iter().map(run).collect()
+        if !self.parallel {
+            // built whether or not a speed needs it, so that `orders` reports what a
+            // parallel run reports
+            self.build_deferred()?;
+            return speeds.iter().map(run).collect();
         }
+        if !self.is_deferred() {
+            return speeds.par_iter().map(run).collect();
+        }
+        let (built, early) = rayon::join(
+            || self.build_deferred(),
+            || {
+                speeds
+                    .par_iter()
+                    .map(|rpm| self.try_point(*rpm))
+                    .collect::<Result<Vec<_>>>()
+            },
+        );
+        built?;
+        early?
+            .into_par_iter()
+            .zip(speeds)
+            .map(|(p, rpm)| p.map_or_else(|| self.point(*rpm), Ok))
+            .collect()
     }
 
     /// How each order was evaluated (the orders used so far, ascending; none for fixed
@@ -532,12 +608,34 @@ impl Context<'_> {
         Ok(AtSpeed { level, state })
     }
 
-    /// One speed.
-    fn point(&self, rpm: f64) -> Result<SweepPoint> {
+    /// Whether order `n` is the deferred one and not yet built.
+    fn pending(&self, n: usize) -> bool {
+        self.deferred == Some(n)
+            && self
+                .levels
+                .iter()
+                .any(|(m, slot)| *m == n && slot.get().is_none())
+    }
+
+    /// One speed; `None` when it needs the deferred decomposition, not yet built, and
+    /// `wait` is false.
+    fn point(&self, rpm: f64, wait: bool) -> Result<Option<SweepPoint>> {
         let (t_c, w) = self.periods(rpm);
+        let postponed = core::cell::Cell::new(false);
+        let at_speed = |n: usize, prev: Option<&AtSpeed>| {
+            if !wait && self.pending(n) {
+                postponed.set(true);
+                return Err(Error::invalid("sweep", "postponed"));
+            }
+            self.at_speed(n, rpm, prev)
+        };
         let nu = self.options.subharmonic;
         let (order, values, auto) = match self.options.order {
-            Order::Given(n) => (n, self.at_speed(n, rpm, None)?.outputs(w), None),
+            Order::Given(n) => match at_speed(n, None) {
+                Ok(at) => (n, at.outputs(w), None),
+                Err(_) if postponed.get() => return Ok(None),
+                Err(e) => return Err(e),
+            },
             Order::Auto {
                 tolerance,
                 max_order,
@@ -546,12 +644,17 @@ impl Context<'_> {
                 let h = natural_harmonic(k_m, self.model.m_e, t_c) * nu as f64;
                 let list = orders(h, nu, max_order);
                 let mut seen: Vec<(usize, AtSpeed)> = Vec::new();
-                let a: AutoOrder = solve_auto_with(&list, nu, tolerance, |n, _| {
-                    let at = self.at_speed(n, rpm, seen.last().map(|(_, a)| a))?;
+                let a = solve_auto_with(&list, nu, tolerance, |n, _| {
+                    let at = at_speed(n, seen.last().map(|(_, a)| a))?;
                     let s = at.estimate(w);
                     seen.push((n, at));
                     Ok(s)
-                })?;
+                });
+                let a: AutoOrder = match a {
+                    Ok(a) => a,
+                    Err(_) if postponed.get() => return Ok(None),
+                    Err(e) => return Err(e),
+                };
                 let find = |n: usize| seen.iter().find(|(m, _)| *m == n).map(|(_, a)| a);
                 let top = find(a.order)
                     .ok_or_else(|| Error::invalid("solver.order", "order not evaluated"))?
@@ -577,7 +680,7 @@ impl Context<'_> {
         let l = &self.layout;
         let series = |j: usize| l.series_at(order, &values, j);
         let pairs = if l.spec.loads { l.pairs } else { 0 };
-        Ok(SweepPoint {
+        Ok(Some(SweepPoint {
             solution: Solution {
                 speed_rpm: rpm,
                 mesh_period: t_c,
@@ -593,7 +696,7 @@ impl Context<'_> {
             },
             loads: (0..pairs).map(|i| series(1 + i)).collect(),
             friction: (0..pairs).map(|i| series(1 + pairs + i)).collect(),
-        })
+        }))
     }
 }
 

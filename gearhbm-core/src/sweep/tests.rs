@@ -232,3 +232,39 @@ fn the_plan_decomposes_the_order_the_speeds_stop_at() {
     let at = |n: usize| orders.iter().find(|o| o.order == n).unwrap();
     assert_eq!(at(32).expected_speeds, 0, "{orders:?}");
 }
+
+/// With the automatic order the plan leaves its largest decomposition (nasa-like, 72
+/// speeds over 500–6,000 rpm: N = 32, which 500 rpm passes on its way to 64 and 6,000 rpm
+/// does not reach) to `build_deferred`: before it is built, `try_point` answers the
+/// speeds that stop below it and postpones the others; once it is built every speed gets,
+/// bit for bit, what another plan of the same speeds gives.
+#[test]
+fn deferred_decomposition_postpones_only_the_speeds_that_need_it() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let options = SweepOptions {
+        harmonics: usize::MAX,
+        loads: false,
+        parallel: false,
+        route: Route::Cheapest,
+    };
+    let speeds = crate::solver::speed_grid(500.0, 6000.0, expected::SAMPLE_FROM);
+    let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
+    assert!(plan.is_deferred());
+    let (low, high) = (speeds[0], speeds[speeds.len() - 1]);
+    assert!(
+        plan.try_point(low).unwrap().is_none(),
+        "{low} rpm needs the deferred order"
+    );
+    let early = plan
+        .try_point(high)
+        .unwrap()
+        .expect("6,000 rpm stops below it");
+    assert!(plan.is_deferred());
+    plan.build_deferred().unwrap();
+    assert!(!plan.is_deferred());
+    let late = plan.try_point(low).unwrap().expect("built");
+    let reference = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
+    assert!(early == reference.point(high).unwrap());
+    assert!(late == reference.point(low).unwrap());
+    assert_eq!(plan.orders(), reference.orders());
+}
