@@ -21,6 +21,10 @@ const CHUNK: usize = 256;
 /// that for a margin. It bounds the responses held.
 const LOOKAHEAD: usize = 10;
 
+/// Chunks taken ahead at most, answered or left for later (a chunk left whole holds
+/// nothing but its slots): bounds what a long wait for the decomposition holds.
+const AHEAD_MAX: usize = 4 * LOOKAHEAD;
+
 /// One speed (rpm) and whether to wait for the deferred decomposition.
 type SolveFn<'p> = &'p (dyn Fn(f64, bool) -> Result<Option<Solved>> + Sync);
 /// The responses of a chunk's solutions by one responder.
@@ -34,7 +38,7 @@ pub(crate) struct Stages<'p, 's, T> {
     /// decomposition before it is built ([`SweepPlan::try_point`]).
     pub solve: SolveFn<'p>,
     /// The responses of a chunk's solutions, by a responder prepared for their highest
-    /// order.
+    /// order; an error is that of the first response in order that fails.
     pub respond: RespondFn<'p, T>,
 }
 
@@ -42,15 +46,23 @@ pub(crate) struct Stages<'p, 's, T> {
 enum Ahead<T> {
     /// Answered.
     Done(Vec<T>),
-    /// Some speeds wait for the deferred decomposition.
+    /// Some speeds wait for the deferred decomposition, or failed and are solved again
+    /// in order, so that the error returned is the one a serial run returns.
     Pending(Vec<Option<Solved>>),
-    /// Its error, returned when the sink reaches it.
+    /// The error of its responses, returned when the sink reaches it.
     Failed(CaseError),
+}
+
+/// The values in order, or the error of the first that failed (a parallel `collect`
+/// into a `Result` returns whichever failed first in time).
+pub(crate) fn in_order<V>(each: Vec<Result<V>>) -> Result<Vec<V>> {
+    each.into_iter().collect()
 }
 
 impl<T: Send> Stages<'_, '_, T> {
     /// Solves and answers every speed, handing the responses to `sink` in the order of
-    /// `speeds`; the first error in that order stops it.
+    /// `speeds`; the first error in that order stops it (the deferred decomposition's,
+    /// if it fails, before any).
     pub(crate) fn run(
         &self,
         speeds: &[f64],
@@ -82,18 +94,15 @@ impl<T: Send> Stages<'_, '_, T> {
                             Some(s) => Ok(s),
                             None => self.solved(rpm),
                         })
-                        .collect::<Result<Vec<_>>>()?;
-                    self.answer(solved, responders)?
+                        .collect();
+                    self.answer(in_order(solved)?, responders)?
                 }
             };
             answered.into_iter().try_for_each(&mut sink)?;
         }
         for chunk in &chunks[taken..] {
-            let solved = chunk
-                .par_iter()
-                .map(|&rpm| self.solved(rpm))
-                .collect::<Result<Vec<_>>>()?;
-            self.answer(solved, responders)?
+            let solved = chunk.par_iter().map(|&rpm| self.solved(rpm)).collect();
+            self.answer(in_order(solved)?, responders)?
                 .into_iter()
                 .try_for_each(&mut sink)?;
         }
@@ -101,7 +110,7 @@ impl<T: Send> Stages<'_, '_, T> {
     }
 
     /// Chunks from the first, while `plan`'s deferred decomposition is being built, up
-    /// to [`LOOKAHEAD`] answered ones or an error.
+    /// to [`LOOKAHEAD`] answered ones, [`AHEAD_MAX`] in all, or a failed one.
     fn ahead(
         &self,
         plan: &SweepPlan<'_>,
@@ -110,7 +119,7 @@ impl<T: Send> Stages<'_, '_, T> {
     ) -> Vec<Ahead<T>> {
         let mut out = Vec::new();
         let mut answered = 0;
-        for chunk in chunks {
+        for chunk in chunks.iter().take(AHEAD_MAX) {
             if answered == LOOKAHEAD || !plan.is_deferred() {
                 break;
             }
@@ -128,32 +137,25 @@ impl<T: Send> Stages<'_, '_, T> {
     /// One chunk ahead of the sink. Its first and last speed are tried first: where one
     /// of them waits for the deferred decomposition, most of the chunk would (the order
     /// a speed needs changes monotonically along most sweeps), so the rest is left for
-    /// later rather than half-solved now.
+    /// later rather than half-solved now. A speed that fails is left for later too.
     fn take(&self, chunk: &[f64], responders: &mut Responders<'_>) -> Ahead<T> {
         let last = chunk.len() - 1;
-        let try_at = |i: usize| (self.solve)(chunk[i], false);
-        let ends = rayon::join(
-            || try_at(0),
-            || if last > 0 { try_at(last) } else { Ok(None) },
+        let try_at = |rpm: f64| (self.solve)(rpm, false).ok().flatten();
+        let (first, end) = rayon::join(
+            || try_at(chunk[0]),
+            || if last > 0 { try_at(chunk[last]) } else { None },
         );
-        let (first, end) = match ends {
-            (Err(e), _) | (Ok(_), Err(e)) => return Ahead::Failed(e),
-            (Ok(a), Ok(b)) => (a, b),
-        };
         let waits = first.is_none() || (last > 0 && end.is_none());
         let mut solved: Vec<Option<Solved>> = Vec::with_capacity(chunk.len());
         solved.push(first);
         if waits {
             solved.extend((1..last).map(|_| None));
         } else {
-            let inner = chunk[1..last.max(1)]
+            let inner: Vec<Option<Solved>> = chunk[1..last.max(1)]
                 .par_iter()
-                .map(|&rpm| (self.solve)(rpm, false))
-                .collect::<Result<Vec<_>>>();
-            match inner {
-                Ok(v) => solved.extend(v),
-                Err(e) => return Ahead::Failed(e),
-            }
+                .map(|&rpm| try_at(rpm))
+                .collect();
+            solved.extend(inner);
         }
         if last > 0 {
             solved.push(end);

@@ -13,7 +13,7 @@ use gearhbm_core::sweep::resonance::{Resonance, resonances};
 use rayon::prelude::*;
 
 use crate::case::Case;
-use crate::chunks::Stages;
+use crate::chunks::{Stages, in_order};
 use crate::engine::Engine;
 use crate::error::{CaseError, Result};
 use crate::responders::Responders;
@@ -158,7 +158,7 @@ impl Case {
     }
 
     /// Responses at every speed, in order. For long sweeps prefer
-    /// [`Case::sweep_each`], which holds only a chunk of them at a time.
+    /// [`Case::sweep_each`], which holds only a few chunks of them at a time.
     pub fn sweep(&self, speeds: &[f64], options: &SweepOptions) -> Result<Vec<Response>> {
         let mut v = Vec::with_capacity(speeds.len());
         self.sweep_each(speeds, options, |r| {
@@ -169,9 +169,11 @@ impl Case {
     }
 
     /// Solves every speed (in parallel, chunk by chunk, by [`SweepOptions::route`]) and
-    /// hands each response to `sink` in the order of `speeds`. The first error stops the
-    /// sweep; `sink`'s own error is returned as [`CaseError::Sink`]. The result does not
-    /// depend on the number of threads (bit for bit).
+    /// hands each response to `sink` in the order of `speeds`. The first error in that
+    /// order stops the sweep; `sink`'s own error is returned as [`CaseError::Sink`]. The
+    /// result does not depend on the number of threads (bit for bit). It holds the
+    /// responses of one chunk of 256 speeds at a time, and of up to ten more while the
+    /// plan's deferred decomposition is built (docs/performance.md, "Sweeps").
     pub fn sweep_each(
         &self,
         speeds: &[f64],
@@ -223,7 +225,7 @@ impl Case {
             }
         };
         let respond = |solved: Vec<Solved>, responder: &Responder<'_>| -> Result<Vec<T>> {
-            solved
+            let each = solved
                 .into_par_iter()
                 .map(|s| {
                     let rpm = s.speed_rpm();
@@ -239,7 +241,8 @@ impl Case {
                     r.check_finite().map_err(err)?;
                     map(r).map_err(CaseError::Sink)
                 })
-                .collect()
+                .collect::<Vec<_>>();
+            in_order(each)
         };
         let stages = Stages {
             case: self,

@@ -200,14 +200,15 @@ fn fastest_route_equals_direct_route_given_order_with_stability() {
 }
 
 /// One thread or two: the same responses bit for bit (every speed's work is
-/// deterministic and independent of which speed ran first). Over 500–12,000 rpm the plan
-/// defers its largest decomposition, and with two threads the three chunks are taken
-/// while it is built: the first two wait for it at some speeds, the third (above 8,000
-/// rpm) does not and is answered before the first (seen in a debug print).
+/// deterministic and independent of which speed ran first). Over 1,500–20,000 rpm the
+/// plan defers its largest decomposition (N = 32, which the speeds below about 6,000 rpm
+/// need), and with two threads the three chunks are taken while it is built: the first
+/// waits for it, the other two (above 9,000 rpm) do not and are answered before it (seen
+/// in a debug print).
 #[test]
 fn thread_count_does_not_change_the_result() {
     let case = nasa();
-    let speeds = speed_grid(500.0, 12000.0, 600);
+    let speeds = speed_grid(1500.0, 20000.0, 600);
     let on = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

@@ -5,7 +5,7 @@ use alloc::vec::Vec;
 
 use crate::bearings::{BearingMotion, Bearings};
 use crate::contact::{ContactModel, ContactSummary};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::loads::{ContactLoads, LoadSeries};
 use crate::model::GearModel;
 use crate::series::Series;
@@ -142,7 +142,7 @@ impl<'a> Responder<'a> {
         self.model
     }
 
-    /// The largest solution order whose loads are exact.
+    /// The largest solution order whose loads it forms (a higher one is refused).
     pub fn max_order(&self) -> usize {
         self.series.max_order()
     }
@@ -160,8 +160,9 @@ impl<'a> Responder<'a> {
     /// Loads, friction and (with bearings) the one-way bearing motion of an SDOF
     /// solution, and its contact metrics (`contact`, or computed from the solution when
     /// `None`). Under the backlash law the loads are the contact forces of each state
-    /// ([`ContactLoads`]). A solution of an order above the prepared `max_order` gets
-    /// exact loads only up to the prepared harmonics (the caller sizes `max_order`).
+    /// ([`ContactLoads`]). Under the linear law a solution of an order above the
+    /// prepared `max_order`, or from a responder of [`Responder::new_to`], is refused: its
+    /// loads would miss terms of the coefficient series that were not computed.
     pub fn respond(&self, solution: Solution, contact: Option<ContactSummary>) -> Result<Response> {
         self.respond_to(solution, contact, usize::MAX)
     }
@@ -183,14 +184,8 @@ impl<'a> Responder<'a> {
             None => self.contact_summary(&solution)?,
         };
         let h = harmonics.min(solution.order);
-        if self.contact_loads.is_none() && h > self.series.harmonics() {
-            return Err(Error::invalid(
-                "harmonics",
-                alloc::format!(
-                    "{h} harmonics of the loads asked of a responder prepared for {}",
-                    self.series.harmonics()
-                ),
-            ));
+        if self.contact_loads.is_none() {
+            self.series.serves(solution.order, h)?;
         }
         let (loads, friction) = match &self.contact_loads {
             Some(cl) => cl.forces(self.model, &solution),
@@ -239,16 +234,7 @@ impl<'a> Responder<'a> {
     /// those of `δ_c` under the linear law (the 6DOF model is linear).
     pub fn respond_sixdof(&self, r: SixDofResponse) -> Result<Response> {
         let solution = r.solution();
-        if solution.order > self.series.harmonics() {
-            return Err(Error::invalid(
-                "harmonics",
-                alloc::format!(
-                    "the whole loads of order {} asked of a responder prepared for {} harmonics",
-                    solution.order,
-                    self.series.harmonics()
-                ),
-            ));
-        }
+        self.series.serves(solution.order, solution.order)?;
         let contact = ContactSummary::of(
             self.model,
             &ContactModel::Linear,
@@ -275,7 +261,8 @@ mod tests {
     use crate::hbm::{Method, SolverOptions, Variant};
 
     /// A responder prepared for `H` harmonics answers tables of up to `H` and refuses
-    /// more, rather than returning loads whose higher harmonics lack terms.
+    /// more, and one prepared for order `N` refuses a solution of a higher order, rather
+    /// than returning loads that lack terms of the coefficient series.
     #[test]
     fn a_responder_for_h_harmonics_refuses_more() {
         let model = GearModel::new(&crate::model::tests::nasa_input()).unwrap();
@@ -288,6 +275,9 @@ mod tests {
         let ok = r.respond_to(sol.clone(), None, 8).unwrap();
         assert_eq!(ok.loads[0].harmonics(), 16);
         assert!(r.respond_to(sol.clone(), None, 9).is_err());
-        assert!(r.respond(sol, None).is_err());
+        assert!(r.respond(sol.clone(), None).is_err());
+        // and a solution of an order above the prepared one, whatever the harmonics
+        let small = Responder::new(&model, None, &ContactModel::Linear, 8).unwrap();
+        assert!(small.respond_to(sol, None, 4).is_err());
     }
 }

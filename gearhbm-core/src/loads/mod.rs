@@ -12,7 +12,11 @@ use crate::series::Series;
 use crate::solution::Solution;
 
 /// Exact Fourier series of the per-pair functions that multiply `δ` in the loads,
-/// computed once per case up to the harmonics that order `max_order` needs.
+/// computed once per case up to the harmonics that solutions of order up to `max_order`
+/// need for their loads to harmonic `2H` and friction forces to `3H` (`H = max_order`
+/// from [`LoadSeries::new`], smaller from [`LoadSeries::new_to`]). Asked for a higher
+/// order or more harmonics, the products miss terms: [`LoadSeries::serves`] says whether
+/// a request is within them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LoadSeries {
     mu: f64,
@@ -117,6 +121,22 @@ impl LoadSeries {
     /// The largest solution order these series serve.
     pub fn max_order(&self) -> usize {
         self.max_order
+    }
+
+    /// Refuses a solution of order `order` whose loads are asked to harmonic `2h` and
+    /// friction to `3h` when these series were not computed far enough for it.
+    pub fn serves(&self, order: usize, h: usize) -> Result<()> {
+        if order <= self.max_order && h <= self.harmonics {
+            return Ok(());
+        }
+        Err(crate::error::Error::invalid(
+            "harmonics",
+            alloc::format!(
+                "loads of a solution of order {order} to {h} harmonics asked of series prepared for order {} and {} harmonics",
+                self.max_order,
+                self.harmonics
+            ),
+        ))
     }
 
     /// `H` of [`LoadSeries::new_to`]: the loads are exact to harmonic `2H`, the friction

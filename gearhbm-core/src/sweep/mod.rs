@@ -236,7 +236,9 @@ impl<'a> SweepPlan<'a> {
     /// Prepares a sweep of `model` with `options` (any method; Galerkin and collocation
     /// by pole–residue sums, the automatic order included; fixed and time per speed) over
     /// `speeds` (rpm): checks the options and speeds, and builds the decompositions the
-    /// speeds will use (side by side with [`SweepOptions::parallel`]).
+    /// speeds will use (side by side with [`SweepOptions::parallel`]) but the deferred one
+    /// (see [`SweepPlan`]), whose errors [`SweepPlan::build_deferred`],
+    /// [`SweepPlan::point`] and [`SweepPlan::points`] return.
     pub fn new(
         model: &'a GearModel,
         options: &SolverOptions,
@@ -316,7 +318,13 @@ impl<'a> SweepPlan<'a> {
         // the largest is the sequential part of a parallel sweep (N = 64: about 40 ms
         // against 1-10 ms for the others); with the automatic order the speeds that stop
         // below it can run meanwhile
-        if matches!(options.order, Order::Auto { .. }) && wanted.len() >= 2 {
+        // (not where most speeds need it: they would wait for it anyway, and it would
+        // not be built beside the others)
+        let at = |n: usize| ctx.levels.iter().position(|(m, _)| *m == n);
+        if matches!(options.order, Order::Auto { .. })
+            && wanted.len() >= 2
+            && at(wanted[0]).is_some_and(|i| 2 * ctx.expected[i] <= speeds.len())
+        {
             ctx.deferred = Some(wanted.remove(0));
         }
         let build = |n: &usize| ctx.level(*n).map(|_| ());
@@ -357,11 +365,7 @@ impl<'a> SweepPlan<'a> {
     /// Whether a decomposition is still to be built ([`SweepPlan::build_deferred`]).
     pub fn is_deferred(&self) -> bool {
         match &self.route {
-            PlanRoute::Orders(ctx) => ctx.deferred.is_some_and(|n| {
-                ctx.levels
-                    .iter()
-                    .any(|(m, slot)| *m == n && slot.get().is_none())
-            }),
+            PlanRoute::Orders(ctx) => ctx.deferred.is_some_and(|n| ctx.pending(n)),
             PlanRoute::PerSpeed(_) => false,
         }
     }
@@ -381,7 +385,8 @@ impl<'a> SweepPlan<'a> {
 
     /// Every speed of `speeds`, in order (in parallel with [`SweepOptions::parallel`]:
     /// the deferred decomposition on one thread while the other threads take the speeds
-    /// that do not need it).
+    /// that do not need it). An error is that of the first speed in `speeds` that fails
+    /// (after that of the deferred decomposition), as in a serial run.
     pub fn points(&self, speeds: &[f64]) -> Result<Vec<SweepPoint>> {
         let run = |rpm: &f64| self.point(*rpm);
         if !self.parallel {
@@ -390,24 +395,28 @@ impl<'a> SweepPlan<'a> {
             self.build_deferred()?;
             return speeds.iter().map(run).collect();
         }
-        if !self.is_deferred() {
-            return speeds.par_iter().map(run).collect();
-        }
-        let (built, early) = rayon::join(
-            || self.build_deferred(),
-            || {
-                speeds
-                    .par_iter()
-                    .map(|rpm| self.try_point(*rpm))
-                    .collect::<Result<Vec<_>>>()
-            },
-        );
-        built?;
-        early?
-            .into_par_iter()
-            .zip(speeds)
-            .map(|(p, rpm)| p.map_or_else(|| self.point(*rpm), Ok))
-            .collect()
+        // collected whole, so the error returned is the first in order, not whichever
+        // thread failed first
+        let each: Vec<Result<SweepPoint>> = if self.is_deferred() {
+            let (built, early) = rayon::join(
+                || self.build_deferred(),
+                || {
+                    speeds
+                        .par_iter()
+                        .map(|rpm| self.try_point(*rpm))
+                        .collect::<Vec<_>>()
+                },
+            );
+            built?;
+            early
+                .into_par_iter()
+                .zip(speeds)
+                .map(|(p, rpm)| p.transpose().unwrap_or_else(|| self.point(*rpm)))
+                .collect()
+        } else {
+            speeds.par_iter().map(run).collect()
+        };
+        each.into_iter().collect()
     }
 
     /// How each order was evaluated (the orders used so far, ascending; none for fixed
@@ -461,7 +470,9 @@ fn check_speeds(speeds: &[f64]) -> Vec<f64> {
 }
 
 impl Context<'_> {
-    /// The prepared order `n` (built on first use, by one thread).
+    /// The prepared order `n` (built on first use, by one thread; others wait). Nothing
+    /// under [`Context::build`] may use rayon: a building thread that work-stole a speed
+    /// needing the same order would wait on its own lock.
     fn level(&self, n: usize) -> Result<Arc<Level>> {
         let slot =
             self.levels.iter().find(|(m, _)| *m == n).ok_or_else(|| {
@@ -629,12 +640,13 @@ impl Context<'_> {
             }
             self.at_speed(n, rpm, prev)
         };
+        // the postponement travels as an error through the rule; here it becomes `None`
+        let settle = |e: Error| if postponed.get() { Ok(None) } else { Err(e) };
         let nu = self.options.subharmonic;
         let (order, values, auto) = match self.options.order {
             Order::Given(n) => match at_speed(n, None) {
                 Ok(at) => (n, at.outputs(w), None),
-                Err(_) if postponed.get() => return Ok(None),
-                Err(e) => return Err(e),
+                Err(e) => return settle(e),
             },
             Order::Auto {
                 tolerance,
@@ -652,8 +664,7 @@ impl Context<'_> {
                 });
                 let a: AutoOrder = match a {
                     Ok(a) => a,
-                    Err(_) if postponed.get() => return Ok(None),
-                    Err(e) => return Err(e),
+                    Err(e) => return settle(e),
                 };
                 let find = |n: usize| seen.iter().find(|(m, _)| *m == n).map(|(_, a)| a);
                 let top = find(a.order)

@@ -234,10 +234,10 @@ fn the_plan_decomposes_the_order_the_speeds_stop_at() {
 }
 
 /// With the automatic order the plan leaves its largest decomposition (nasa-like, 72
-/// speeds over 500–6,000 rpm: N = 32, which 500 rpm passes on its way to 64 and 6,000 rpm
-/// does not reach) to `build_deferred`: before it is built, `try_point` answers the
-/// speeds that stop below it and postpones the others; once it is built every speed gets,
-/// bit for bit, what another plan of the same speeds gives.
+/// speeds over 500–6,000 rpm, every order by poles: N = 64, which 500 rpm needs and
+/// 6,000 rpm does not reach) to `build_deferred`: before it is built, `try_point`
+/// answers the speeds that stop below it and postpones the others; once it is built
+/// every speed gets, bit for bit, what another plan of the same speeds gives.
 #[test]
 fn deferred_decomposition_postpones_only_the_speeds_that_need_it() {
     let model = GearModel::new(&nasa_input()).unwrap();
@@ -245,7 +245,7 @@ fn deferred_decomposition_postpones_only_the_speeds_that_need_it() {
         harmonics: usize::MAX,
         loads: false,
         parallel: false,
-        route: Route::Cheapest,
+        route: Route::Poles,
     };
     let speeds = crate::solver::speed_grid(500.0, 6000.0, expected::SAMPLE_FROM);
     let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
