@@ -268,3 +268,30 @@ fn deferred_decomposition_postpones_only_the_speeds_that_need_it() {
     assert!(late == reference.point(low).unwrap());
     assert_eq!(plan.orders(), reference.orders());
 }
+
+/// A parallel sweep returns the error of the first failing speed in the order given,
+/// as a serial run does, whichever thread failed first (here with the deferred
+/// decomposition being built beside the speeds).
+#[test]
+fn parallel_errors_come_in_the_order_of_the_speeds() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let options = SweepOptions {
+        harmonics: usize::MAX,
+        loads: false,
+        parallel: true,
+        route: Route::Poles,
+    };
+    let speeds = crate::solver::speed_grid(500.0, 6000.0, 24);
+    let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
+    assert!(plan.is_deferred());
+    let mut bad = speeds.clone();
+    bad[14] = -14.0;
+    bad[5] = -5.0;
+    bad[22] = -22.0;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let err = pool.install(|| plan.points(&bad)).unwrap_err().to_string();
+    assert!(err.contains("-5"), "{err}");
+}
