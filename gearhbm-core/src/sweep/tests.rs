@@ -14,6 +14,16 @@ fn rel(a: &Series, b: &Series) -> f64 {
         / scale
 }
 
+/// Every harmonic of `δ`, no loads.
+fn whole_dte(parallel: bool, route: Route) -> SweepOptions {
+    SweepOptions {
+        harmonics: usize::MAX,
+        loads: false,
+        parallel,
+        route,
+    }
+}
+
 /// The sweep against per-speed solves: `Solver::solve` and `LoadSeries`, truncated to `H`.
 fn compare(input: &GearInput, options: SolverOptions, speeds: &[f64], h: usize) -> f64 {
     compare_by(input, options, speeds, h, Route::Poles)
@@ -158,12 +168,7 @@ fn parallel_is_bit_identical() {
 fn full_dte_in_chunks_equals_solver() {
     let model = GearModel::new(&nasa_input()).unwrap();
     let speeds = crate::solver::speed_grid(2500.0, 9000.0, 9);
-    let options = SweepOptions {
-        harmonics: usize::MAX,
-        loads: false,
-        parallel: false,
-        route: Route::Poles,
-    };
+    let options = whole_dte(false, Route::Poles);
     let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
     let whole = plan.points(&speeds).unwrap();
     let solver = Solver::new(&model, SolverOptions::default()).unwrap();
@@ -206,12 +211,7 @@ fn too_many_load_harmonics_are_refused() {
 #[test]
 fn the_plan_decomposes_the_order_the_speeds_stop_at() {
     let model = GearModel::new(&nasa_input()).unwrap();
-    let options = SweepOptions {
-        harmonics: usize::MAX,
-        loads: false,
-        parallel: false,
-        route: Route::Cheapest,
-    };
+    let options = whole_dte(false, Route::Cheapest);
     let speeds = crate::solver::speed_grid(2000.0, 6000.0, expected::SAMPLE_FROM);
     let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
     let points = plan.points(&speeds).unwrap();
@@ -241,12 +241,7 @@ fn the_plan_decomposes_the_order_the_speeds_stop_at() {
 #[test]
 fn deferred_decomposition_postpones_only_the_speeds_that_need_it() {
     let model = GearModel::new(&nasa_input()).unwrap();
-    let options = SweepOptions {
-        harmonics: usize::MAX,
-        loads: false,
-        parallel: false,
-        route: Route::Poles,
-    };
+    let options = whole_dte(false, Route::Poles);
     let speeds = crate::solver::speed_grid(500.0, 6000.0, expected::SAMPLE_FROM);
     let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
     assert!(plan.is_deferred());
@@ -275,12 +270,7 @@ fn deferred_decomposition_postpones_only_the_speeds_that_need_it() {
 #[test]
 fn parallel_errors_come_in_the_order_of_the_speeds() {
     let model = GearModel::new(&nasa_input()).unwrap();
-    let options = SweepOptions {
-        harmonics: usize::MAX,
-        loads: false,
-        parallel: true,
-        route: Route::Poles,
-    };
+    let options = whole_dte(true, Route::Poles);
     let speeds = crate::solver::speed_grid(500.0, 6000.0, 24);
     let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
     assert!(plan.is_deferred());
