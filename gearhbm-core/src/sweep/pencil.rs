@@ -72,9 +72,15 @@ impl Functional {
         self.g0.nrows()
     }
 
-    /// The outputs at `w` for a solved `Δ` (the direct route).
+    /// The outputs at `w` for a solved `Δ` (the direct route): `c0 + w c1 + g0 Δ +
+    /// w (g1 Δ)`, two products with `Δ` rather than forming `g0 + w g1` (at `N = 256`
+    /// the whole DTE's rows are a 513 × 513 matrix, two of which were allocated and
+    /// filled per speed).
     pub fn apply(&self, w: f64, delta: &DVector<f64>) -> DVector<f64> {
-        &self.c0 + &self.c1 * w + (&self.g0 + &self.g1 * w) * delta
+        let mut out = &self.c0 + &self.c1 * w;
+        out.gemv(1.0, &self.g0, delta, 1.0);
+        out.gemv(w, &self.g1, delta, 1.0);
+        out
     }
 
     /// The rows `rows` stacked after those of `self`.
