@@ -471,6 +471,14 @@ fn power_tokens(e: i32) -> TokenStream {
 /// With a `parameter t`: `{Name}Prepared` holding `K_h = Σ_e t^e M_e` and
 /// `rhs = Σ_e t^e r_e` (the `M_e`, `r_e` computed once by `prepare`), whose per-solve
 /// work is only the scaled sum and the LU.
+/// The generated solves' LU call on `matrix` and `rhs` (`rhs` becomes `Δ`), with the
+/// runtime's own rule for the padded row width rather than a copy of it.
+fn padded_lu_call(krate: &TokenStream, dim_lit: &Literal) -> TokenStream {
+    quote! {
+        #krate::private::lu_solve_padded::<#dim_lit, { #krate::private::padded_width(#dim_lit) }>(&matrix, &mut rhs)?;
+    }
+}
+
 fn prepared_items(
     names: &Names<'_>,
     spec: &Spec,
@@ -484,8 +492,7 @@ fn prepared_items(
     let vis = &spec.vis;
     let dim = system.rhs.len();
     let dim_lit = Literal::usize_unsuffixed(dim);
-    // the runtime's own rule for the padded LU's row width, not a copy of it
-    let width = quote!({ #krate::private::padded_width(#dim_lit) });
+    let lu_call = padded_lu_call(krate, &dim_lit);
     let split_m: Vec<Vec<std::collections::BTreeMap<i32, Poly>>> = system
         .matrix
         .iter()
@@ -634,7 +641,7 @@ fn prepared_items(
                 let mut matrix = [[0.0; #dim_lit]; #dim_lit];
                 let mut rhs = [0.0; #dim_lit];
                 self.assemble(t, &mut matrix, &mut rhs);
-                #krate::private::lu_solve_padded::<#dim_lit, #width>(&matrix, &mut rhs)?;
+                #lu_call
                 ::core::result::Result::Ok(rhs)
             }
         }
@@ -663,8 +670,7 @@ pub fn generate(spec: &Spec, system: &System) -> TokenStream {
     let dim = 2 * n + 1;
     let n_lit = Literal::usize_unsuffixed(n);
     let dim_lit = Literal::usize_unsuffixed(dim);
-    // the runtime's own rule for the padded LU's row width, not a copy of it
-    let width = quote!({ #krate::private::padded_width(#dim_lit) });
+    let lu_call = padded_lu_call(krate, &dim_lit);
     let unknown = spec
         .unknown
         .as_ref()
@@ -740,7 +746,7 @@ pub fn generate(spec: &Spec, system: &System) -> TokenStream {
                     let mut matrix = [[0.0; #dim_lit]; #dim_lit];
                     let mut rhs = [0.0; #dim_lit];
                     self.assemble(&mut matrix, &mut rhs);
-                    #krate::private::lu_solve_padded::<#dim_lit, #width>(&matrix, &mut rhs)?;
+                    #lu_call
                     ::core::result::Result::Ok(rhs)
                 }
 

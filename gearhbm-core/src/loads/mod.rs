@@ -54,7 +54,8 @@ impl LoadSeries {
     /// `2H + N` and `s_i k_i`, `s_i c_i` to `3H + N` instead of `3N` and `4N`. The series
     /// of the square-root terms (the damping `c_i ∝ sqrt(k_i)`) cost as the square of
     /// their harmonics, so a table of 8 harmonics of a solution of order 256 is served
-    /// about ten times cheaper.
+    /// 10–12 times cheaper (measured on nasa-like at `N = 256`, `H = 8`, one core: 5.7 ms
+    /// against 60–71 ms).
     pub fn new_to(model: &GearModel, max_order: usize, harmonics: usize) -> Result<Self> {
         let n = max_order;
         let h = harmonics.min(max_order);

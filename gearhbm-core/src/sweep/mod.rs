@@ -307,27 +307,26 @@ impl<'a> SweepPlan<'a> {
         // the decompositions the speeds will use, built side by side (largest first, one
         // per task: the largest alone takes most of the time, and the others should not
         // queue behind it on the same thread)
-        let mut wanted: Vec<usize> = ctx
+        // (order, speeds expected to use it), largest first
+        let mut wanted: Vec<(usize, usize)> = ctx
             .levels
             .iter()
             .zip(&ctx.expected)
             .filter(|(slot, e)| **e > 0 && ctx.worth_poles(slot.0, **e))
-            .map(|(slot, _)| slot.0)
+            .map(|(slot, e)| (slot.0, *e))
+            .rev()
             .collect();
-        wanted.reverse();
         // the largest is the sequential part of a parallel sweep (N = 64: about 40 ms
         // against 1-10 ms for the others); with the automatic order the speeds that stop
-        // below it can run meanwhile
-        // (not where most speeds need it: they would wait for it anyway, and it would
-        // not be built beside the others)
-        let at = |n: usize| ctx.levels.iter().position(|(m, _)| *m == n);
+        // below it can run meanwhile (not where most speeds need it: they would wait for
+        // it anyway, and it would not be built beside the others)
         if matches!(options.order, Order::Auto { .. })
             && wanted.len() >= 2
-            && at(wanted[0]).is_some_and(|i| 2 * ctx.expected[i] <= speeds.len())
+            && 2 * wanted[0].1 <= speeds.len()
         {
-            ctx.deferred = Some(wanted.remove(0));
+            ctx.deferred = Some(wanted.remove(0).0);
         }
-        let build = |n: &usize| ctx.level(*n).map(|_| ());
+        let build = |(n, _): &(usize, usize)| ctx.level(*n).map(|_| ());
         if parallel {
             wanted.par_iter().with_max_len(1).try_for_each(build)?;
         } else {
