@@ -440,12 +440,11 @@ fn main() {
             );
         }
     }
-    {
-        // what `gearhbm continue` does by default: the automatic order with stability
-        let hbm1 = BacklashHbm::new(&model, law, 1, 1).expect("hbm");
+    // what `gearhbm continue` does by default: the automatic order with stability
+    let hbm1 = BacklashHbm::new(&model, law, 1, 1).expect("hbm");
+    let auto_branch = || {
         let mut oracle = OrbitStability::new(&hbm1);
-        let t = Instant::now();
-        let a = continue_speed_auto(
+        continue_speed_auto(
             &model,
             law,
             1,
@@ -458,11 +457,23 @@ fn main() {
             Some(&mut oracle as &mut dyn StabilityOracle),
             &mut |_| true,
         )
-        .expect("automatic order");
+        .expect("automatic order")
+    };
+    {
+        let t = Instant::now();
+        let a = auto_branch();
+        let folds: Vec<f64> = a
+            .branch
+            .folds()
+            .iter()
+            .map(|&i| a.branch.points[i].speed_rpm)
+            .collect();
         println!(
-            "-- automatic order (gearhbm continue's default, tolerance 1e-4): N = {}, {} points, converged {}, {:.1} ms (one run)",
+            "-- automatic order (gearhbm continue's default, tolerance 1e-4): N = {}, {} points, folds {} (max rel. error {:.1e}), converged {}, {:.1} ms (one run)",
             a.branch.order,
             a.branch.points.len(),
+            fold_list(&folds),
+            fold_error(&folds, &ref_folds),
             a.converged,
             t.elapsed().as_secs_f64() * 1e3
         );
@@ -476,6 +487,9 @@ fn main() {
         .configure_from_args();
     {
         let mut g = c.benchmark_group("continuation/branch");
+        g.bench_function(BenchmarkId::new("auto", "hbm_auto_1e-4"), |b| {
+            b.iter(|| black_box(auto_branch()))
+        });
         for ch in &chosen {
             let t = format!("{:.0e}", ch.target);
             if let Some((n, _)) = ch.order {

@@ -192,11 +192,16 @@ backlash = 0.0001
 damping = "contact"
 "#;
 
-/// The automatic order's per-point error estimates of a branch run on all cores; the
-/// branch and its estimate are the same bit for bit with one thread and with two.
+/// The automatic order's corrections of a branch onto higher orders run on all cores,
+/// the first ones while the continuation goes on; the branch and its estimate are the
+/// same bit for bit with one thread and with two. Over 17,000–18,000 rpm at a tolerance
+/// of 1e-6 the order-16 branch fails it (its estimate is 3.5e-6), so the branch reported
+/// is the corrected order-32 one.
 #[test]
 fn auto_order_branch_does_not_depend_on_the_thread_count() {
-    let c = backlash(&nasa(), 1.0e-4);
+    let c = backlash(&nasa(), 1.0e-4)
+        .with_all([("solver.tolerance", toml::Value::Float(1e-6))])
+        .unwrap();
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
@@ -206,6 +211,7 @@ fn auto_order_branch_does_not_depend_on_the_thread_count() {
             .unwrap()
     };
     let (one, two) = (run(1), run(2));
+    assert_eq!((one.order, two.order), (32, 32));
     assert!(one.error_estimate.is_some_and(|e| e > 0.0));
     assert_eq!(one.error_estimate, two.error_estimate);
     assert_eq!(one.points.len(), two.points.len());

@@ -89,6 +89,13 @@ impl Series {
     /// The product series, exact up to harmonic `h` for the truncated factors
     /// (`(xy)_q = Σ_n x_{q−n} y_n`).
     pub fn product(&self, other: &Series, h: usize) -> Self {
+        // both factors two-sided once (`x[k + H_x] = x_k`), so that each harmonic is a
+        // plain dot product of slices, summed in the same order as term by term
+        let two_sided = |s: &Series| -> alloc::vec::Vec<Complex64> {
+            let hs = s.harmonics() as i64;
+            (-hs..=hs).map(|k| s.complex(k)).collect()
+        };
+        let (x, y) = (two_sided(self), two_sided(other));
         let hx = self.harmonics() as i64;
         let hy = other.harmonics() as i64;
         let mut z = alloc::vec![Complex64::new(0.0, 0.0); h + 1];
@@ -96,8 +103,14 @@ impl Series {
             let q = q as i64;
             let lo = (-hy).max(q - hx);
             let hi = hy.min(q + hx);
-            for n in lo..=hi {
-                *zq += self.complex(q - n) * other.complex(n);
+            if lo > hi {
+                continue;
+            }
+            // n = lo..=hi pairs y_n with x_{q−n}, whose index falls as n rises
+            let ys = &y[(lo + hy) as usize..=(hi + hy) as usize];
+            let xs = &x[(q - hi + hx) as usize..=(q - lo + hx) as usize];
+            for (yn, xm) in ys.iter().zip(xs.iter().rev()) {
+                *zq += xm * yn;
             }
         }
         Self::from_complex(&z)

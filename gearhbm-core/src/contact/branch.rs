@@ -9,7 +9,9 @@
 use alloc::vec::Vec;
 use nalgebra::DVector;
 
+pub use super::auto_branch::{AutoBranch, continue_speed_auto};
 use super::harmonic_balance::{BacklashHbm, to_series};
+use super::lift::ESTIMATE_TOLERANCE;
 use super::stability::{VariationalCoefficients, orbit_shooting_options, orbit_stability};
 use super::{ContactModel, ContactSummary};
 use crate::continuation::{
@@ -132,9 +134,11 @@ impl ContinuationProblem for SpeedProblem<'_, '_> {
         let delta = u * self.delta_scale;
         let lin = self.hbm.linearize(self.order, t_c, &delta)?;
         let fs = 1.0 / self.force_scale;
+        let mut du = lin.jacobian;
+        du *= self.delta_scale * fs;
         Ok(Linearization {
             residual: lin.residual * fs,
-            du: lin.jacobian * (self.delta_scale * fs),
+            du,
             dlambda: lin.d_frequency * (self.frequency_scale * fs),
         })
     }
@@ -221,109 +225,11 @@ impl SpeedBranch {
 
     /// Error estimates of every point against order `2N`: the point is corrected onto the
     /// order-`2N` harmonic balance of `hbm` (whose maximum order must be at least `2N`)
-    /// along the normal hyperplane of the branch, `t · (x − x_N) = 0`, which stays regular
-    /// at the folds where a correction at fixed speed would not. `None` where that
-    /// Newton fails.
+    /// along the normal hyperplane of the branch ([`SpeedBranch::lift`]). `None` where
+    /// that Newton fails.
     pub fn error_estimates(&self, hbm: &BacklashHbm<'_>) -> Result<Vec<Option<PointError>>> {
-        let all: Vec<usize> = (0..self.points.len()).collect();
-        self.estimates_at(hbm, &all)
-    }
-
-    /// [`SpeedBranch::error_estimates`] in two batches — the folds and every eighth point,
-    /// where a branch whose order is too low shows it, then the rest — given up
-    /// (`Ok(None)`) after the first batch in which one point's estimate (its `change` or
-    /// its `speed_shift`), or its Newton, fails `tolerance`. `Some` holds every point's
-    /// estimate, each the one [`SpeedBranch::error_estimates`] gives.
-    pub fn error_estimates_below(
-        &self,
-        hbm: &BacklashHbm<'_>,
-        tolerance: f64,
-    ) -> Result<Option<Vec<Option<PointError>>>> {
-        let probe = |i: usize| self.points[i].fold || i.is_multiple_of(8);
-        let (first, rest): (Vec<usize>, Vec<usize>) =
-            (0..self.points.len()).partition(|&i| probe(i));
-        let fails = |e: &Option<PointError>| {
-            e.is_none_or(|e| {
-                e.change.max(e.speed_shift).partial_cmp(&tolerance)
-                    != Some(core::cmp::Ordering::Less)
-            })
-        };
-        let mut out = alloc::vec![None; self.points.len()];
-        for group in [first, rest] {
-            let estimates = self.estimates_at(hbm, &group)?;
-            if estimates.iter().any(fails) {
-                return Ok(None);
-            }
-            for (i, e) in group.into_iter().zip(estimates) {
-                out[i] = e;
-            }
-        }
-        Ok(Some(out))
-    }
-
-    /// The estimates of the points `indices`.
-    fn estimates_at(
-        &self,
-        hbm: &BacklashHbm<'_>,
-        indices: &[usize],
-    ) -> Result<Vec<Option<PointError>>> {
-        let n = self.order;
-        let m = 2 * n;
-        if hbm.max_order() < m || hbm.subharmonic() != self.subharmonic {
-            return Err(Error::invalid(
-                "solver.max_order",
-                alloc::format!(
-                    "the error estimate of an order-{n} branch needs a harmonic balance of order {m} with ν = {}",
-                    self.subharmonic
-                ),
-            ));
-        }
-        // Newton converges quadratically from the order-N point, and its first step is
-        // about the change being estimated (1e-6 and up of the scaled deflection): a last
-        // step below 1e-4 leaves an error of the order of its square, so the first step
-        // usually ends it. On nasa-like-backlash the worst estimate moved by 5.5e-5 of
-        // itself against a stop at 1e-7 (two steps), far inside the factor 2 below.
-        let opts = ContinuationOptions {
-            max_iterations: 12,
-            tolerance: 1e-4,
-            ..Default::default()
-        };
-        let nu = self.subharmonic;
-        let estimate = |problem: &mut SpeedProblem<'_, '_>, p: &SpeedPoint| {
-            let u = super::harmonic_balance::resize(&DVector::from_vec(p.dte.to_vec()), m)
-                / self.delta_scale;
-            let lambda = p.speed_rpm / self.rpm_scale;
-            let k = p.tangent.len() - 1;
-            let mut border = DVector::zeros(2 * m + 2);
-            border.rows_mut(0, k).copy_from(&p.tangent.rows(0, k));
-            border[2 * m + 1] = p.tangent[k];
-            let (u2, l2, _) =
-                crate::continuation::correct_on_hyperplane(problem, &u, lambda, &border, &opts)
-                    .ok()?;
-            let fine = to_series(&(u2 * self.delta_scale));
-            Some(PointError {
-                change: 2.0 * crate::hbm::auto::change_estimate(&p.dte, &fine, nu),
-                speed_shift: 2.0 * (l2 - lambda).abs() / lambda,
-            })
-        };
-        let problem = || SpeedProblem::new(hbm, m, self.delta_scale, self.rpm_scale);
-        // the points are independent, and each one's correction the same on any thread
-        #[cfg(feature = "std")]
-        {
-            use rayon::prelude::*;
-            Ok(indices
-                .par_iter()
-                .map_init(problem, |pr, &i| estimate(pr, &self.points[i]))
-                .collect())
-        }
-        #[cfg(not(feature = "std"))]
-        {
-            let mut pr = problem();
-            Ok(indices
-                .iter()
-                .map(|&i| estimate(&mut pr, &self.points[i]))
-                .collect())
-        }
+        let lifted = self.lift(hbm, 2 * self.order, None, ESTIMATE_TOLERANCE)?;
+        Ok(self.estimates_against(&lifted))
     }
 }
 
@@ -387,6 +293,25 @@ pub fn continue_speed_from(
     options: &SpeedBranchOptions,
     stability: Option<&mut dyn StabilityOracle>,
     progress: &mut dyn FnMut(&SpeedPoint) -> bool,
+) -> Result<SpeedBranch> {
+    let mut out = continue_speed_scaled(hbm, start, from_rpm, to_rpm, options, &mut |p, _| {
+        progress(p)
+    })?;
+    if let Some(oracle) = stability {
+        out.attach_stability(hbm, oracle);
+    }
+    Ok(out)
+}
+
+/// [`continue_speed_from`] without stability, `progress` also given the branch's
+/// deflection scale `δ_s` (m), which its points' tangents are in.
+pub(crate) fn continue_speed_scaled(
+    hbm: &BacklashHbm<'_>,
+    start: Option<&Series>,
+    from_rpm: f64,
+    to_rpm: f64,
+    options: &SpeedBranchOptions,
+    progress: &mut dyn FnMut(&SpeedPoint, f64) -> bool,
 ) -> Result<SpeedBranch> {
     check_speed("continue.from", from_rpm)?;
     check_speed("continue.to", to_rpm)?;
@@ -472,7 +397,7 @@ pub fn continue_speed_from(
             }
             match to_point(&shadow, p) {
                 Ok(sp) => {
-                    let go = progress(&sp);
+                    let go = progress(&sp, delta_scale);
                     seen.push(sp);
                     go
                 }
@@ -499,7 +424,7 @@ pub fn continue_speed_from(
             .map(|p| to_point(&problem, p))
             .collect::<Result<Vec<_>>>()?
     };
-    let mut out = SpeedBranch {
+    Ok(SpeedBranch {
         order: n,
         subharmonic: nu,
         points,
@@ -508,11 +433,7 @@ pub fn continue_speed_from(
         branch_point,
         delta_scale,
         rpm_scale: from_rpm,
-    };
-    if let Some(oracle) = stability {
-        out.attach_stability(hbm, oracle);
-    }
-    Ok(out)
+    })
 }
 
 impl SpeedBranch {
@@ -535,93 +456,6 @@ impl SpeedBranch {
             }
         }
         self.period_doublings = pds;
-    }
-}
-
-/// A branch at the automatic order with its per-point error estimates.
-#[derive(Clone, Debug, PartialEq)]
-pub struct AutoBranch {
-    /// The branch at the order used.
-    pub branch: SpeedBranch,
-    /// Per point: the estimate against twice the order (see
-    /// [`SpeedBranch::error_estimates`]).
-    pub estimates: Vec<Option<PointError>>,
-    /// Whether every estimate (its `change` and its `speed_shift`) is below the
-    /// tolerance; `false` when the maximum order was reached first.
-    pub converged: bool,
-}
-
-/// [`continue_speed_from`] at the automatic order: the branch at `N = 16, 32, …` (while
-/// `2N ≤ max_order`) until every point's [`PointError`] against order `2N` — both the
-/// change of the mesh orders 0..4 relative to `|δ₁|` and the relative speed shift, which
-/// is the fold-speed error at a fold — is below `tolerance`. Stability (when asked for)
-/// is computed for the accepted branch only; `progress` sees the points of every pass.
-/// A pass below the last order stops estimating after the first batch of points with a
-/// failing estimate ([`SpeedBranch::error_estimates_below`]); the accepted pass has
-/// every point's estimate.
-#[allow(clippy::too_many_arguments)]
-pub fn continue_speed_auto(
-    model: &crate::model::GearModel,
-    law: crate::contact::Backlash,
-    nu: usize,
-    start: Option<&Series>,
-    from_rpm: f64,
-    to_rpm: f64,
-    tolerance: f64,
-    max_order: usize,
-    options: &SpeedBranchOptions,
-    stability: Option<&mut dyn StabilityOracle>,
-    progress: &mut dyn FnMut(&SpeedPoint) -> bool,
-) -> Result<AutoBranch> {
-    if !(tolerance.is_finite() && tolerance > 0.0) {
-        return Err(Error::invalid(
-            "solver.tolerance",
-            "must be a positive finite number",
-        ));
-    }
-    if max_order < 32 {
-        return Err(Error::invalid(
-            "solver.max_order",
-            "the automatic order of a branch compares N = 16 with 32: at least 32",
-        ));
-    }
-    let mut n = 16;
-    loop {
-        let hbm = BacklashHbm::new(model, law, n, nu)?;
-        let fine = BacklashHbm::new(model, law, 2 * n, nu)?;
-        let opts = SpeedBranchOptions {
-            order: n,
-            ..options.clone()
-        };
-        let mut branch = continue_speed_from(&hbm, start, from_rpm, to_rpm, &opts, None, progress)?;
-        let last = 4 * n > max_order;
-        // a failing pass need not correct all its points at twice the order, most of
-        // its cost; the last pass reports its worst estimate, so it needs them all
-        let estimates = if last {
-            Some(branch.error_estimates(&fine)?)
-        } else {
-            branch.error_estimates_below(&fine, tolerance)?
-        };
-        let Some(estimates) = estimates else {
-            n *= 2;
-            continue;
-        };
-        let worst = estimates
-            .iter()
-            .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
-            .fold(0.0, f64::max);
-        let converged = worst < tolerance;
-        if converged || last {
-            if let Some(oracle) = stability {
-                branch.attach_stability(&hbm, oracle);
-            }
-            return Ok(AutoBranch {
-                branch,
-                estimates,
-                converged,
-            });
-        }
-        n *= 2;
     }
 }
 

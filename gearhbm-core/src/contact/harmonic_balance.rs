@@ -259,7 +259,8 @@ impl<'a> BacklashHbm<'a> {
                 psi[0] = 1.0;
                 cj.ger(coef, &psi, &phi, 1.0);
             }
-            jac += cj * theta;
+            // in place: K_h of order 64 is 129 × 129
+            jac.zip_apply(&cj, |a, b| *a += theta * b);
             damping_rate += DVector::from_vec(gamma_rate.to_vec()) * theta;
             residual += &dtheta * theta;
             extra_rate *= theta;

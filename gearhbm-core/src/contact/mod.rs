@@ -28,12 +28,15 @@
 //! deflection's switching instants and minimum, [`correction`] the harmonics of the
 //! contact force, [`harmonic_balance`] the nonlinear Galerkin residual, Jacobian and
 //! Newton, [`solve`] one speed (Newton, homotopy, automatic order), [`stability`] the
-//! Floquet multipliers along an orbit, [`branch`] the continuation in speed.
+//! Floquet multipliers along an orbit, [`branch`] the continuation in speed, [`lift`] a branch corrected onto a higher
+//! order point by point, [`auto_branch`] the automatic order of a branch.
 
+pub mod auto_branch;
 pub mod branch;
 pub mod correction;
 pub mod deflection;
 pub mod harmonic_balance;
+pub mod lift;
 pub mod solve;
 pub mod stability;
 pub mod summary;

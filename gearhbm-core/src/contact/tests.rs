@@ -258,12 +258,14 @@ fn period_doubling_of_the_parametric_instability() {
     assert!(b.period_doublings[0].speed_rpm > 30000.0 && b.period_doublings[1].speed_rpm < 33000.0);
 }
 
-/// The early-ending estimate of an automatic-order pass: with a tolerance above every
-/// point's estimate it returns all of them, equal to the full estimate's; with one below
-/// the largest it gives up.
+/// A branch carried to twice its order point by point: each corrected point solves the
+/// order-16 harmonic balance (Newton at its fixed speed from it moves it by round-off
+/// only), the estimates from a loose correction are those of a tight one to far inside
+/// their factor 2, and the points are on their hyperplanes.
 #[test]
-fn estimates_below_a_tolerance_end_at_the_first_failure() {
+fn lifted_points_are_the_higher_orders_solutions() {
     use super::branch::*;
+    use super::lift::{ESTIMATE_TOLERANCE, POINT_TOLERANCE};
     let m = nasa();
     let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
     let hbm = BacklashHbm::new(&m, law, 8, 1).unwrap();
@@ -273,19 +275,34 @@ fn estimates_below_a_tolerance_end_at_the_first_failure() {
         ..SpeedBranchOptions::default()
     };
     let b = continue_speed(&hbm, 17000.0, 18000.0, &opts, None, &mut |_| true).unwrap();
-    let all = b.error_estimates(&fine).unwrap();
-    let worst = all
-        .iter()
-        .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
-        .fold(0.0, f64::max);
-    assert!(
-        worst.is_finite() && worst > 0.0 && all.len() > 8,
-        "{worst} {}",
-        all.len()
-    );
-    assert_eq!(
-        b.error_estimates_below(&fine, 2.0 * worst).unwrap(),
-        Some(all)
-    );
-    assert_eq!(b.error_estimates_below(&fine, 0.5 * worst).unwrap(), None);
+    assert!(b.points.len() > 8, "{}", b.points.len());
+    let loose = b.lift(&fine, 16, None, ESTIMATE_TOLERANCE).unwrap();
+    let tight = b.lift(&fine, 16, None, POINT_TOLERANCE).unwrap();
+    let lifted = b.with_lifted(&fine, 16, &tight).unwrap().unwrap();
+    assert_eq!(lifted.order, 16);
+    let (el, et) = (b.estimates_against(&loose), b.estimates_against(&tight));
+    for (i, p) in lifted.points.iter().enumerate() {
+        let (l, t) = (el[i].unwrap(), et[i].unwrap());
+        assert!(
+            t.change > 0.0 && (l.change - t.change).abs() < 1e-3 * t.change,
+            "{i}: {l:?} {t:?}"
+        );
+        // the continuation converges its points to 1e-10 relative; so does the lift
+        let s = fine
+            .solve_from(16, p.mesh_period, &DVector::from_vec(p.dte.to_vec()))
+            .unwrap();
+        let moved = (&s.delta - DVector::from_vec(p.dte.to_vec())).amax() / s.delta.amax();
+        assert!(moved < 1e-9, "{i}: moved by {moved:e}");
+        let q = &b.points[i];
+        let mut x = DVector::from_vec(p.dte.to_vec()) / b.delta_scale;
+        let x0 =
+            super::harmonic_balance::resize(&DVector::from_vec(q.dte.to_vec()), 16) / b.delta_scale;
+        x -= x0;
+        let k = q.tangent.len() - 1;
+        let along = q.tangent.rows(0, k).dot(&x.rows(0, k))
+            + q.tangent[k] * (p.speed_rpm - q.speed_rpm) / b.rpm_scale;
+        assert!(along.abs() < 1e-12, "{i}: off the hyperplane by {along:e}");
+    }
+    // an order the harmonic balance lacks is refused
+    assert!(b.lift(&fine, 32, None, POINT_TOLERANCE).is_err());
 }

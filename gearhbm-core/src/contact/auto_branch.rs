@@ -1,0 +1,240 @@
+//! The automatic order of a continued branch (docs/contact.md, "Continuation"): the
+//! order doubles from 16 until every point's error estimate against twice the order is
+//! below the tolerance.
+//!
+//! Only the first order is continued by arclength (serial, the branch's adaptive
+//! steps, folds and end). Each higher order is that branch carried up point by point
+//! ([`SpeedBranch::lift`], all cores): the corrections onto order `2N` that estimate the
+//! error of the order-`N` branch are, refined by one more Newton step, the order-`2N`
+//! branch whose own estimate comes from order `4N`. Where a correction fails, the next
+//! order is continued afresh instead.
+
+use super::Backlash;
+use nalgebra::DVector;
+
+use super::branch::{
+    PointError, SpeedBranch, SpeedBranchOptions, SpeedPoint, SpeedProblem, StabilityOracle,
+    continue_speed_from, continue_speed_scaled,
+};
+use super::harmonic_balance::{BacklashHbm, resize};
+use super::lift::{ESTIMATE_TOLERANCE, Lifted, POINT_TOLERANCE, lift_point};
+use crate::error::{Error, Result};
+use crate::model::GearModel;
+use crate::series::Series;
+use alloc::vec::Vec;
+
+/// The first order of the automatic order.
+pub const FIRST_ORDER: usize = 16;
+
+/// A branch at the automatic order with its per-point error estimates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AutoBranch {
+    /// The branch at the order used.
+    pub branch: SpeedBranch,
+    /// Per point: the estimate against twice the order (see [`PointError`]).
+    pub estimates: Vec<Option<PointError>>,
+    /// Whether every estimate (its `change` and its `speed_shift`) is below the
+    /// tolerance; `false` when the maximum order was reached first.
+    pub converged: bool,
+}
+
+/// The largest of every point's `change` and `speed_shift` (infinite where a point has
+/// no estimate).
+fn worst(estimates: &[Option<PointError>]) -> f64 {
+    estimates
+        .iter()
+        .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
+        .fold(0.0, f64::max)
+}
+
+/// [`continue_speed_from`] at the automatic order: the branch at `N = 16, 32, …` (while
+/// `2N ≤ max_order`) until every point's [`PointError`] against order `2N` — both the
+/// change of the mesh orders 0..4 relative to `|δ₁|` and the relative speed shift, which
+/// is the fold-speed error at a fold — is below `tolerance`. The order-16 branch is
+/// continued; each higher one is the previous one's points corrected onto it (module
+/// documentation). Stability (when asked for) is computed for the accepted branch only;
+/// `progress` sees the points of every continued branch.
+#[allow(clippy::too_many_arguments)]
+pub fn continue_speed_auto(
+    model: &GearModel,
+    law: Backlash,
+    nu: usize,
+    start: Option<&Series>,
+    from_rpm: f64,
+    to_rpm: f64,
+    tolerance: f64,
+    max_order: usize,
+    options: &SpeedBranchOptions,
+    stability: Option<&mut dyn StabilityOracle>,
+    progress: &mut dyn FnMut(&SpeedPoint) -> bool,
+) -> Result<AutoBranch> {
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(Error::invalid(
+            "solver.tolerance",
+            "must be a positive finite number",
+        ));
+    }
+    if max_order < 2 * FIRST_ORDER {
+        return Err(Error::invalid(
+            "solver.max_order",
+            "the automatic order of a branch compares N = 16 with 32: at least 32",
+        ));
+    }
+    let opts_at = |n: usize| SpeedBranchOptions {
+        order: n,
+        ..options.clone()
+    };
+    let mut n = FIRST_ORDER;
+    let mut hbm = BacklashHbm::new(model, law, n, nu)?;
+    let mut fine = BacklashHbm::new(model, law, 2 * n, nu)?;
+    // the first order's branch, its points corrected onto twice the order (tight:
+    // they are that order's branch unless the first one is accepted) as they come
+    let mut lifted_tight = true;
+    let (mut branch, mut lifted) =
+        continue_and_lift(&hbm, &fine, start, from_rpm, to_rpm, &opts_at(n), progress)?;
+    loop {
+        let m = 2 * n;
+        let estimates = branch.estimates_against(&lifted);
+        let worst = worst(&estimates);
+        let converged = worst < tolerance;
+        // the last pass reports its branch whatever its estimate
+        if converged || 4 * n > max_order {
+            if let Some(oracle) = stability {
+                branch.attach_stability(&hbm, oracle);
+            }
+            return Ok(AutoBranch {
+                branch,
+                estimates,
+                converged,
+            });
+        }
+        // the corrections onto order m are that order's branch (refined unless they
+        // already are), whose estimate is against 2m
+        let refined = if !lifted.iter().all(Option::is_some) {
+            None
+        } else if lifted_tight {
+            branch.with_lifted(&fine, m, &lifted)?
+        } else {
+            let from: Vec<_> = lifted.into_iter().flatten().collect();
+            let refined = branch.lift(&fine, m, Some(&from), POINT_TOLERANCE)?;
+            branch.with_lifted(&fine, m, &refined)?
+        };
+        branch = match refined {
+            Some(b) => b,
+            None => {
+                continue_speed_from(&fine, start, from_rpm, to_rpm, &opts_at(m), None, progress)?
+            }
+        };
+        hbm = fine;
+        n = m;
+        fine = BacklashHbm::new(model, law, 2 * n, nu)?;
+        lifted = branch.lift(&fine, 2 * n, None, ESTIMATE_TOLERANCE)?;
+        lifted_tight = false;
+    }
+}
+
+/// The branch at order `n` by [`continue_speed_scaled`] from `hbm`, and each of its
+/// points corrected onto order `2n` of `fine` to [`POINT_TOLERANCE`]. With `std`, each
+/// point's correction is started on the pool while the (serial) continuation goes on;
+/// each is the same whichever thread runs it.
+fn continue_and_lift(
+    hbm: &BacklashHbm<'_>,
+    fine: &BacklashHbm<'_>,
+    start: Option<&Series>,
+    from_rpm: f64,
+    to_rpm: f64,
+    options: &SpeedBranchOptions,
+    progress: &mut dyn FnMut(&SpeedPoint) -> bool,
+) -> Result<(SpeedBranch, Vec<Option<Lifted>>)> {
+    let m = 2 * options.order;
+    #[cfg(feature = "std")]
+    {
+        use std::sync::Mutex;
+        // (speed, deflection) of the point each correction came from, to match them to
+        // the branch's points
+        let early: Mutex<Vec<(f64, Series, Option<Lifted>)>> = Mutex::new(Vec::new());
+        let branch = rayon::in_place_scope(|s| {
+            continue_speed_scaled(hbm, start, from_rpm, to_rpm, options, &mut |p, ds| {
+                let u = resize(&DVector::from_vec(p.dte.to_vec()), m) / ds;
+                let lambda = p.speed_rpm / from_rpm;
+                let (tangent, rpm, dte) = (p.tangent.clone(), p.speed_rpm, p.dte.clone());
+                let early = &early;
+                s.spawn(move |_| {
+                    let mut problem = SpeedProblem::new(fine, m, ds, from_rpm);
+                    let l = lift_point(&mut problem, &u, lambda, &tangent, POINT_TOLERANCE);
+                    if let Ok(mut e) = early.lock() {
+                        e.push((rpm, dte, l));
+                    }
+                });
+                progress(p)
+            })
+        })?;
+        let mut early = early.into_inner().unwrap_or_default();
+        // the tasks finish in any order; the branch's points are in order
+        let mut lifted = Vec::with_capacity(branch.points.len());
+        let mut missing = false;
+        for p in &branch.points {
+            let at = early
+                .iter()
+                .position(|(rpm, dte, _)| *rpm == p.speed_rpm && *dte == p.dte);
+            match at {
+                Some(k) => lifted.push(early.swap_remove(k).2),
+                None => {
+                    missing = true;
+                    break;
+                }
+            }
+        }
+        if missing {
+            lifted = branch.lift(fine, m, None, POINT_TOLERANCE)?;
+        }
+        Ok((branch, lifted))
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        let branch = continue_speed_scaled(hbm, start, from_rpm, to_rpm, options, &mut |p, _| {
+            progress(p)
+        })?;
+        let lifted = branch.lift(fine, m, None, POINT_TOLERANCE)?;
+        Ok((branch, lifted))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::ContactDamping;
+
+    /// The corrections started while the continuation runs are those of the branch's
+    /// points corrected afterwards, bit for bit, with one thread or two.
+    #[test]
+    fn corrections_during_the_continuation_are_those_after_it() {
+        let m = crate::contact::tests::nasa();
+        let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+        let hbm = BacklashHbm::new(&m, law, 8, 1).unwrap();
+        let fine = BacklashHbm::new(&m, law, 16, 1).unwrap();
+        let opts = SpeedBranchOptions {
+            order: 8,
+            ..SpeedBranchOptions::default()
+        };
+        let mut seen = 0;
+        let run = |threads: usize, seen: &mut usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                continue_and_lift(&hbm, &fine, None, 17000.0, 18000.0, &opts, &mut |_| {
+                    *seen += 1;
+                    true
+                })
+                .unwrap()
+            })
+        };
+        let (b, lifted) = run(2, &mut seen);
+        assert_eq!(seen, b.points.len());
+        assert!(lifted.iter().all(Option::is_some));
+        assert_eq!(lifted, b.lift(&fine, 16, None, POINT_TOLERANCE).unwrap());
+        assert_eq!(run(1, &mut seen), (b, lifted));
+    }
+}
