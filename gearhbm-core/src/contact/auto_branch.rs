@@ -10,14 +10,12 @@
 //! order is continued afresh instead.
 
 use super::Backlash;
-use nalgebra::DVector;
-
 use super::branch::{
-    PointError, SpeedBranch, SpeedBranchOptions, SpeedPoint, SpeedProblem, StabilityOracle,
-    continue_speed_from, continue_speed_scaled,
+    PointError, SpeedBranch, SpeedBranchOptions, SpeedPoint, StabilityOracle, continue_speed_from,
+    continue_speed_scaled,
 };
-use super::harmonic_balance::{BacklashHbm, resize};
-use super::lift::{ESTIMATE_TOLERANCE, Lifted, POINT_TOLERANCE, lift_point};
+use super::harmonic_balance::BacklashHbm;
+use super::lift::{ESTIMATE_TOLERANCE, Lifted, POINT_TOLERANCE};
 use crate::error::{Error, Result};
 use crate::model::GearModel;
 use crate::series::Series;
@@ -149,6 +147,10 @@ fn continue_and_lift(
     let m = 2 * options.order;
     #[cfg(feature = "std")]
     {
+        use super::branch::SpeedProblem;
+        use super::harmonic_balance::resize;
+        use super::lift::lift_point;
+        use nalgebra::DVector;
         use std::sync::Mutex;
         // (speed, deflection) of the point each correction came from, to match them to
         // the branch's points

@@ -33,6 +33,15 @@ const BRANCH_POINT_TOLERANCE: f64 = 1e-7;
 pub trait StabilityOracle {
     /// The stability of the orbit `dte` (harmonics of the period `ν t_c`) at `rpm`.
     fn stability(&mut self, dte: &Series, nu: usize, rpm: f64) -> Result<Stability>;
+
+    /// The stabilities of the orbits `(dte, rpm)`, each as [`StabilityOracle::stability`]
+    /// gives it; one after the other unless the oracle can do better.
+    fn stabilities(&mut self, orbits: &[(&Series, f64)], nu: usize) -> Vec<Result<Stability>> {
+        orbits
+            .iter()
+            .map(|&(dte, rpm)| self.stability(dte, nu, rpm))
+            .collect()
+    }
 }
 
 impl<F: FnMut(&Series, usize, f64) -> Result<Stability>> StabilityOracle for F {
@@ -61,8 +70,8 @@ impl<'h, 'a> OrbitStability<'h, 'a> {
     }
 }
 
-impl StabilityOracle for OrbitStability<'_, '_> {
-    fn stability(&mut self, dte: &Series, nu: usize, rpm: f64) -> Result<Stability> {
+impl OrbitStability<'_, '_> {
+    fn of(&self, dte: &Series, nu: usize, rpm: f64) -> Result<Stability> {
         let m = self.hbm.model();
         orbit_stability(
             m,
@@ -73,6 +82,33 @@ impl StabilityOracle for OrbitStability<'_, '_> {
             m.mesh_period_rpm(rpm),
             &self.shooting,
         )
+    }
+}
+
+impl StabilityOracle for OrbitStability<'_, '_> {
+    fn stability(&mut self, dte: &Series, nu: usize, rpm: f64) -> Result<Stability> {
+        self.of(dte, nu, rpm)
+    }
+
+    /// On all cores with feature `std` (each orbit's multipliers are the same on any
+    /// thread).
+    fn stabilities(&mut self, orbits: &[(&Series, f64)], nu: usize) -> Vec<Result<Stability>> {
+        #[cfg(feature = "std")]
+        {
+            use rayon::prelude::*;
+            let this = &*self;
+            orbits
+                .par_iter()
+                .map(|&(dte, rpm)| this.of(dte, nu, rpm))
+                .collect()
+        }
+        #[cfg(not(feature = "std"))]
+        {
+            orbits
+                .iter()
+                .map(|&(dte, rpm)| self.of(dte, nu, rpm))
+                .collect()
+        }
     }
 }
 
@@ -442,8 +478,11 @@ impl SpeedBranch {
     /// with `hbm` (of this branch's order and `ν`).
     pub fn attach_stability(&mut self, hbm: &BacklashHbm<'_>, oracle: &mut dyn StabilityOracle) {
         let nu = self.subharmonic;
-        for p in &mut self.points {
-            p.stability = oracle.stability(&p.dte, nu, p.speed_rpm).ok();
+        let orbits: Vec<(&Series, f64)> =
+            self.points.iter().map(|p| (&p.dte, p.speed_rpm)).collect();
+        let found = oracle.stabilities(&orbits, nu);
+        for (p, s) in self.points.iter_mut().zip(found) {
+            p.stability = s.ok();
         }
         let mut pds = crossings(&self.points, -1.0);
         for pd in &mut pds {
