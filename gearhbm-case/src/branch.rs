@@ -6,7 +6,7 @@
 use gearhbm_core::contact::ContactModel;
 use gearhbm_core::contact::ContactSummary;
 use gearhbm_core::contact::branch::{
-    OrbitStability, SpeedBranch, SpeedBranchOptions, continue_speed, continue_speed_auto,
+    OrbitStability, SpeedBranch, SpeedBranchOptions, continue_speed_auto, continue_speed_from,
 };
 use gearhbm_core::contact::harmonic_balance::BacklashHbm;
 use gearhbm_core::contact::shooting::{OrbitGuess, ShootingContinuationOptions, SpecialPointKind};
@@ -16,7 +16,7 @@ use gearhbm_core::series::Series;
 use gearhbm_core::solution::Stability;
 
 use crate::case::Case;
-use crate::engine::{orbit_solution, reference};
+use crate::engine::{orbit_solution, reference, reference_orbit};
 use crate::error::{CaseError, Result};
 
 /// One point of a branch.
@@ -109,23 +109,23 @@ impl Case {
                     |p: &gearhbm_core::contact::branch::SpeedPoint| progress(fraction(p.speed_rpm));
                 let oracle_hbm = BacklashHbm::new(self.model(), law, 1, nu).map_err(err)?;
                 let mut oracle = OrbitStability::new(&oracle_hbm);
-                let (branch, estimate) = match o.order {
+                let mut run = |start: Option<&Series>| match o.order {
                     Order::Given(n) => {
-                        let hbm = BacklashHbm::new(self.model(), law, n, nu).map_err(err)?;
+                        let hbm = BacklashHbm::new(self.model(), law, n, nu)?;
                         let opts = SpeedBranchOptions {
                             order: n,
                             ..SpeedBranchOptions::default()
                         };
-                        let b = continue_speed(
+                        let b = continue_speed_from(
                             &hbm,
+                            start,
                             from_rpm,
                             to_rpm,
                             &opts,
                             Some(&mut oracle),
                             &mut step,
-                        )
-                        .map_err(err)?;
-                        (b, None)
+                        )?;
+                        Ok((b, None))
                     }
                     Order::Auto {
                         tolerance,
@@ -135,7 +135,7 @@ impl Case {
                             self.model(),
                             law,
                             nu,
-                            None,
+                            start,
                             from_rpm,
                             to_rpm,
                             tolerance,
@@ -143,15 +143,26 @@ impl Case {
                             &SpeedBranchOptions::default(),
                             Some(&mut oracle),
                             &mut step,
-                        )
-                        .map_err(err)?;
+                        )?;
                         let worst = a
                             .estimates
                             .iter()
                             .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
                             .fold(0.0, f64::max);
-                        (a.branch, Some((worst, a.converged)))
+                        Ok((a.branch, Some((worst, a.converged))))
                     }
+                };
+                // Newton from the linear solution fails where the start speed lies in the
+                // range the resonance leans over; the single-speed solver's homotopy and
+                // transient start then give the orbit to continue from
+                let (branch, estimate) = match run(None) {
+                    Err(e @ Error::Convergence { .. }) => {
+                        let Ok((start, _)) = self.engine()?.solve(from_rpm, false) else {
+                            return Err(err(e));
+                        };
+                        run(Some(&start.dte)).map_err(err)?
+                    }
+                    other => other.map_err(err)?,
                 };
                 Ok(hbm_branch(branch, to_rpm, estimate))
             }
@@ -167,11 +178,22 @@ impl Case {
                     periods: nu,
                     ..ShootingContinuationOptions::default()
                 };
-                let b = r
-                    .continuation(from_rpm, to_rpm, &OrbitGuess::Linear, &opts, &mut |rpm| {
+                let mut run = |guess: &OrbitGuess| {
+                    r.continuation(from_rpm, to_rpm, guess, &opts, &mut |rpm| {
                         progress(fraction(rpm))
                     })
-                    .map_err(err)?;
+                };
+                // as for the harmonic balance: where Newton from the linear state fails at
+                // the start, the orbit the motion settles on
+                let b = match run(&OrbitGuess::Linear) {
+                    Err(e @ Error::Time(_) | e @ Error::Convergence { .. }) => {
+                        let Ok(orbit) = reference_orbit(&r, from_rpm, nu) else {
+                            return Err(err(e));
+                        };
+                        run(&OrbitGuess::State(orbit.x0)).map_err(err)?
+                    }
+                    other => other.map_err(err)?,
+                };
                 let points: Vec<BranchPoint> = b
                     .points
                     .iter()

@@ -101,7 +101,7 @@ impl<'a> Engine<'a> {
 /// near a fold or inside the range where the resonance leans over, the linear state is
 /// far from every orbit — the stable orbit the motion from that state settles on
 /// ([`BacklashReference::settle`], at most [`MAX_SETTLE_CYCLES`] mesh cycles).
-fn reference_orbit(
+pub(crate) fn reference_orbit(
     reference: &BacklashReference<'_>,
     rpm: f64,
     subharmonic: usize,

@@ -212,6 +212,11 @@ fn auto_order_branch_does_not_depend_on_the_thread_count() {
     };
     let (one, two) = (run(1), run(2));
     assert_eq!((one.order, two.order), (32, 32));
+    // the corrected branch still starts and ends at the speeds asked for
+    assert!(one.complete);
+    assert_eq!(one.points[0].speed_rpm, 17_000.0);
+    let end = one.points.last().unwrap().speed_rpm;
+    assert!((end - 18_000.0).abs() <= 1e-9 * 18_000.0, "{end}");
     assert!(one.error_estimate.is_some_and(|e| e > 0.0));
     assert_eq!(one.error_estimate, two.error_estimate);
     assert_eq!(one.points.len(), two.points.len());
@@ -273,4 +278,28 @@ fn fold_speeds_of_both_methods_agree() {
         assert!((a - b).abs() <= 1e-3 * b, "{a} vs {b}");
     }
     assert_eq!(hbm.converged, Some(true));
+}
+
+/// At 14,000 rpm on nasa-like with 0.1 mm of backlash (inside the range the resonance
+/// leans over) Newton from the linear solution does not converge; the branch then starts
+/// from the orbit the single-speed solver reaches (its homotopy; for shooting, the orbit
+/// the motion settles on), by both methods, instead of failing.
+#[test]
+fn continuation_starts_where_newton_from_the_linear_solution_fails() {
+    use gearhbm_core::contact::harmonic_balance::BacklashHbm;
+    let c = backlash(&nasa(), 1.0e-4);
+    let ContactModel::Backlash(law) = *c.contact() else {
+        panic!("backlash case");
+    };
+    let hbm = BacklashHbm::new(c.model(), law, 16, 1).unwrap();
+    assert!(hbm.solve(16, c.model().mesh_period_rpm(14_000.0)).is_err());
+    let at = c.solve(14_000.0).unwrap();
+    for case in [c.clone(), with_order(&c, Method::Time, 8)] {
+        let b = case
+            .continue_branch(14_000.0, 14_600.0, &mut |_| true)
+            .unwrap();
+        assert!(b.complete, "{:?}: {} points", b.method, b.points.len());
+        assert_eq!(b.points[0].speed_rpm, 14_000.0);
+        assert_orders_agree(&b.points[0].dte, &at.solution.dte);
+    }
 }

@@ -31,7 +31,7 @@ pub struct ContinueArgs {
     /// Case file (TOML) with [contact] model = "backlash".
     pub case: PathBuf,
     /// Start speed, rpm: the branch starts at the solution reached there from the linear
-    /// one.
+    /// one (where Newton from it fails, at the orbit `solve` reports there).
     #[arg(long, allow_negative_numbers = true)]
     pub from: f64,
     /// End speed, rpm: the branch ends when the speed reaches it (it may pass beyond

@@ -5,9 +5,9 @@
 //! Only the first order is continued by arclength (serial, the branch's adaptive
 //! steps, folds and end). Each higher order is that branch carried up point by point
 //! ([`SpeedBranch::lift`], all cores): the corrections onto order `2N` that estimate the
-//! error of the order-`N` branch are, refined by one more Newton step, the order-`2N`
-//! branch whose own estimate comes from order `4N`. Where a correction fails, the next
-//! order is continued afresh instead.
+//! error of the order-`N` branch are, converged further (at the first order they are
+//! converged from the start), the order-`2N` branch whose own estimate comes from order
+//! `4N`. Where a correction fails, the next order is continued afresh instead.
 
 use super::Backlash;
 use super::branch::{
@@ -92,7 +92,7 @@ pub fn continue_speed_auto(
         continue_and_lift(&hbm, &fine, start, from_rpm, to_rpm, &opts_at(n), progress)?;
     loop {
         let m = 2 * n;
-        let estimates = branch.estimates_against(&lifted);
+        let estimates = branch.estimates_against(&lifted)?;
         let worst = worst(&estimates);
         let converged = worst < tolerance;
         // the last pass reports its branch whatever its estimate
@@ -132,9 +132,11 @@ pub fn continue_speed_auto(
 }
 
 /// The branch at order `n` by [`continue_speed_scaled`] from `hbm`, and each of its
-/// points corrected onto order `2n` of `fine` to [`POINT_TOLERANCE`]. With `std`, each
-/// point's correction is started on the pool while the (serial) continuation goes on;
-/// each is the same whichever thread runs it.
+/// points corrected onto order `2n` of `fine` to [`POINT_TOLERANCE`], as
+/// [`SpeedBranch::lift`] does it. With `std`, each point's correction is started on the
+/// pool as soon as the (serial) continuation accepts the point; the end's, which is on a
+/// fixed speed only if the branch ends on a speed bound, and any point `progress` did not
+/// see, are done afterwards. Each is the same whichever thread runs it.
 fn continue_and_lift(
     hbm: &BacklashHbm<'_>,
     fine: &BacklashHbm<'_>,
@@ -149,21 +151,28 @@ fn continue_and_lift(
     {
         use super::branch::SpeedProblem;
         use super::harmonic_balance::resize;
-        use super::lift::lift_point;
+        use super::lift::{Plane, lift_point};
         use nalgebra::DVector;
         use std::sync::Mutex;
         // (speed, deflection) of the point each correction came from, to match them to
         // the branch's points
         let early: Mutex<Vec<(f64, Series, Option<Lifted>)>> = Mutex::new(Vec::new());
+        let mut seen = 0usize;
         let branch = rayon::in_place_scope(|s| {
             continue_speed_scaled(hbm, start, from_rpm, to_rpm, options, &mut |p, ds| {
+                // the branch's speed scale is its start speed
                 let u = resize(&DVector::from_vec(p.dte.to_vec()), m) / ds;
                 let lambda = p.speed_rpm / from_rpm;
-                let (tangent, rpm, dte) = (p.tangent.clone(), p.speed_rpm, p.dte.clone());
+                // the first point seen is the start (a point whose metrics fail ends the
+                // continuation with an error), corrected at its fixed speed
+                let tangent = (seen > 0).then(|| p.tangent.clone());
+                seen += 1;
+                let (rpm, dte) = (p.speed_rpm, p.dte.clone());
                 let early = &early;
                 s.spawn(move |_| {
                     let mut problem = SpeedProblem::new(fine, m, ds, from_rpm);
-                    let l = lift_point(&mut problem, &u, lambda, &tangent, POINT_TOLERANCE);
+                    let plane = tangent.as_ref().map_or(Plane::FixedSpeed, Plane::Normal);
+                    let l = lift_point(&mut problem, &u, lambda, plane, POINT_TOLERANCE);
                     if let Ok(mut e) = early.lock() {
                         e.push((rpm, dte, l));
                     }
@@ -173,23 +182,28 @@ fn continue_and_lift(
         })?;
         let mut early = early.into_inner().unwrap_or_default();
         // the tasks finish in any order; the branch's points are in order
-        let mut lifted = Vec::with_capacity(branch.points.len());
-        let mut missing = false;
-        for p in &branch.points {
-            let at = early
-                .iter()
-                .position(|(rpm, dte, _)| *rpm == p.speed_rpm && *dte == p.dte);
-            match at {
-                Some(k) => lifted.push(early.swap_remove(k).2),
-                None => {
-                    missing = true;
-                    break;
-                }
-            }
+        let mut lifted: Vec<Option<Option<Lifted>>> = branch
+            .points
+            .iter()
+            .map(|p| {
+                let k = early
+                    .iter()
+                    .position(|(rpm, dte, _)| *rpm == p.speed_rpm && *dte == p.dte)?;
+                Some(early.swap_remove(k).2)
+            })
+            .collect();
+        let last = branch.points.len().saturating_sub(1);
+        if matches!(branch.plane(last), Plane::FixedSpeed)
+            && let Some(l) = lifted.last_mut()
+        {
+            *l = None;
         }
-        if missing {
-            lifted = branch.lift(fine, m, None, POINT_TOLERANCE)?;
+        let missing: Vec<usize> = (0..lifted.len()).filter(|&i| lifted[i].is_none()).collect();
+        let redone = branch.lift_at(fine, m, &missing, None, POINT_TOLERANCE)?;
+        for (i, l) in missing.into_iter().zip(redone) {
+            lifted[i] = Some(l);
         }
+        let lifted = lifted.into_iter().map(Option::flatten).collect();
         Ok((branch, lifted))
     }
     #[cfg(not(feature = "std"))]

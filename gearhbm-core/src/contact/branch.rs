@@ -198,7 +198,9 @@ pub struct SpeedPoint {
     /// `d(rpm)/ds` along the branch (sign: the direction the branch travels in speed).
     pub drpm_ds: f64,
     /// The unit tangent in the scaled unknowns `(Δ/δ_s, rpm/rpm_1)` of the module
-    /// documentation (for [`SpeedBranch::error_estimates`]).
+    /// documentation (for [`SpeedBranch::error_estimates`]). On a branch carried to a
+    /// higher order ([`SpeedBranch::with_lifted`]) it is the tangent of the branch that
+    /// was continued, of that branch's order, as is `drpm_ds`.
     pub tangent: DVector<f64>,
 }
 
@@ -265,7 +267,7 @@ impl SpeedBranch {
     /// that Newton fails.
     pub fn error_estimates(&self, hbm: &BacklashHbm<'_>) -> Result<Vec<Option<PointError>>> {
         let lifted = self.lift(hbm, 2 * self.order, None, ESTIMATE_TOLERANCE)?;
-        Ok(self.estimates_against(&lifted))
+        self.estimates_against(&lifted)
     }
 }
 

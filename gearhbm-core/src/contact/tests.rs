@@ -259,9 +259,10 @@ fn period_doubling_of_the_parametric_instability() {
 }
 
 /// A branch carried to twice its order point by point: each corrected point solves the
-/// order-16 harmonic balance (Newton at its fixed speed from it moves it by round-off
-/// only), the estimates from a loose correction are those of a tight one to far inside
-/// their factor 2, and the points are on their hyperplanes.
+/// order-16 harmonic balance (Newton at its fixed speed from it moves it by 1e-9 at
+/// most), the estimates from a loose correction are those of a tight one to far inside
+/// their factor 2, the points are on their hyperplanes, and the start and end (on the
+/// speed bound) keep their speeds.
 #[test]
 fn lifted_points_are_the_higher_orders_solutions() {
     use super::branch::*;
@@ -280,7 +281,10 @@ fn lifted_points_are_the_higher_orders_solutions() {
     let tight = b.lift(&fine, 16, None, POINT_TOLERANCE).unwrap();
     let lifted = b.with_lifted(&fine, 16, &tight).unwrap().unwrap();
     assert_eq!(lifted.order, 16);
-    let (el, et) = (b.estimates_against(&loose), b.estimates_against(&tight));
+    let (el, et) = (
+        b.estimates_against(&loose).unwrap(),
+        b.estimates_against(&tight).unwrap(),
+    );
     for (i, p) in lifted.points.iter().enumerate() {
         let (l, t) = (el[i].unwrap(), et[i].unwrap());
         assert!(
@@ -294,6 +298,12 @@ fn lifted_points_are_the_higher_orders_solutions() {
         let moved = (&s.delta - DVector::from_vec(p.dte.to_vec())).amax() / s.delta.amax();
         assert!(moved < 1e-9, "{i}: moved by {moved:e}");
         let q = &b.points[i];
+        if let super::lift::Plane::FixedSpeed = b.plane(i) {
+            // the start, and the end on the speed bound, keep their speeds
+            assert_eq!(p.speed_rpm, q.speed_rpm, "{i}");
+            assert!(i == 0 || i + 1 == b.points.len(), "{i}");
+            continue;
+        }
         let mut x = DVector::from_vec(p.dte.to_vec()) / b.delta_scale;
         let x0 =
             super::harmonic_balance::resize(&DVector::from_vec(q.dte.to_vec()), 16) / b.delta_scale;
