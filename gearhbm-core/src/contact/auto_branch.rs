@@ -16,6 +16,7 @@ use super::branch::{
 };
 use super::harmonic_balance::BacklashHbm;
 use super::lift::{ESTIMATE_TOLERANCE, Lifted, POINT_TOLERANCE};
+use crate::continuation::StopReason;
 use crate::error::{Error, Result};
 use crate::model::GearModel;
 use crate::series::Series;
@@ -51,7 +52,9 @@ fn worst(estimates: &[Option<PointError>]) -> f64 {
 /// is the fold-speed error at a fold — is below `tolerance`. The order-16 branch is
 /// continued; each higher one is the previous one's points corrected onto it (module
 /// documentation). Stability (when asked for) is computed for the accepted branch only;
-/// `progress` sees the points of every continued branch.
+/// `progress` sees the points of every continued branch, and when it stops one, that
+/// branch is reported with its estimates as it is (`converged` then says whether they
+/// are within the tolerance).
 #[allow(clippy::too_many_arguments)]
 pub fn continue_speed_auto(
     model: &GearModel,
@@ -95,8 +98,11 @@ pub fn continue_speed_auto(
         let estimates = branch.estimates_against(&lifted)?;
         let worst = worst(&estimates);
         let converged = worst < tolerance;
-        // the last pass reports its branch whatever its estimate
-        if converged || 4 * n > max_order {
+        // the last pass reports its branch whatever its estimate, and so does a branch
+        // whose continuation `progress` stopped (it asked for no more work)
+        let cancelled =
+            matches!(branch.stop, StopReason::Cancelled) && branch.branch_point.is_none();
+        if converged || cancelled || 4 * n > max_order {
             if let Some(oracle) = stability {
                 branch.attach_stability(&hbm, oracle);
             }
@@ -220,6 +226,38 @@ fn continue_and_lift(
 mod tests {
     use super::*;
     use crate::contact::ContactDamping;
+
+    /// A branch whose `progress` asked to stop is reported at the order it was stopped
+    /// at, with the estimates of its points, instead of being carried to the orders the
+    /// tolerance would need.
+    #[test]
+    fn a_stopped_branch_is_reported_as_it_is() {
+        let m = crate::contact::tests::nasa();
+        let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+        let mut seen = 0;
+        let a = continue_speed_auto(
+            &m,
+            law,
+            1,
+            None,
+            17000.0,
+            18000.0,
+            1e-12,
+            256,
+            &SpeedBranchOptions::default(),
+            None,
+            &mut |_| {
+                seen += 1;
+                seen < 3
+            },
+        )
+        .unwrap();
+        assert_eq!(seen, 3);
+        assert_eq!((a.branch.order, a.branch.points.len()), (FIRST_ORDER, 3));
+        assert_eq!(a.branch.stop, StopReason::Cancelled);
+        assert_eq!(a.estimates.len(), 3);
+        assert!(a.estimates.iter().all(Option::is_some) && !a.converged);
+    }
 
     /// The corrections started while the continuation runs are those of the branch's
     /// points corrected afterwards, bit for bit, with one thread or two.
