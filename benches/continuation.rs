@@ -39,7 +39,7 @@ use criterion::{BenchmarkId, Criterion};
 use gearhbm::case::Case;
 use gearhbm::core::contact::branch::{
     OrbitStability, SpeedBranch, SpeedBranchOptions, StabilityOracle, continue_speed,
-    continue_speed_auto,
+    continue_speed_auto, continue_speed_lifted,
 };
 use gearhbm::core::contact::harmonic_balance::{BacklashHbm, resize, to_series};
 use gearhbm::core::contact::shooting::{
@@ -135,6 +135,19 @@ fn hbm_branch(hbm: &BacklashHbm<'_>, stability: bool) -> SpeedBranch {
         continue_speed(hbm, FROM, TO, &opts, None, &mut |_| true)
     }
     .expect("harmonic balance continuation")
+}
+
+/// The same branch as [`hbm_branch`] (order `N`, with the multipliers) the way `gearhbm
+/// continue --order N` computes it from N = 32 on: the order-`N/2` branch carried up
+/// point by point ([`continue_speed_lifted`]).
+fn hbm_branch_lifted(hbm: &BacklashHbm<'_>) -> SpeedBranch {
+    let opts = SpeedBranchOptions {
+        order: hbm.max_order(),
+        ..Default::default()
+    };
+    let mut oracle = OrbitStability::new(hbm);
+    continue_speed_lifted(hbm, None, FROM, TO, &opts, Some(&mut oracle), &mut |_| true)
+        .expect("harmonic balance continuation")
 }
 
 /// One probe: the reference orbit and the reference orbit 50 rpm above it on the same
@@ -415,6 +428,19 @@ fn main() {
                 with * 1e3,
                 without * 1e3
             );
+            let l = hbm_branch_lifted(&hbm);
+            let folds: Vec<f64> = l.folds().iter().map(|&i| l.points[i].speed_rpm).collect();
+            let secs = best_of(3, || {
+                black_box(hbm_branch_lifted(&hbm));
+            });
+            println!(
+                "  HBM N = {n} carried up from N = {} (continue_speed_lifted): {} points, folds {} (max rel. error {:.1e}), {:.1} ms with stability",
+                n / 2,
+                l.points.len(),
+                fold_list(&folds),
+                fold_error(&folds, &ref_folds),
+                secs * 1e3
+            );
         } else {
             println!("  HBM: no order of {ORDERS:?} reaches the target");
         }
@@ -499,6 +525,9 @@ fn main() {
                 });
                 g.bench_function(BenchmarkId::new(&t, format!("hbm_N{n}_nostab")), |b| {
                     b.iter(|| black_box(hbm_branch(&hbm, false)))
+                });
+                g.bench_function(BenchmarkId::new(&t, format!("hbm_N{n}_lifted")), |b| {
+                    b.iter(|| black_box(hbm_branch_lifted(&hbm)))
                 });
             }
             if let Some((s, _)) = &ch.shooting {

@@ -6,7 +6,7 @@
 use gearhbm_core::contact::ContactModel;
 use gearhbm_core::contact::ContactSummary;
 use gearhbm_core::contact::branch::{
-    OrbitStability, SpeedBranch, SpeedBranchOptions, continue_speed_auto, continue_speed_from,
+    OrbitStability, SpeedBranch, SpeedBranchOptions, continue_speed_auto, continue_speed_lifted,
 };
 use gearhbm_core::contact::harmonic_balance::BacklashHbm;
 use gearhbm_core::contact::shooting::{OrbitGuess, ShootingContinuationOptions, SpecialPointKind};
@@ -116,7 +116,7 @@ impl Case {
                             order: n,
                             ..SpeedBranchOptions::default()
                         };
-                        let b = continue_speed_from(
+                        let b = continue_speed_lifted(
                             &hbm,
                             start,
                             from_rpm,

@@ -137,13 +137,55 @@ pub fn continue_speed_auto(
     }
 }
 
+/// [`continue_speed_from`] at order `N = options.order` computed as the order-`N/2`
+/// branch (continued by arclength) carried up to order `N` point by point, the
+/// corrections running on the other cores while the continuation goes on (module
+/// documentation): the same branch — every point a converged order-`N` solution, its
+/// start and its end on the target speed at their speeds — for about the cost of the
+/// order-`N/2` continuation on a 2-core machine. A fold is the order-`N/2` fold
+/// corrected on its hyperplane, so its speed is the order-`N` fold speed to second order
+/// in the change of the branch between the orders. Below `N = 32` (an order-16 start),
+/// for odd `N`, or where a correction fails, it is [`continue_speed_from`] at order `N`.
+/// `hbm` must reach order `N`.
+pub fn continue_speed_lifted(
+    hbm: &BacklashHbm<'_>,
+    start: Option<&Series>,
+    from_rpm: f64,
+    to_rpm: f64,
+    options: &SpeedBranchOptions,
+    stability: Option<&mut dyn StabilityOracle>,
+    progress: &mut dyn FnMut(&SpeedPoint) -> bool,
+) -> Result<SpeedBranch> {
+    let n = options.order;
+    if n < 2 * FIRST_ORDER || !n.is_multiple_of(2) || n > hbm.max_order() {
+        return continue_speed_from(hbm, start, from_rpm, to_rpm, options, stability, progress);
+    }
+    let coarse = BacklashHbm::new(hbm.model(), *hbm.law(), n / 2, hbm.subharmonic())?;
+    let half = SpeedBranchOptions {
+        order: n / 2,
+        ..options.clone()
+    };
+    let (branch, lifted) =
+        continue_and_lift(&coarse, hbm, start, from_rpm, to_rpm, &half, progress)?;
+    let mut out = match branch.with_lifted(hbm, n, &lifted)? {
+        Some(b) => b,
+        None => {
+            return continue_speed_from(hbm, start, from_rpm, to_rpm, options, stability, progress);
+        }
+    };
+    if let Some(oracle) = stability {
+        out.attach_stability(hbm, oracle);
+    }
+    Ok(out)
+}
+
 /// The branch at order `n` by [`continue_speed_scaled`] from `hbm`, and each of its
 /// points corrected onto order `2n` of `fine` to [`POINT_TOLERANCE`], as
 /// [`SpeedBranch::lift`] does it. With `std`, each point's correction is started on the
 /// pool as soon as the (serial) continuation accepts the point; the end's, which is on a
 /// fixed speed only if the branch ends on a speed bound, and any point `progress` did not
 /// see, are done afterwards. Each is the same whichever thread runs it.
-fn continue_and_lift(
+pub(crate) fn continue_and_lift(
     hbm: &BacklashHbm<'_>,
     fine: &BacklashHbm<'_>,
     start: Option<&Series>,

@@ -9,7 +9,7 @@
 use alloc::vec::Vec;
 use nalgebra::DVector;
 
-pub use super::auto_branch::{AutoBranch, continue_speed_auto};
+pub use super::auto_branch::{AutoBranch, continue_speed_auto, continue_speed_lifted};
 use super::harmonic_balance::{BacklashHbm, to_series};
 use super::lift::ESTIMATE_TOLERANCE;
 use super::stability::{VariationalCoefficients, orbit_shooting_options, orbit_stability};

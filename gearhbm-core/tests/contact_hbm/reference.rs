@@ -11,7 +11,7 @@
 use crate::rk4::{Reference, ShootingProblem, eig2};
 use gearhbm_core::contact::branch::{
     OrbitStability, SpeedBranch, SpeedBranchOptions, StabilityOracle, continue_speed,
-    continue_speed_auto, continue_speed_from,
+    continue_speed_auto, continue_speed_from, continue_speed_lifted,
 };
 use gearhbm_core::contact::harmonic_balance::{BacklashHbm, resize, to_series};
 use gearhbm_core::contact::{Backlash, BacklashSolver, ContactDamping, Impact};
@@ -226,6 +226,40 @@ fn nasa_like_orbits_folds_and_stability() {
     }
     let reference = reference_folds(&model, &law, &b.points[0].dte, 1, 12000.0, 19000.0);
     compare_folds(&folds, &reference);
+    // the same order carried up from the order-16 branch: its folds are the continued
+    // ones to second order in the change between the orders (measured 7e-9), its
+    // stability changes at them, and it starts and ends at the speeds asked for
+    let mut oracle = OrbitStability::new(&hbm);
+    let opts = SpeedBranchOptions {
+        order: ORDER,
+        ..Default::default()
+    };
+    let l = continue_speed_lifted(
+        &hbm,
+        None,
+        12000.0,
+        19000.0,
+        &opts,
+        Some(&mut oracle),
+        &mut |_| true,
+    )
+    .unwrap();
+    assert_eq!(l.order, ORDER);
+    let lf: Vec<f64> = l.folds().iter().map(|&i| l.points[i].speed_rpm).collect();
+    assert_eq!(lf.len(), folds.len());
+    for (a, c) in lf.iter().zip(&folds) {
+        assert!((a - c).abs() <= 1e-7 * c, "lifted fold {a} against {c}");
+    }
+    assert_eq!(l.points[0].speed_rpm, 12000.0);
+    assert!((l.points.last().unwrap().speed_rpm - 19000.0).abs() <= 1e-9 * 19000.0);
+    let flips = l
+        .points
+        .windows(2)
+        .filter(|w| {
+            w[0].stability.as_ref().map(|s| s.stable) != w[1].stability.as_ref().map(|s| s.stable)
+        })
+        .count();
+    assert_eq!(flips, 2, "stability changes once at each fold");
     // the automatic order of the branch: its fold-speed estimates are not below the
     // true fold-speed errors (the reference's own error is ≈ (2π/1000)⁴ ≈ 2e-9)
     let auto = continue_speed_auto(
