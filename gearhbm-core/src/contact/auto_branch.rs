@@ -1,4 +1,4 @@
-//! The automatic order of a continued branch (docs/contact.md, "Continuation"): the
+//! The automatic order of a continued branch (docs/contact.md, "Continuation in speed"): the
 //! order doubles from 16 until every point's error estimate against twice the order is
 //! below the tolerance.
 //!
