@@ -4,8 +4,12 @@
 //! nalgebra's unblocked LU below [`BLOCKED_FROM`] unknowns, faer's blocked one (with the
 //! SIMD width the machine has, `std` only) from there: measured on this project's 2-core
 //! machine, factor and solve of a random diagonally dominant matrix, faer against
-//! nalgebra 1.04× as fast at 66 unknowns and 1.9× at 130, where its allocations of the
-//! factors and scratch no longer cost more than its faster kernel saves.
+//! nalgebra 1.04× as fast at 66 unknowns and 1.9× at 130 (2026-12-23), where its
+//! allocations of the factors and scratch no longer cost more than its faster kernel
+//! saves. Re-measured on 2026-12-24 (fastest of 5 × 400) the two were even at 130
+//! (faer 218 µs, nalgebra 195 µs) and faer ahead at 258 (1.15 against 1.53 ms); the
+//! automatic-order continuation of nasa-like-backlash took 112 ms with this threshold
+//! and 116 ms with nalgebra throughout (medians of 11 alternating runs), so it stays.
 
 use nalgebra::{DMatrix, DVector};
 
