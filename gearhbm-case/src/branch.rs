@@ -144,17 +144,13 @@ impl Case {
                             Some(&mut oracle),
                             &mut step,
                         )?;
-                        let worst = a
-                            .estimates
-                            .iter()
-                            .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
-                            .fold(0.0, f64::max);
+                        let worst = a.worst_estimate();
                         Ok((a.branch, Some((worst, a.converged))))
                     }
                 };
-                // Newton from the linear solution fails where the start speed lies in the
-                // range the resonance leans over; the single-speed solver's homotopy and
-                // transient start then give the orbit to continue from
+                // where neither Newton from the linear solution nor the homotopy reaches an
+                // orbit at the start speed (inside the range a resonance leans over), the
+                // single-speed solver's transient start gives the orbit to continue from
                 let (branch, estimate) = match run(None) {
                     Err(e @ Error::Convergence { .. }) => {
                         let Ok((start, _)) = self.engine()?.solve(from_rpm, false) else {

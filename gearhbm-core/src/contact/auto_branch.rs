@@ -37,6 +37,14 @@ pub struct AutoBranch {
     pub converged: bool,
 }
 
+impl AutoBranch {
+    /// The branch's error estimate: the largest of every point's `change` and
+    /// `speed_shift` (infinite where a point has none).
+    pub fn worst_estimate(&self) -> f64 {
+        worst(&self.estimates)
+    }
+}
+
 /// The largest of every point's `change` and `speed_shift` (infinite where a point has
 /// no estimate).
 fn worst(estimates: &[Option<PointError>]) -> f64 {

@@ -305,7 +305,8 @@ impl Default for SpeedBranchOptions {
 }
 
 /// Follows the periodic solution of `hbm` from `from_rpm` (the solution Newton reaches
-/// there from the linear one) until the speed reaches `to_rpm`, through its folds, at
+/// there from the linear one; where Newton does not converge, the one the homotopy from
+/// the linear model reaches, [`super::solve::homotopy`]) until the speed reaches `to_rpm`, through its folds, at
 /// order `options.order`. Every point gets its contact metrics and, when `stability` is
 /// given, its multipliers; `progress` sees every accepted point (return `false` to stop).
 pub fn continue_speed(
@@ -375,7 +376,14 @@ pub(crate) fn continue_speed_scaled(
     let model = hbm.model();
     let t_c = model.mesh_period_rpm(from_rpm);
     let start = match start {
-        None => hbm.solve(n, t_c)?,
+        // inside the speed range a resonance leans over, Newton from the linear solution
+        // may not converge; the homotopy from the linear model then reaches an orbit
+        None => match hbm.solve(n, t_c) {
+            Err(e @ Error::Convergence { .. }) => {
+                super::solve::homotopy(hbm, n, t_c).map_err(|_| e)?
+            }
+            found => found?,
+        },
         Some(s) => {
             let guess = super::harmonic_balance::resize(&DVector::from_vec(s.to_vec()), n);
             hbm.solve_from(n, t_c, &guess)?

@@ -316,3 +316,29 @@ fn lifted_points_are_the_higher_orders_solutions() {
     // an order the harmonic balance lacks is refused
     assert!(b.lift(&fine, 32, None, POINT_TOLERANCE).is_err());
 }
+
+/// At 14,000 rpm (nasa-like, 0.1 mm: inside the range the resonance leans over) Newton
+/// from the linear solution does not converge; the branch starts from the orbit the
+/// homotopy from the linear model reaches instead of failing.
+#[test]
+fn branch_starts_from_the_homotopy_where_newton_fails() {
+    use super::branch::*;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&m, law, 16, 1).unwrap();
+    let t_c = m.mesh_period_rpm(14000.0);
+    assert!(matches!(
+        hbm.solve(16, t_c),
+        Err(crate::error::Error::Convergence { .. })
+    ));
+    let h = super::solve::homotopy(&hbm, 16, t_c).unwrap();
+    let opts = SpeedBranchOptions::default();
+    let b = continue_speed(&hbm, 14000.0, 14200.0, &opts, None, &mut |_| true).unwrap();
+    assert_eq!(b.points[0].speed_rpm, 14000.0);
+    // the continuation re-converges its start at the same speed (to a last relative
+    // step of 1e-10, so to round-off): the homotopy's orbit
+    let d = DVector::from_vec(b.points[0].dte.to_vec());
+    let off = (&d - &h.delta).amax() / h.delta.amax();
+    assert!(off < 1e-12, "start {off:e} from the homotopy's orbit");
+    assert!(b.points.last().unwrap().speed_rpm >= 14200.0 * (1.0 - 1e-9));
+}
