@@ -1,13 +1,14 @@
-//! The automatic order of a continued branch (docs/contact.md, "Continuation in speed"): the
-//! order doubles from 16 until every point's error estimate against twice the order is
-//! below the tolerance.
+//! The automatic order of a continued branch (docs/contact.md, "Continuation in speed"),
+//! point by point: every point starts at order 16, and a point whose error estimate
+//! against twice its order ([`PointError::bound`]) is not below the tolerance is raised to
+//! that order, until every point's is.
 //!
 //! Only the first order is continued by arclength (serial, the branch's adaptive
-//! steps, folds and end). Each higher order is that branch carried up point by point
-//! ([`SpeedBranch::lift`], all cores): the corrections onto order `2N` that estimate the
-//! error of the order-`N` branch are, converged further (at the first order they are
-//! converged from the start), the order-`2N` branch whose own estimate comes from order
-//! `4N`. Where a correction fails, the next order is continued afresh instead.
+//! steps, folds and end). A raised point is its correction onto the higher order
+//! ([`SpeedBranch::lift`], all cores): the corrections that estimate the error of an
+//! order-`N` point are, converged further (at the first order they are converged from the
+//! start), its order-`2N` counterpart, whose own estimate comes from order `4N`. Where a
+//! correction fails, the whole branch is continued afresh at the next order instead.
 
 use super::Backlash;
 use super::branch::{
@@ -32,34 +33,34 @@ pub struct AutoBranch {
     pub branch: SpeedBranch,
     /// Per point: the estimate against twice the order (see [`PointError`]).
     pub estimates: Vec<Option<PointError>>,
-    /// Whether every estimate (its `change` and its `speed_shift`) is below the
-    /// tolerance; `false` when the maximum order was reached first.
+    /// Whether every point's [`PointError::bound`] is below the tolerance; `false` when the maximum order was reached first.
     pub converged: bool,
 }
 
 impl AutoBranch {
-    /// The branch's error estimate: the largest of every point's `change` and
-    /// `speed_shift` (infinite where a point has none).
+    /// The branch's error estimate: the largest [`PointError::bound`] of every point
+    /// (infinite where a point has none).
     pub fn worst_estimate(&self) -> f64 {
         worst(&self.estimates)
     }
 }
 
-/// The largest of every point's `change` and `speed_shift` (infinite where a point has
-/// no estimate).
+/// The largest [`PointError::bound`] (infinite where a point has no estimate).
 fn worst(estimates: &[Option<PointError>]) -> f64 {
     estimates
         .iter()
-        .map(|e| e.map_or(f64::INFINITY, |e| e.change.max(e.speed_shift)))
+        .map(|e| e.map_or(f64::INFINITY, |e| e.bound()))
         .fold(0.0, f64::max)
 }
 
-/// [`continue_speed_from`] at the automatic order: the branch at `N = 16, 32, …` (while
-/// `2N ≤ max_order`) until every point's [`PointError`] against order `2N` — both the
-/// change of the mesh orders 0..4 relative to `|δ₁|` and the relative speed shift, which
-/// is the fold-speed error at a fold — is below `tolerance`. The order-16 branch is
-/// continued; each higher one is the previous one's points corrected onto it (module
-/// documentation). Stability (when asked for) is computed for the accepted branch only;
+/// [`continue_speed_from`] at the automatic order: the branch with each point at
+/// `N = 16, 32, …` (while `4N ≤ max_order` allows raising it) until every point's
+/// [`PointError::bound`] against order `2N` — the
+/// change of the mesh orders 0..4 relative to `|δ₁|` across the branch and at the
+/// point's speed (outside the fold band), and the relative speed shift, which is the
+/// fold-speed error at a fold — is below `tolerance`. The order-16 branch is
+/// continued, and a point is raised by its correction onto the higher order (module
+/// documentation); [`SpeedBranch::order`] is then the highest order of its points. Stability (when asked for) is computed for the accepted branch only;
 /// `progress` sees the points of every continued branch, and when it stops one, that
 /// branch is reported with its estimates as it is (`converged` then says whether they
 /// are within the tolerance).
@@ -97,52 +98,87 @@ pub fn continue_speed_auto(
     let mut hbm = BacklashHbm::new(model, law, n, nu)?;
     let mut fine = BacklashHbm::new(model, law, 2 * n, nu)?;
     // the first order's branch, its points corrected onto twice the order (tight:
-    // they are that order's branch unless the first one is accepted) as they come
-    let mut lifted_tight = true;
-    let (mut branch, mut lifted) =
+    // they are that order's points wherever the first order is not accepted) as they come
+    let (mut branch, lifted) =
         continue_and_lift(&hbm, &fine, start, from_rpm, to_rpm, &opts_at(n), progress)?;
-    loop {
+    let mut estimates = branch.estimates_against(&lifted)?;
+    // the points still above the tolerance (all of them at order `n`) and their
+    // corrections onto `2n`, tight at the first order and loose after it
+    let mut active = failing(&estimates, tolerance, 0..estimates.len());
+    let mut lifted: Vec<Option<Lifted>> = active.iter().map(|&i| lifted[i].clone()).collect();
+    let mut lifted_tight = true;
+    // a branch whose continuation `progress` stopped is reported as it is (it asked for
+    // no more work), and so is the last order's
+    let cancelled =
+        |b: &SpeedBranch| matches!(b.stop, StopReason::Cancelled) && b.branch_point.is_none();
+    while !active.is_empty() && !cancelled(&branch) && 4 * n <= max_order {
         let m = 2 * n;
-        let estimates = branch.estimates_against(&lifted)?;
-        let worst = worst(&estimates);
-        let converged = worst < tolerance;
-        // the last pass reports its branch whatever its estimate, and so does a branch
-        // whose continuation `progress` stopped (it asked for no more work)
-        let cancelled =
-            matches!(branch.stop, StopReason::Cancelled) && branch.branch_point.is_none();
-        if converged || cancelled || 4 * n > max_order {
-            if let Some(oracle) = stability {
-                branch.attach_stability(&hbm, oracle);
-            }
-            return Ok(AutoBranch {
-                branch,
-                estimates,
-                converged,
-            });
-        }
-        // the corrections onto order m are that order's branch (refined unless they
-        // already are), whose estimate is against 2m
-        let refined = if !lifted.iter().all(Option::is_some) {
-            None
+        let raised = if lifted.iter().any(Option::is_none) {
+            false
         } else if lifted_tight {
-            branch.with_lifted(&fine, m, &lifted)?
+            branch.raise_at(&fine, m, &active, &lifted)?
         } else {
-            let from: Vec<_> = lifted.into_iter().flatten().collect();
-            let refined = branch.lift(&fine, m, Some(&from), POINT_TOLERANCE)?;
-            branch.with_lifted(&fine, m, &refined)?
+            let from: Vec<Lifted> = lifted.into_iter().flatten().collect();
+            let refined = branch.lift_at(&fine, m, &active, Some(&from), POINT_TOLERANCE)?;
+            branch.raise_at(&fine, m, &active, &refined)?
         };
-        branch = match refined {
-            Some(b) => b,
-            None => {
-                continue_speed_from(&fine, start, from_rpm, to_rpm, &opts_at(m), None, progress)?
+        if !raised {
+            // a correction failed: the whole branch is continued afresh at order m
+            branch =
+                continue_speed_from(&fine, start, from_rpm, to_rpm, &opts_at(m), None, progress)?;
+            active = (0..branch.points.len()).collect();
+            if cancelled(&branch) {
+                hbm = fine;
+                estimates = alloc::vec![None; branch.points.len()];
+                break;
             }
-        };
+        }
         hbm = fine;
         n = m;
         fine = BacklashHbm::new(model, law, 2 * n, nu)?;
-        lifted = branch.lift(&fine, 2 * n, None, ESTIMATE_TOLERANCE)?;
+        lifted = branch.lift_at(&fine, 2 * n, &active, None, ESTIMATE_TOLERANCE)?;
         lifted_tight = false;
+        if raised {
+            for (e, i) in branch
+                .estimates_at(&active, &lifted)?
+                .into_iter()
+                .zip(&active)
+            {
+                estimates[*i] = e;
+            }
+        } else {
+            estimates = branch.estimates_against(&lifted)?;
+        }
+        let keep = failing(&estimates, tolerance, active.iter().copied());
+        lifted = active
+            .iter()
+            .zip(lifted)
+            .filter(|(i, _)| keep.contains(i))
+            .map(|(_, l)| l)
+            .collect();
+        active = keep;
     }
+    if let Some(oracle) = stability {
+        branch.attach_stability(&hbm, oracle);
+    }
+    let converged = worst(&estimates) < tolerance;
+    Ok(AutoBranch {
+        branch,
+        estimates,
+        converged,
+    })
+}
+
+/// The indices among `indices` whose estimate is missing or whose
+/// [`PointError::bound`] is not below `tolerance`.
+fn failing(
+    estimates: &[Option<PointError>],
+    tolerance: f64,
+    indices: impl Iterator<Item = usize>,
+) -> Vec<usize> {
+    indices
+        .filter(|&i| estimates[i].is_none_or(|e| e.bound() >= tolerance))
+        .collect()
 }
 
 /// [`continue_speed_from`] at order `N = options.order` computed as the order-`N/2`

@@ -205,17 +205,63 @@ pub struct SpeedPoint {
 }
 
 /// The error estimate of one branch point of order `N` against order `2N` (see
-/// [`SpeedBranch::error_estimates`]). Both numbers are twice the change between the
+/// [`SpeedBranch::error_estimates`]). Every number is twice a change between the
 /// orders: the branch reported is the order-`N` one, and where its error falls at least
 /// as `1/N` (here it falls about as `N⁻³`), `e_N ≤ 2 |x_N − x_2N|`.
+///
+/// The correction onto order `2N` runs on the branch's normal hyperplane, so the raw
+/// change `(Δu, Δλ)` between the orders is a distance across the branch. A user compares
+/// a point with another solution at the same speed, and where the branch is steep in
+/// speed that distance is larger, by up to the inverse slope: sliding the order-`2N`
+/// point back along the tangent `t = (t_u, t_λ)` to the point's speed gives
+/// `Δu − (Δλ/t_λ) t_u` to first order, which is [`PointError::fixed_speed`]. It grows
+/// without bound towards a fold (as `1/√` of the speed distance to it), where the error
+/// that means something is the fold speed's, [`PointError::speed_shift`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PointError {
     /// `2 max_{n=0..4} |Δ(A_n − iB_n)| / |δ₁|` between the point and its order-`2N`
-    /// counterpart (the scale of the automatic order's estimate).
+    /// counterpart on the normal hyperplane.
     pub change: f64,
     /// `2 |rpm_2N − rpm_N| / rpm_N`: at a fold, the estimate of the fold speed's
     /// relative error.
     pub speed_shift: f64,
+    /// The same as `change` at the point's own speed (type documentation): the estimate
+    /// of the error of the mesh orders 0..4 against the solution at that speed. `None`
+    /// at a fold and within ten times `speed_shift` (in relative speed) of one, where
+    /// the order-`2N` branch need have no point at that speed.
+    pub fixed_speed: Option<f64>,
+    /// Whether the point lies within [`FOLD_BAND`] (relative speed) of a fold on the
+    /// arcs next to it. There `fixed_speed` is reported but not held to the tolerance
+    /// (see [`PointError::bound`]).
+    pub near_fold: bool,
+}
+
+/// Relative speed distance from a fold within which a branch point's fixed-speed error
+/// is not held to the automatic order's tolerance: `1e-3`, the accuracy a fold speed is
+/// asked for. Within it the fixed-speed error grows as `e_f/√(|rpm − rpm_f|/rpm_f)`
+/// (`e_f`: the fold speed's error), so no order bounds it at every point, and a speed
+/// that close to a fold cannot be told to lie before or after it at that accuracy.
+pub const FOLD_BAND: f64 = 1e-3;
+
+impl PointError {
+    /// What the automatic order holds to its tolerance for this point: the largest of
+    /// `change`, `speed_shift` and (outside the fold band) `fixed_speed`.
+    pub fn bound(&self) -> f64 {
+        let fixed = if self.near_fold {
+            None
+        } else {
+            self.fixed_speed
+        };
+        self.change.max(self.speed_shift).max(fixed.unwrap_or(0.0))
+    }
+
+    /// The error estimate of this point as reported with it: the largest of `change`,
+    /// `speed_shift` and `fixed_speed` (the last also within the fold band).
+    pub fn reported(&self) -> f64 {
+        self.change
+            .max(self.speed_shift)
+            .max(self.fixed_speed.unwrap_or(0.0))
+    }
 }
 
 /// A bifurcation found from the multipliers between two consecutive points.
@@ -231,7 +277,9 @@ pub struct Bifurcation {
 /// A continued branch in speed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpeedBranch {
-    /// Order `N`.
+    /// Order `N`: that of every point or, where the automatic order raised some points
+    /// ([`continue_speed_auto`]), the highest (a point's own order is the number of
+    /// harmonics of its `dte`).
     pub order: usize,
     /// Subharmonic index `ν`.
     pub subharmonic: usize,

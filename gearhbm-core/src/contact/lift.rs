@@ -14,11 +14,12 @@
 use alloc::vec::Vec;
 use nalgebra::DVector;
 
-use super::branch::{PointError, SpeedBranch, SpeedPoint, SpeedProblem};
+use super::branch::{FOLD_BAND, PointError, SpeedBranch, SpeedPoint, SpeedProblem};
 use super::harmonic_balance::{BacklashHbm, resize, to_series};
 use super::{ContactModel, ContactSummary};
 use crate::continuation::{ContinuationOptions, StopReason, correct_on_hyperplane};
 use crate::error::{Error, Result};
+use crate::series::Series;
 
 /// Newton on the hyperplane stops at a last step below this (relative, scaled
 /// unknowns) for an error estimate. Its first step is about the change being estimated
@@ -32,6 +33,14 @@ pub const ESTIMATE_TOLERANCE: f64 = 1e-4;
 /// of the order of its square, about 1e-10 of the scaled deflection (the continuation's
 /// own points are converged to a last step of 1e-10).
 pub const POINT_TOLERANCE: f64 = 1e-5;
+
+/// A point within this many times its own [`PointError::speed_shift`] (relative speed,
+/// which near a fold is the fold speed's estimated error) of a fold gets no
+/// [`PointError::fixed_speed`]. With the fold's square-root shape,
+/// `rpm − rpm_f ∝ (s − s_f)²`, the first-order slide along the tangent is then within
+/// about 1 % of the distance at fixed speed between the orders; nearer, the finer
+/// branch may have no point at that speed at all.
+const FOLD_EDGE: f64 = 10.0;
 
 /// One point corrected onto order `M`: `u = Δ/δ_s` (`2M + 1` entries) and `λ`.
 #[derive(Clone, Debug, PartialEq)]
@@ -80,8 +89,8 @@ impl SpeedBranch {
         self.lift_at(hbm, m, &all, from, tolerance)
     }
 
-    /// [`SpeedBranch::lift`] for the points `indices` only (`from` still has one entry per
-    /// point of the branch).
+    /// [`SpeedBranch::lift`] for the points `indices` only (`from[k]`, when given, is
+    /// the start for point `indices[k]`).
     pub(crate) fn lift_at(
         &self,
         hbm: &BacklashHbm<'_>,
@@ -101,11 +110,10 @@ impl SpeedBranch {
             ));
         }
         let dim = 2 * m + 1;
-        if from.is_some_and(|f| f.len() != self.points.len() || f.iter().any(|l| l.u.len() != dim))
-        {
+        if from.is_some_and(|f| f.len() != indices.len() || f.iter().any(|l| l.u.len() != dim)) {
             return Err(Error::invalid(
                 "continue",
-                alloc::format!("one start of {dim} harmonics per branch point is needed"),
+                alloc::format!("one start of {dim} harmonics per point corrected is needed"),
             ));
         }
         if indices.iter().any(|&i| i >= self.points.len()) {
@@ -114,28 +122,37 @@ impl SpeedBranch {
                 "a point index beyond the branch",
             ));
         }
-        let lift = |problem: &mut SpeedProblem<'_, '_>, &i: &usize| -> Option<Lifted> {
-            let p = &self.points[i];
-            let plane = self.plane(i);
-            match from {
-                Some(f) => lift_point(problem, &f[i].u, f[i].lambda, plane, tolerance),
-                None => {
-                    let u = resize(&DVector::from_vec(p.dte.to_vec()), m) / self.delta_scale;
-                    let lambda = p.speed_rpm / self.rpm_scale;
-                    lift_point(problem, &u, lambda, plane, tolerance)
+        let lift =
+            |problem: &mut SpeedProblem<'_, '_>, (k, &i): (usize, &usize)| -> Option<Lifted> {
+                let p = &self.points[i];
+                let plane = self.plane(i);
+                match from {
+                    Some(f) => lift_point(problem, &f[k].u, f[k].lambda, plane, tolerance),
+                    None => {
+                        let u = resize(&DVector::from_vec(p.dte.to_vec()), m) / self.delta_scale;
+                        let lambda = p.speed_rpm / self.rpm_scale;
+                        lift_point(problem, &u, lambda, plane, tolerance)
+                    }
                 }
-            }
-        };
+            };
         let problem = || SpeedProblem::new(hbm, m, self.delta_scale, self.rpm_scale);
         #[cfg(feature = "std")]
         {
             use rayon::prelude::*;
-            Ok(indices.par_iter().map_init(problem, lift).collect())
+            Ok(indices
+                .par_iter()
+                .enumerate()
+                .map_init(problem, lift)
+                .collect())
         }
         #[cfg(not(feature = "std"))]
         {
             let mut pr = problem();
-            Ok(indices.iter().map(|i| lift(&mut pr, i)).collect())
+            Ok(indices
+                .iter()
+                .enumerate()
+                .map(|i| lift(&mut pr, i))
+                .collect())
         }
     }
 
@@ -144,21 +161,91 @@ impl SpeedBranch {
     /// not one entry per point.
     pub fn estimates_against(&self, lifted: &[Option<Lifted>]) -> Result<Vec<Option<PointError>>> {
         self.check_count(lifted.len())?;
+        let all: Vec<usize> = (0..self.points.len()).collect();
+        self.estimates_at(&all, lifted)
+    }
+
+    /// [`SpeedBranch::estimates_against`] for the points `indices` only, `lifted[k]`
+    /// being the correction of point `indices[k]`.
+    pub(crate) fn estimates_at(
+        &self,
+        indices: &[usize],
+        lifted: &[Option<Lifted>],
+    ) -> Result<Vec<Option<PointError>>> {
+        self.check_indices(indices, lifted.len())?;
         let nu = self.subharmonic;
-        Ok(self
-            .points
+        let near = self.near_folds();
+        Ok(indices
             .iter()
             .zip(lifted)
-            .map(|(p, l)| {
-                let l = l.as_ref()?;
+            .map(|(&i, l)| {
+                let (p, l) = (&self.points[i], l.as_ref()?);
                 let fine = to_series(&(&l.u * self.delta_scale));
                 let lambda = p.speed_rpm / self.rpm_scale;
+                let speed_shift = 2.0 * (l.lambda - lambda).abs() / lambda;
+                // within a few fold-speed errors of a fold the point may have no
+                // counterpart at its speed on the finer branch (it may lie beyond that
+                // branch's fold), and the first-order slide along the tangent understates
+                // the distance there by up to 2× (the fold's square-root shape)
+                let defined = near[i].is_none_or(|d| d > FOLD_EDGE * speed_shift);
                 Some(PointError {
                     change: 2.0 * crate::hbm::auto::change_estimate(&p.dte, &fine, nu),
-                    speed_shift: 2.0 * (l.lambda - lambda).abs() / lambda,
+                    speed_shift,
+                    fixed_speed: self
+                        .at_own_speed(p, l)
+                        .filter(|_| defined)
+                        .map(|s| 2.0 * crate::hbm::auto::change_estimate(&p.dte, &s, nu)),
+                    near_fold: near[i].is_some(),
                 })
             })
             .collect())
+    }
+
+    /// The correction `l` of point `p` slid back along `p`'s tangent to `p`'s speed
+    /// (first order: `u − (Δλ/t_λ) t_u`, the tangent's harmonics beyond `l`'s dropped);
+    /// `None` at a fold, where `t_λ` vanishes.
+    fn at_own_speed(&self, p: &SpeedPoint, l: &Lifted) -> Option<Series> {
+        let dl = l.lambda - p.speed_rpm / self.rpm_scale;
+        if dl == 0.0 {
+            return Some(to_series(&(&l.u * self.delta_scale)));
+        }
+        if p.fold {
+            return None;
+        }
+        let k = p.tangent.len().checked_sub(1)?;
+        let t_lambda = p.tangent[k];
+        if t_lambda == 0.0 {
+            return None;
+        }
+        let rows = k.min(l.u.len());
+        let mut u = l.u.clone();
+        u.rows_mut(0, rows)
+            .axpy(-dl / t_lambda, &p.tangent.rows(0, rows), 1.0);
+        Some(to_series(&(u * self.delta_scale)))
+    }
+
+    /// Per point: its relative speed distance `|rpm − rpm_f|/rpm_f` from a fold when it
+    /// lies within [`FOLD_BAND`] of it on the arcs next to that fold (walking from the
+    /// fold both ways until the speed leaves the band, so that a distant arc passing the
+    /// same speed is not counted), the nearest such fold's where there are several.
+    fn near_folds(&self) -> Vec<Option<f64>> {
+        let n = self.points.len();
+        let mut near: Vec<Option<f64>> = alloc::vec![None; n];
+        let distance = |i: usize, f: f64| (self.points[i].speed_rpm - f).abs() / f;
+        let mut mark = |i: usize, d: f64| {
+            near[i] = Some(near[i].map_or(d, |e| e.min(d)));
+        };
+        for f in self.folds() {
+            let rpm = self.points[f].speed_rpm;
+            mark(f, 0.0);
+            for i in (0..f).rev().take_while(|&i| distance(i, rpm) <= FOLD_BAND) {
+                mark(i, distance(i, rpm));
+            }
+            for i in (f + 1..n).take_while(|&i| distance(i, rpm) <= FOLD_BAND) {
+                mark(i, distance(i, rpm));
+            }
+        }
+        near
     }
 
     fn check_count(&self, n: usize) -> Result<()> {
@@ -170,6 +257,22 @@ impl SpeedBranch {
                 alloc::format!("{n} corrections for {} branch points", self.points.len()),
             ))
         }
+    }
+
+    fn check_indices(&self, indices: &[usize], n: usize) -> Result<()> {
+        if indices.len() != n {
+            return Err(Error::invalid(
+                "continue",
+                alloc::format!("{n} corrections for {} branch points", indices.len()),
+            ));
+        }
+        if indices.iter().any(|&i| i >= self.points.len()) {
+            return Err(Error::invalid(
+                "continue",
+                "a point index beyond the branch",
+            ));
+        }
+        Ok(())
     }
 
     /// The branch of order `m` whose points are the corrections `lifted` of this one's
@@ -184,16 +287,37 @@ impl SpeedBranch {
         lifted: &[Option<Lifted>],
     ) -> Result<Option<SpeedBranch>> {
         self.check_count(lifted.len())?;
-        let Some(lifted) = lifted
-            .iter()
-            .map(Option::as_ref)
-            .collect::<Option<Vec<&Lifted>>>()
-        else {
-            return Ok(None);
+        let mut out = SpeedBranch {
+            order: m,
+            subharmonic: self.subharmonic,
+            points: self.points.clone(),
+            period_doublings: Vec::new(),
+            stop: self.stop.clone(),
+            branch_point: self.branch_point,
+            delta_scale: self.delta_scale,
+            rpm_scale: self.rpm_scale,
         };
+        let all: Vec<usize> = (0..self.points.len()).collect();
+        Ok(out.raise_at(hbm, m, &all, lifted)?.then_some(out))
+    }
+
+    /// Replaces the points `indices` by their corrections `lifted` onto order `m` (as
+    /// [`SpeedBranch::with_lifted`] does for all), so that the branch's points may have
+    /// different orders; [`SpeedBranch::order`] becomes the highest. `Ok(false)`, with
+    /// the branch unchanged, when a correction is missing or a point's contact metrics
+    /// cannot be computed.
+    pub(crate) fn raise_at(
+        &mut self,
+        hbm: &BacklashHbm<'_>,
+        m: usize,
+        indices: &[usize],
+        lifted: &[Option<Lifted>],
+    ) -> Result<bool> {
+        self.check_indices(indices, lifted.len())?;
         let model = hbm.model();
         let law = ContactModel::Backlash(*hbm.law());
-        let point = |(p, l): (&SpeedPoint, &&Lifted)| -> Option<SpeedPoint> {
+        let point = |(&i, l): (&usize, &Option<Lifted>)| -> Option<SpeedPoint> {
+            let (p, l) = (&self.points[i], l.as_ref()?);
             let dte = to_series(&(&l.u * self.delta_scale));
             let rpm = l.lambda * self.rpm_scale;
             let contact = ContactSummary::of(model, &law, &dte, self.subharmonic).ok()?;
@@ -208,25 +332,19 @@ impl SpeedBranch {
                 tangent: p.tangent.clone(),
             })
         };
-        let Some(points) = self
-            .points
+        let Some(points) = indices
             .iter()
-            .zip(&lifted)
+            .zip(lifted)
             .map(point)
             .collect::<Option<Vec<_>>>()
         else {
-            return Ok(None);
+            return Ok(false);
         };
-        Ok(Some(SpeedBranch {
-            order: m,
-            subharmonic: self.subharmonic,
-            points,
-            period_doublings: Vec::new(),
-            stop: self.stop.clone(),
-            branch_point: self.branch_point,
-            delta_scale: self.delta_scale,
-            rpm_scale: self.rpm_scale,
-        }))
+        for (&i, p) in indices.iter().zip(points) {
+            self.points[i] = p;
+        }
+        self.order = self.order.max(m);
+        Ok(true)
     }
 }
 

@@ -317,6 +317,91 @@ fn lifted_points_are_the_higher_orders_solutions() {
     assert!(b.lift(&fine, 32, None, POINT_TOLERANCE).is_err());
 }
 
+/// The estimate at a point's own speed is the change to order 16 at that speed: away from
+/// the fold it matches Newton at the fixed speed from the point to within the slide's
+/// first-order error; the points within 0.1 % of the fold are flagged, the others not;
+/// and raising some points to order 16 replaces just those.
+#[test]
+fn fixed_speed_estimates_and_points_raised_alone() {
+    use super::branch::*;
+    use super::lift::POINT_TOLERANCE;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let hbm = BacklashHbm::new(&m, law, 8, 1).unwrap();
+    let fine = BacklashHbm::new(&m, law, 16, 1).unwrap();
+    let opts = SpeedBranchOptions {
+        order: 8,
+        ..SpeedBranchOptions::default()
+    };
+    let b = continue_speed(&hbm, 13300.0, 14200.0, &opts, None, &mut |_| true).unwrap();
+    let fold_at = b.folds();
+    // the branch turns at the upper fold, runs down to the lower one and back up
+    assert_eq!(fold_at.len(), 2, "{fold_at:?}");
+    let lifted = b.lift(&fine, 16, None, POINT_TOLERANCE).unwrap();
+    let est = b.estimates_against(&lifted).unwrap();
+    let mut compared = 0;
+    for (i, p) in b.points.iter().enumerate() {
+        let e = est[i].unwrap();
+        // the speed is monotone between folds, so the folds that bound a point's arc are
+        // the ones it can be near (the last arc passes the upper fold's speed far from it)
+        let dfold = fold_at
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| {
+                let before = if k == 0 { 0 } else { fold_at[k - 1] };
+                let after = fold_at.get(k + 1).copied().unwrap_or(b.points.len());
+                (before..=after).contains(&i)
+            })
+            .map(|(_, &f)| (p.speed_rpm - b.points[f].speed_rpm).abs() / b.points[f].speed_rpm)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(e.near_fold, dfold <= FOLD_BAND, "{i}: {dfold:e}");
+        // none at the fold and within ten fold-speed errors of it
+        let edge = e.near_fold && dfold <= 10.0 * e.speed_shift;
+        assert_eq!(
+            e.fixed_speed.is_none(),
+            p.fold || edge,
+            "{i}: {dfold:e} {e:?}"
+        );
+        if dfold < 1e-2 {
+            continue;
+        }
+        let start = super::harmonic_balance::resize(&DVector::from_vec(p.dte.to_vec()), 16);
+        let at = fine.solve_from(16, p.mesh_period, &start).unwrap();
+        let change = 2.0
+            * crate::hbm::auto::change_estimate(
+                &p.dte,
+                &super::harmonic_balance::to_series(&at.delta),
+                1,
+            );
+        let fixed = e.fixed_speed.unwrap();
+        assert!(
+            (fixed - change).abs() < 0.05 * change,
+            "{i}: {fixed:e} against {change:e}"
+        );
+        compared += 1;
+    }
+    assert!(compared > 4, "{compared}");
+    // two points raised: those two change, the others and their estimates stay
+    let mut raised = b.clone();
+    let picks = [1, b.points.len() / 2];
+    let two: Vec<_> = picks.iter().map(|&i| lifted[i].clone()).collect();
+    assert!(raised.raise_at(&fine, 16, &picks, &two).unwrap());
+    assert_eq!(raised.order, 16);
+    for (i, (p, q)) in raised.points.iter().zip(&b.points).enumerate() {
+        let order = if picks.contains(&i) { 16 } else { 8 };
+        assert_eq!(p.dte.harmonics(), order, "{i}");
+        assert_eq!(picks.contains(&i), p != q, "{i}");
+    }
+    // a missing correction leaves the branch as it was
+    let mut same = b.clone();
+    assert!(
+        !same
+            .raise_at(&fine, 16, &picks, &[two[0].clone(), None])
+            .unwrap()
+    );
+    assert_eq!(same, b);
+}
+
 /// At 14,000 rpm (nasa-like, 0.1 mm: inside the range the resonance leans over) Newton
 /// from the linear solution does not converge; the branch starts from the orbit the
 /// homotopy from the linear model reaches instead of failing.

@@ -14,11 +14,14 @@ use gearhbm_core::contact::branch::{
     continue_speed_auto, continue_speed_from, continue_speed_lifted,
 };
 use gearhbm_core::contact::harmonic_balance::{BacklashHbm, resize, to_series};
+use gearhbm_core::contact::shooting::{BacklashReference, OrbitGuess};
 use gearhbm_core::contact::{Backlash, BacklashSolver, ContactDamping, Impact};
 use gearhbm_core::continuation::{ContinuationOptions, continue_branch};
 use gearhbm_core::hbm::SolverOptions;
 use gearhbm_core::model::GearModel;
 use gearhbm_core::series::Series;
+use gearhbm_core::time::ShootingOptions;
+use gearhbm_core::time::switched::OrbitOptions;
 use nalgebra::DVector;
 
 /// Uniform RK4 steps per mesh cycle of the orbit comparisons: the RK4 error is
@@ -318,6 +321,98 @@ fn automatic_order_is_honest() {
             est >= err - 2e-7,
             "{rpm}: estimate {est:.2e} below the error {err:.2e}"
         );
+    }
+}
+
+/// The automatic order's per-point estimates at the points' own speeds are not below
+/// the true error there, against the event shooting at the same speed (the RK4
+/// reference's floor, about 1e-5 of `|δ₁|` with double-sided impacts and damping
+/// "always", is above the errors compared here), on the stretches next
+/// to the folds where the branch is steep and the change across the branch (its normal
+/// distance) falls far below the error at fixed speed; and the points raised to a higher
+/// order than the rest are where the branch is steepest.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "release only: reference periods")]
+fn branch_estimates_at_fixed_speed_are_honest() {
+    for (model, law, from, to) in [
+        (
+            crate::fixtures::nasa_like(),
+            Backlash::new(1e-4, ContactDamping::Contact).unwrap(),
+            12000.0,
+            19000.0,
+        ),
+        (
+            crate::fixtures::low_torque(),
+            Backlash::new(3e-6, ContactDamping::Always).unwrap(),
+            10000.0,
+            22000.0,
+        ),
+    ] {
+        let auto = continue_speed_auto(
+            &model,
+            law,
+            1,
+            None,
+            from,
+            to,
+            1e-4,
+            256,
+            &SpeedBranchOptions::default(),
+            None,
+            &mut |_| true,
+        )
+        .unwrap();
+        assert!(auto.converged);
+        let b = &auto.branch;
+        let shooting = BacklashReference::new(
+            &model,
+            law,
+            ShootingOptions::default(),
+            OrbitOptions::default(),
+        )
+        .unwrap();
+        let folds: Vec<f64> = b.folds().iter().map(|&i| b.points[i].speed_rpm).collect();
+        let orders: Vec<usize> = b.points.iter().map(|p| p.dte.harmonics()).collect();
+        println!("{from}-{to}: orders {orders:?}");
+        assert_eq!(b.order, *orders.iter().max().unwrap());
+        let mut across_below = 0;
+        for (i, p) in b.points.iter().enumerate() {
+            let e = auto.estimates[i].unwrap();
+            let dfold = folds
+                .iter()
+                .map(|f| (p.speed_rpm - f).abs() / f)
+                .fold(f64::INFINITY, f64::min);
+            // the steep stretches within 2 % of a fold, and every tenth point elsewhere
+            let Some(fixed) = e.fixed_speed.filter(|_| dfold < 2e-2 || i % 10 == 0) else {
+                continue;
+            };
+            let orbit = shooting
+                .orbit(p.speed_rpm, &OrbitGuess::Series(p.dte.clone()), 1)
+                .unwrap_or_else(|e| {
+                    panic!("{}: no reference orbit near the point: {e}", p.speed_rpm)
+                });
+            let h: Vec<(f64, f64)> = (0..=4).map(|n| orbit.dte.coef(n)).collect();
+            let err = error(&p.dte, &h, 1);
+            println!(
+                "{:9.2} rpm N={}: {dfold:.1e} from a fold, error {err:.2e}, at fixed speed {fixed:.2e}, across {:.2e}",
+                p.speed_rpm, orders[i], e.change
+            );
+            // the event shooting is exact to far below 1e-9 of |δ₁| (Gauss–Legendre of
+            // order 16, switching instants located as events)
+            assert!(
+                fixed >= err - 1e-9,
+                "{}: estimate {fixed:.2e} below the error {err:.2e}",
+                p.speed_rpm
+            );
+            assert!(
+                err < ORDERS_TOLERANCE || e.near_fold,
+                "{}: {err:.2e}",
+                p.speed_rpm
+            );
+            across_below += usize::from(e.change < err);
+        }
+        // the case has teeth: the change across the branch alone would understate
+        assert!(across_below > 0);
     }
 }
 
