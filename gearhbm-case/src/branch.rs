@@ -36,6 +36,16 @@ pub struct BranchPoint {
     /// A located fold: a turning point in speed, where the response jumps on run-up or
     /// run-down.
     pub fold: bool,
+    /// Harmonic order `N` of this point. At the automatic order of the harmonic balance
+    /// the order is raised point by point, so it may differ along the branch.
+    pub order: usize,
+    /// Harmonic balance at the automatic order: this point's error estimate, relative to
+    /// `|δ₁|` and against twice its order, for the mesh orders 0..4 at the point's own
+    /// speed and for the speed itself. `None` with an explicit order, and at a fold or
+    /// within ten fold-speed errors of one, where no solution at the same speed need
+    /// exist to compare with (the fold speed's error is bounded there instead, within
+    /// [`Branch::error_estimate`]).
+    pub error_estimate: Option<f64>,
 }
 
 /// A branch of periodic solutions in speed.
@@ -43,7 +53,8 @@ pub struct BranchPoint {
 pub struct Branch {
     /// `Galerkin` (nonlinear harmonic balance) or `Time` (shooting).
     pub method: Method,
-    /// Harmonics of every point.
+    /// Harmonic order: that of every point, or at the automatic order of the harmonic
+    /// balance the highest of the points' orders ([`BranchPoint::order`]).
     pub order: usize,
     /// Subharmonic index `ν`: the orbits have a period of `ν` mesh cycles.
     pub subharmonic: usize,
@@ -56,8 +67,11 @@ pub struct Branch {
     pub period_doublings: Vec<f64>,
     /// Where the branch met another one and the continuation stopped, rpm.
     pub branch_point: Option<f64>,
-    /// Harmonic balance at the automatic order: the largest per-point error estimate
-    /// (relative to `|δ₁|`, against twice the order) and whether it met the tolerance.
+    /// Harmonic balance at the automatic order: the largest error estimate held to the
+    /// tolerance (relative to `|δ₁|`, each point against twice its order): every
+    /// point's change across the branch and its speed shift (at a fold, the fold
+    /// speed's relative error), and outside 0.1 % in speed of a fold also its change at
+    /// its own speed. Whether it met the tolerance is [`Branch::converged`].
     pub error_estimate: Option<f64>,
     /// See [`Branch::error_estimate`].
     pub converged: Option<bool>,
@@ -144,8 +158,16 @@ impl Case {
                             Some(&mut oracle),
                             &mut step,
                         )?;
-                        let worst = a.worst_estimate();
-                        Ok((a.branch, Some((worst, a.converged))))
+                        let estimates = Estimates {
+                            worst: a.worst_estimate(),
+                            converged: a.converged,
+                            points: a
+                                .estimates
+                                .iter()
+                                .map(|e| e.and_then(|e| e.fixed_speed.map(|_| e.reported())))
+                                .collect(),
+                        };
+                        Ok((a.branch, Some(estimates)))
                     }
                 };
                 // where neither Newton from the linear solution nor the homotopy reaches an
@@ -202,6 +224,8 @@ impl Case {
                             contact: c,
                             stability: s.stability,
                             fold: p.fold,
+                            order: n,
+                            error_estimate: None,
                         }
                     })
                     .collect();
@@ -243,17 +267,30 @@ fn reached(points: &[BranchPoint], to_rpm: f64) -> bool {
         .is_some_and(|p| (p.speed_rpm - to_rpm).abs() <= 1e-6 * to_rpm)
 }
 
-fn hbm_branch(b: SpeedBranch, to_rpm: f64, estimate: Option<(f64, bool)>) -> Branch {
+/// The automatic order's estimates of a branch: the worst held to the tolerance,
+/// whether it met it, and each point's as reported ([`BranchPoint::error_estimate`]).
+struct Estimates {
+    worst: f64,
+    converged: bool,
+    points: Vec<Option<f64>>,
+}
+
+fn hbm_branch(b: SpeedBranch, to_rpm: f64, estimates: Option<Estimates>) -> Branch {
     let points: Vec<BranchPoint> = b
         .points
         .iter()
-        .map(|p| BranchPoint {
+        .enumerate()
+        .map(|(i, p)| BranchPoint {
             speed_rpm: p.speed_rpm,
             mesh_period: p.mesh_period,
             dte: p.dte.clone(),
             contact: p.contact,
             stability: p.stability.clone(),
             fold: p.fold,
+            order: p.dte.harmonics(),
+            error_estimate: estimates
+                .as_ref()
+                .and_then(|e| e.points.get(i).copied().flatten()),
         })
         .collect();
     let folds = points
@@ -270,7 +307,7 @@ fn hbm_branch(b: SpeedBranch, to_rpm: f64, estimate: Option<(f64, bool)>) -> Bra
         folds,
         period_doublings: b.period_doublings.iter().map(|p| p.speed_rpm).collect(),
         branch_point: b.branch_point,
-        error_estimate: estimate.map(|e| e.0),
-        converged: estimate.map(|e| e.1),
+        error_estimate: estimates.as_ref().map(|e| e.worst),
+        converged: estimates.as_ref().map(|e| e.converged),
     }
 }

@@ -264,6 +264,12 @@ class Branch:
     """`(P,)` masked float64: largest multiplier modulus, masked where not computed."""
     fold: _BoolArray
     """`(P,)`: True at a located fold."""
+    point_order: _IntArray
+    """`(P,)`: each point's harmonic order (the automatic order raises it point by point
+    where the tolerance needs it)."""
+    point_error_estimate: _MaskedFloatArray
+    """`(P,)`: each point's error estimate at its own speed (relative to `|δ_1|`, against
+    twice its order); masked with an explicit order and at or right next to a fold."""
     dte_mean: _FloatArray
     """`(P,)`, m."""
     dte: _ComplexArray

@@ -74,6 +74,16 @@ pub struct PyBranch {
     /// `True` at a located fold, bool `(P,)`.
     #[pyo3(get)]
     fold: Py<PyArray1<bool>>,
+    /// Harmonic order `N` of each point, int64 `(P,)`: the automatic order raises it
+    /// point by point where the tolerance needs it, so it may differ along the branch.
+    #[pyo3(get)]
+    point_order: Py<PyArray1<i64>>,
+    /// Each point's error estimate at the automatic order (relative to `|δ_1|`, against
+    /// twice its order, at the point's own speed), a numpy masked float64 array `(P,)`:
+    /// masked with an explicit order, and at a fold or within ten fold-speed errors of
+    /// one, where there is no solution at the same speed to compare with.
+    #[pyo3(get)]
+    point_error_estimate: Py<PyAny>,
     /// Mean DTE `A_0`, m, `(P,)`.
     #[pyo3(get)]
     dte_mean: Py<PyArray1<f64>>,
@@ -208,6 +218,15 @@ impl PyBranch {
             .iter()
             .map(|p| p.stability.as_ref().map_or(0.0, |s| s.max_multiplier))
             .collect();
+        let point_order = pts
+            .iter()
+            .map(|p| i64::try_from(p.order).map_err(|e| argument("order", e)))
+            .collect::<PyResult<Vec<i64>>>()?;
+        let estimated: Vec<bool> = pts.iter().map(|p| p.error_estimate.is_some()).collect();
+        let estimate = pts
+            .iter()
+            .map(|p| p.error_estimate.unwrap_or(0.0))
+            .collect();
         let index = (0..n)
             .map(|i| i64::try_from(i).map_err(|e| argument("points", e)))
             .collect::<PyResult<Vec<i64>>>()?;
@@ -228,6 +247,8 @@ impl PyBranch {
             stable: masked(py, stable, &known)?,
             max_floquet_multiplier: masked(py, multiplier, &known)?,
             fold: bools(&|p| p.fold),
+            point_order: PyArray1::from_vec(py, point_order).unbind(),
+            point_error_estimate: masked(py, estimate, &estimated)?,
             dte_mean: f64s(&|p| p.dte.mean),
             dte: Array2::from_shape_vec((n, h), dte.phasor)
                 .map_err(|e| argument("harmonics", e))?

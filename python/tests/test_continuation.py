@@ -54,6 +54,12 @@ def test_branch_equals_cli_json(branch_and_json):
     close(b.mesh_frequency_hz, [p["mesh_frequency_hz"] for p in pts], "mesh_frequency_hz")
     close(b.fundamental_hz, b.mesh_frequency_hz / b.subharmonic, "fundamental_hz")
     assert b.fold.tolist() == [p["fold"] for p in pts]
+    assert b.point_order.tolist() == [p["order"] for p in pts]
+    assert max(b.point_order) == b.order
+    est = [p["error_estimate"] for p in pts]
+    assert np.ma.getmaskarray(b.point_error_estimate).tolist() == [e is None for e in est]
+    close(b.point_error_estimate.compressed(), [e for e in est if e is not None],
+          "point_error_estimate")
     # every point has its stability here: nothing masked
     assert not np.ma.getmaskarray(b.stable).any()
     assert b.stable.tolist() == [p["stable"] for p in pts]

@@ -191,6 +191,8 @@ pub fn branch_json(case: &Case, b: &Branch) -> Value {
             "stable": p.stability.as_ref().map(|s| s.stable),
             "max_floquet_multiplier": p.stability.as_ref().map(|s| s.max_multiplier),
             "fold": p.fold,
+            "order": p.order,
+            "error_estimate": p.error_estimate,
             "dte": series_json(&p.dte),
             "contact": contact_json(&p.contact),
         })).collect::<Vec<_>>(),
