@@ -41,8 +41,8 @@ pub struct BranchPoint {
     pub order: usize,
     /// Harmonic balance at the automatic order: this point's error estimate, relative to
     /// `|δ₁|` and against twice its order, for the mesh orders 0..4 at the point's own
-    /// speed and for the speed itself. `None` with an explicit order, and at a fold or
-    /// within ten fold-speed errors of one, where no solution at the same speed need
+    /// speed and for the speed itself. `None` with an explicit order, where the
+    /// estimate's correction failed, and at a fold or within ten fold-speed errors of one, where no solution at the same speed need
     /// exist to compare with (the fold speed's error is bounded there instead, within
     /// [`Branch::error_estimate`]).
     pub error_estimate: Option<f64>,

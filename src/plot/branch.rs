@@ -120,7 +120,7 @@ pub fn figure_of(
                 "period-1".to_string()
             },
             b.method.name(),
-            b.order
+            orders(b)
         ),
     )
     .x("pinion speed (rpm)", "speed_rpm", 1.0)
@@ -149,4 +149,15 @@ pub fn figure_of(
     });
     let title = format!("{case_name}: the backlash model through its folds (continue)");
     figure(stem, &title, style::SIZE, (1, 1), &[p])
+}
+
+/// The branch's order for its title: `32`, or `16–64` where the automatic order raised
+/// some points (each point keeps its own).
+fn orders(b: &Branch) -> String {
+    let lo = b.points.iter().map(|p| p.order).min().unwrap_or(b.order);
+    if lo == b.order {
+        b.order.to_string()
+    } else {
+        format!("{lo}–{}", b.order)
+    }
 }

@@ -29,9 +29,9 @@ pub const FIRST_ORDER: usize = 16;
 /// A branch at the automatic order with its per-point error estimates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AutoBranch {
-    /// The branch at the order used.
+    /// The branch, each point at the order it was accepted at (or raised to last).
     pub branch: SpeedBranch,
-    /// Per point: the estimate against twice the order (see [`PointError`]).
+    /// Per point: the estimate against twice its own order (see [`PointError`]).
     pub estimates: Vec<Option<PointError>>,
     /// Whether every point's [`PointError::bound`] is below the tolerance; `false` when the maximum order was reached first.
     pub converged: bool,
@@ -127,11 +127,6 @@ pub fn continue_speed_auto(
             branch =
                 continue_speed_from(&fine, start, from_rpm, to_rpm, &opts_at(m), None, progress)?;
             active = (0..branch.points.len()).collect();
-            if cancelled(&branch) {
-                hbm = fine;
-                estimates = alloc::vec![None; branch.points.len()];
-                break;
-            }
         }
         hbm = fine;
         n = m;
@@ -170,7 +165,8 @@ pub fn continue_speed_auto(
 }
 
 /// The indices among `indices` whose estimate is missing or whose
-/// [`PointError::bound`] is not below `tolerance`.
+/// [`PointError::bound`] (never NaN: infinite where a part is not finite) is not below
+/// `tolerance`.
 fn failing(
     estimates: &[Option<PointError>],
     tolerance: f64,

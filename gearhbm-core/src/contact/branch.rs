@@ -245,14 +245,20 @@ pub const FOLD_BAND: f64 = 1e-3;
 
 impl PointError {
     /// What the automatic order holds to its tolerance for this point: the largest of
-    /// `change`, `speed_shift` and (outside the fold band) `fixed_speed`.
+    /// `change`, `speed_shift` and (outside the fold band) `fixed_speed`; infinite where
+    /// one of them is not finite.
     pub fn bound(&self) -> f64 {
         let fixed = if self.near_fold {
             None
         } else {
             self.fixed_speed
         };
-        self.change.max(self.speed_shift).max(fixed.unwrap_or(0.0))
+        let parts = [self.change, self.speed_shift, fixed.unwrap_or(0.0)];
+        if parts.iter().all(|x| x.is_finite()) {
+            parts.into_iter().fold(0.0, f64::max)
+        } else {
+            f64::INFINITY
+        }
     }
 
     /// The error estimate of this point as reported with it: the largest of `change`,
@@ -309,7 +315,8 @@ impl SpeedBranch {
             .collect()
     }
 
-    /// Error estimates of every point against order `2N`: the point is corrected onto the
+    /// Error estimates of every point against order `2N` (`N` = [`SpeedBranch::order`],
+    /// the highest where the points' orders differ): the point is corrected onto the
     /// order-`2N` harmonic balance of `hbm` (whose maximum order must be at least `2N`)
     /// along the normal hyperplane of the branch ([`SpeedBranch::lift`]). `None` where
     /// that Newton fails.

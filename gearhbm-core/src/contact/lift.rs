@@ -174,15 +174,25 @@ impl SpeedBranch {
     ) -> Result<Vec<Option<PointError>>> {
         self.check_indices(indices, lifted.len())?;
         let nu = self.subharmonic;
-        let near = self.near_folds();
+        let shift = |i: usize, l: &Lifted| {
+            let lambda = self.points[i].speed_rpm / self.rpm_scale;
+            2.0 * (l.lambda - lambda).abs() / lambda
+        };
+        // walk far enough from each fold to see every point within its edge
+        let extent = indices
+            .iter()
+            .zip(lifted)
+            .filter_map(|(&i, l)| l.as_ref().map(|l| FOLD_EDGE * shift(i, l)))
+            .filter(|x| x.is_finite())
+            .fold(FOLD_BAND, f64::max);
+        let near = self.near_folds(extent);
         Ok(indices
             .iter()
             .zip(lifted)
             .map(|(&i, l)| {
                 let (p, l) = (&self.points[i], l.as_ref()?);
                 let fine = to_series(&(&l.u * self.delta_scale));
-                let lambda = p.speed_rpm / self.rpm_scale;
-                let speed_shift = 2.0 * (l.lambda - lambda).abs() / lambda;
+                let speed_shift = shift(i, l);
                 // within a few fold-speed errors of a fold the point may have no
                 // counterpart at its speed on the finer branch (it may lie beyond that
                 // branch's fold), and the first-order slide along the tangent understates
@@ -195,7 +205,7 @@ impl SpeedBranch {
                         .at_own_speed(p, l)
                         .filter(|_| defined)
                         .map(|s| 2.0 * crate::hbm::auto::change_estimate(&p.dte, &s, nu)),
-                    near_fold: near[i].is_some(),
+                    near_fold: near[i].is_some_and(|d| d <= FOLD_BAND),
                 })
             })
             .collect())
@@ -225,10 +235,10 @@ impl SpeedBranch {
     }
 
     /// Per point: its relative speed distance `|rpm − rpm_f|/rpm_f` from a fold when it
-    /// lies within [`FOLD_BAND`] of it on the arcs next to that fold (walking from the
-    /// fold both ways until the speed leaves the band, so that a distant arc passing the
+    /// lies within `extent` of it on the arcs next to that fold (walking from the fold
+    /// both ways until the speed leaves that distance, so that a distant arc passing the
     /// same speed is not counted), the nearest such fold's where there are several.
-    fn near_folds(&self) -> Vec<Option<f64>> {
+    fn near_folds(&self, extent: f64) -> Vec<Option<f64>> {
         let n = self.points.len();
         let mut near: Vec<Option<f64>> = alloc::vec![None; n];
         let distance = |i: usize, f: f64| (self.points[i].speed_rpm - f).abs() / f;
@@ -238,10 +248,10 @@ impl SpeedBranch {
         for f in self.folds() {
             let rpm = self.points[f].speed_rpm;
             mark(f, 0.0);
-            for i in (0..f).rev().take_while(|&i| distance(i, rpm) <= FOLD_BAND) {
+            for i in (0..f).rev().take_while(|&i| distance(i, rpm) <= extent) {
                 mark(i, distance(i, rpm));
             }
-            for i in (f + 1..n).take_while(|&i| distance(i, rpm) <= FOLD_BAND) {
+            for i in (f + 1..n).take_while(|&i| distance(i, rpm) <= extent) {
                 mark(i, distance(i, rpm));
             }
         }

@@ -356,7 +356,7 @@ fn fixed_speed_estimates_and_points_raised_alone() {
             .fold(f64::INFINITY, f64::min);
         assert_eq!(e.near_fold, dfold <= FOLD_BAND, "{i}: {dfold:e}");
         // none at the fold and within ten fold-speed errors of it
-        let edge = e.near_fold && dfold <= 10.0 * e.speed_shift;
+        let edge = dfold <= 10.0 * e.speed_shift;
         assert_eq!(
             e.fixed_speed.is_none(),
             p.fold || edge,

@@ -329,8 +329,7 @@ fn automatic_order_is_honest() {
 /// reference's floor, about 1e-5 of `|δ₁|` with double-sided impacts and damping
 /// "always", is above the errors compared here), on the stretches next
 /// to the folds where the branch is steep and the change across the branch (its normal
-/// distance) falls far below the error at fixed speed; and the points raised to a higher
-/// order than the rest are where the branch is steepest.
+/// distance) falls far below the error at fixed speed.
 #[test]
 #[cfg_attr(debug_assertions, ignore = "release only: reference periods")]
 fn branch_estimates_at_fixed_speed_are_honest() {
