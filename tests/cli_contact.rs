@@ -147,6 +147,11 @@ fn continue_through_the_folds() {
         .collect();
     assert_eq!(hbm.len(), 2);
     assert_eq!(v["complete"], true);
+    // a given order: every point at it, no estimates (those come with the automatic order)
+    for p in v["points"].as_array().unwrap() {
+        assert_eq!(p["order"], 16);
+        assert!(p["error_estimate"].is_null());
+    }
     let t = json(
         &[
             "continue", "--from", "12000", "--to", "19000", "--method", "time", "--order", "8",
