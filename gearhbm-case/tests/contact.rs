@@ -142,19 +142,21 @@ fn shooting_settles_where_newton_from_the_linear_state_fails() {
 
 /// A 39/72 pair (rectangular stiffness, static error, 0.1 mm backlash) drawn at random by
 /// an outside check of the backlash model, at 3,727.5 rpm: Newton from the linear
-/// solution fails, and the homotopy from the linear model ends at θ ≈ 0.74 (its path
-/// meets a kink of the piecewise-smooth residual). The harmonic balance then starts from
-/// the orbit the motion from the linear state settles on, and its answer is the shooting
+/// solution fails, and the homotopy from the linear model meets a corner of its path at
+/// θ ≈ 0.74 (a kink of the piecewise-smooth residual, where a switch appears). It used to
+/// stop there, and the solver fell back to the orbit the motion settles on; the
+/// continuation now steps over the corner, and the homotopy's answer is the shooting
 /// reference's: harmonics 1–4 within 1e-4 of `|δ₁|` (the automatic order's tolerance),
-/// both stable.
+/// both stable. (The transient start is tested in the core,
+/// `transient_start_reaches_the_settled_orbit`.)
 #[test]
-fn harmonic_balance_starts_from_the_transient_where_the_homotopy_stops() {
+fn homotopy_steps_over_a_kink_to_the_shooting_orbit() {
     let rpm = 3_727.524;
     let c = Case::parse(RANDOM_PAIR, "random pair", std::path::Path::new(".")).unwrap();
     let law = law_of(&c);
     let solver = BacklashSolver::new(c.model(), law, c.options()).unwrap();
     let hbm = solver.solve_with_stability(rpm).unwrap();
-    assert_eq!(hbm.start, Start::Transient);
+    assert_eq!(hbm.start, Start::Homotopy);
     let time = with_order(&c, Method::Time, 8).solve(rpm).unwrap();
     assert_orders_agree(&hbm.solution.dte, &time.solution.dte);
     assert!((hbm.contact.separated_fraction - time.contact.separated_fraction).abs() < 1e-3);
@@ -250,6 +252,88 @@ fn continuation_through_two_folds() {
     let changes = stable.windows(2).filter(|w| w[0] != w[1]).count();
     assert!(changes >= 2, "stability changes {changes}");
 }
+
+/// A corner of the branch: on this generated pair (35/89 teeth, 0.1 mm backlash, contact
+/// damping) a short contact interval appears at 3,334.27 rpm on the double-sided-impact
+/// branch, where the Jacobian of the harmonic balance jumps (the damping force switches
+/// on with `d′ ≠ 0` at the new switching instants) and the tangent turns by the same
+/// angle at any step. The continuation used to halve its step there until it stopped;
+/// it now steps over the corner, and its largest multiplier jumps there (0.553 → 0.648)
+/// as the shooting reference's does, which also passes it.
+#[test]
+fn continuation_steps_over_a_corner_of_the_branch() {
+    let c = Case::parse(CORNER_PAIR, "corner pair", std::path::Path::new(".")).unwrap();
+    let c = with_order(&c, Method::Galerkin, 32);
+    let b = c.continue_branch(3_300.0, 3_400.0, &mut |_| true).unwrap();
+    assert!(
+        b.complete,
+        "stopped at {} rpm",
+        b.points.last().unwrap().speed_rpm
+    );
+    let mu: Vec<(f64, f64)> = b
+        .points
+        .iter()
+        .map(|p| (p.speed_rpm, p.stability.as_ref().unwrap().max_multiplier))
+        .collect();
+    let before = mu.iter().rfind(|(r, _)| *r < 3_334.0).unwrap().1;
+    let after = mu.iter().find(|(r, _)| *r > 3_334.5).unwrap().1;
+    assert!(
+        (0.54..0.57).contains(&before) && (0.63..0.67).contains(&after),
+        "{before} {after}"
+    );
+    // the shooting reference past the corner: the same orbit to the harmonic balance's
+    // error at N = 32 (1.8e-4 of |δ₁| at N = 16 here, falling as N⁻³)
+    let p = b.points.iter().find(|p| p.speed_rpm > 3_350.0).unwrap();
+    let law = law_of(&c);
+    let r = BacklashReference::new(
+        c.model(),
+        law,
+        gearhbm_core::time::ShootingOptions::default(),
+        gearhbm_core::time::switched::OrbitOptions::default(),
+    )
+    .unwrap();
+    let o = r
+        .orbit(p.speed_rpm, &OrbitGuess::Series(p.dte.clone()), 1)
+        .unwrap();
+    assert_orders_agree(&p.dte, &o.dte);
+    let mine = p.stability.as_ref().unwrap().max_multiplier;
+    assert!(
+        (o.stability.max_multiplier - mine).abs() < 2e-3,
+        "{} vs {mine}",
+        o.stability.max_multiplier
+    );
+}
+
+const CORNER_PAIR: &str = r#"[pair]
+pinion_teeth = 35
+gear_teeth = 89
+base_radius_pinion = 0.05427785468464662
+base_radius_gear = 0.13802083048381567
+outside_radius_pinion = 0.062150567291632375
+outside_radius_gear = 0.15279331112592767
+center_distance = 0.20814259695282625
+pressure_angle_deg = 22.5
+inertia_pinion = 0.003955739731867383
+inertia_gear = 0.16539240355858306
+mass_pinion = 2.292150075028819
+mass_gear = 14.821323056574101
+[load]
+torque_pinion = 509.56721125372326
+[mesh]
+friction_coefficient = 0.06500709739140725
+damping_ratio = 0.06985027612149759
+[mesh.stiffness]
+kind = "profile"
+rho = [0.0, 0.23526492334162996, 0.30889733729781355, 0.740982461083128, 0.7893811436261488, 1.018673763931564, 1.6591890325875946]
+k = [132861113.6849875, 192105324.24268186, 148992454.55637547, 142419881.09995052, 108850311.50532292, 118424558.76723658, 166590017.2212215]
+[mesh.static_error]
+tau = [0.0, 0.25, 0.5, 0.75]
+e = [-2.7860833172407037e-06, 2.277389835206106e-06, 5.977085097171032e-07, 1.6686504392594599e-06]
+[contact]
+model = "backlash"
+backlash = 1e-4
+damping = "contact"
+"#;
 
 /// The linear model has one solution per speed: `continue` is refused, naming the key.
 #[test]

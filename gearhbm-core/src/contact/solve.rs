@@ -258,7 +258,12 @@ impl<'a> BacklashSolver<'a> {
     /// Newton at order `n` from the stable orbit the motion from the linear model's
     /// periodic state settles on (at most [`MAX_SETTLE_CYCLES`] mesh cycles, the orbit
     /// integrator's settings of the stability check, `n` harmonics).
-    fn newton_after_transient(&self, n: usize, rpm: f64, t_c: f64) -> Result<NewtonSolution> {
+    pub(crate) fn newton_after_transient(
+        &self,
+        n: usize,
+        rpm: f64,
+        t_c: f64,
+    ) -> Result<NewtonSolution> {
         let shooting = ShootingOptions {
             harmonics: n,
             ..self.shooting.clone()

@@ -213,6 +213,33 @@ fn homotopy_reaches_the_resonant_branch() {
     let _ = DVector::<f64>::zeros(1);
 }
 
+/// The last start of the single-speed solver, Newton from the orbit the motion from the
+/// linear state settles on: at 14,000 rpm (nasa-like, 0.1 mm, where Newton from the
+/// linear solution fails) it reaches an orbit of the harmonic balance (residual at
+/// round-off), the one the transient ends on: stable, with the teeth separating.
+#[test]
+fn transient_start_reaches_the_settled_orbit() {
+    use super::BacklashSolver;
+    use crate::hbm::SolverOptions;
+    let m = nasa();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let solver = BacklashSolver::new(&m, law, &SolverOptions::default()).unwrap();
+    let (n, rpm) = (16, 14000.0);
+    let t_c = m.mesh_period_rpm(rpm);
+    let s = solver.newton_after_transient(n, rpm, t_c).unwrap();
+    let hbm = BacklashHbm::new(&m, law, n, 1).unwrap();
+    let r = hbm.linearize(n, t_c, &s.delta).unwrap();
+    assert!(r.residual.amax() < 1e-9 * m.f_e);
+    let d = super::harmonic_balance::to_series(&s.delta);
+    let sum = ContactSummary::of(&m, &ContactModel::Backlash(law), &d, 1).unwrap();
+    assert_ne!(sum.impact, Impact::None);
+    let st = solver.stability(&crate::solution::Solution {
+        dte: d,
+        ..solver.solve(rpm).unwrap().solution
+    });
+    assert!(st.unwrap().stable);
+}
+
 /// The linear regime loses stability by period doubling at the start and regains it at
 /// the end of the parametric instability region (≈ 30,500–33,000 rpm): the branch
 /// reports both, and at each the linear shooting reference (independent of the harmonic

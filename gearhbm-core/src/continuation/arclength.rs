@@ -11,6 +11,11 @@ use super::{
 };
 use crate::error::{Error, Result};
 
+/// A step whose tangent turned too far is taken as a corner of the branch when halving it
+/// leaves the turn above this share of the turn before: along a smooth branch the turn
+/// falls in proportion to the step (to 0.5), across a corner it stays.
+const CORNER: f64 = 0.75;
+
 /// Illinois iterations of the fold search; each halves the bracket at worst.
 const FOLD_ITERATIONS: usize = 60;
 /// A fold is located when `|dλ/ds|` is below this (the tangent has unit length), or the
@@ -343,6 +348,11 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         });
     }
     let mut ds = opts.step;
+    // the tangent's turn of the last step that converged but turned too far, at this
+    // point: a turn that does not shrink with the step is a corner of a piecewise-smooth
+    // branch (where a contact interval appears or vanishes the Jacobian jumps), not
+    // curvature the step should resolve
+    let mut turned: Option<f64> = None;
     let stop = loop {
         if points.len() >= opts.max_points {
             break StopReason::MaxPoints;
@@ -354,18 +364,21 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
         let x_k = stack(&last.u, last.lambda);
         let t_k = &last.tangent;
         let x_p = &x_k + t_k * ds;
-        let accepted = correct_on_plane(problem, &x_p, t_k, ds, opts)
-            .and_then(|c| {
-                let t = match &c.tangent {
-                    Some(t) => orient(t, t_k),
-                    None => tangent(&c.lin, t_k),
-                };
-                t.map(|t| (c, t))
-            })
-            .filter(|(_, t)| {
-                ds <= opts.min_step || libm::acos(t.dot(t_k).clamp(-1.0, 1.0)) <= opts.max_turn
-            });
+        let corrected = correct_on_plane(problem, &x_p, t_k, ds, opts).and_then(|c| {
+            let t = match &c.tangent {
+                Some(t) => orient(t, t_k),
+                None => tangent(&c.lin, t_k),
+            };
+            t.map(|t| (c, t))
+        });
+        let turn = corrected
+            .as_ref()
+            .map(|(_, t)| libm::acos(t.dot(t_k).clamp(-1.0, 1.0)));
+        let corner = matches!((turn, turned), (Some(a), Some(b)) if a > CORNER * b);
+        let accepted = corrected
+            .filter(|_| ds <= opts.min_step || corner || turn.is_some_and(|a| a <= opts.max_turn));
         let Some((c, t)) = accepted else {
+            turned = turn.filter(|&a| a > opts.max_turn);
             ds *= 0.5;
             if ds < opts.min_step {
                 break StopReason::StepTooSmall {
@@ -374,6 +387,7 @@ pub fn continue_branch<P: ContinuationProblem + ?Sized>(
             }
             continue;
         };
+        turned = None;
         let iterations = c.iterations;
         let chord = (&c.x - &x_k).norm();
         let lambda_new = c.x[n];
