@@ -33,7 +33,8 @@ pub struct AutoBranch {
     pub branch: SpeedBranch,
     /// Per point: the estimate against twice its own order (see [`PointError`]).
     pub estimates: Vec<Option<PointError>>,
-    /// Whether every point's [`PointError::bound`] is below the tolerance; `false` when the maximum order was reached first.
+    /// Whether every point's [`PointError::bound`] is below the tolerance; `false` when
+    /// the maximum order was reached first.
     pub converged: bool,
 }
 
@@ -60,8 +61,8 @@ fn worst(estimates: &[Option<PointError>]) -> f64 {
 /// point's speed (outside the fold band), and the relative speed shift, which is the
 /// fold-speed error at a fold — is below `tolerance`. The order-16 branch is
 /// continued, and a point is raised by its correction onto the higher order (module
-/// documentation); [`SpeedBranch::order`] is then the highest order of its points. Stability (when asked for) is computed for the accepted branch only;
-/// `progress` sees the points of every continued branch, and when it stops one, that
+/// documentation); [`SpeedBranch::order`] is then the highest order of its points.
+/// Stability (when asked for) is computed for the accepted branch only; `progress` sees the points of every continued branch, and when it stops one, that
 /// branch is reported with its estimates as it is (`converged` then says whether they
 /// are within the tolerance).
 #[allow(clippy::too_many_arguments)]
@@ -104,9 +105,8 @@ pub fn continue_speed_auto(
     let mut estimates = branch.estimates_against(&lifted)?;
     // the points still above the tolerance (all of them at order `n`) and their
     // corrections onto `2n`, tight at the first order and loose after it
-    let mut active = failing(&estimates, tolerance, 0..estimates.len());
-    let mut lifted: Vec<Option<Lifted>> = active.iter().map(|&i| lifted[i].clone()).collect();
-    let mut lifted_tight = true;
+    let all = (0..branch.points.len()).collect();
+    let (mut active, mut lifted) = failing(&estimates, tolerance, all, lifted);
     // a branch whose continuation `progress` stopped is reported as it is (it asked for
     // no more work), and so is the last order's
     let cancelled =
@@ -115,7 +115,7 @@ pub fn continue_speed_auto(
         let m = 2 * n;
         let raised = if lifted.iter().any(Option::is_none) {
             false
-        } else if lifted_tight {
+        } else if n == FIRST_ORDER {
             branch.raise_at(&fine, m, &active, &lifted)?
         } else {
             let from: Vec<Lifted> = lifted.into_iter().flatten().collect();
@@ -127,31 +127,20 @@ pub fn continue_speed_auto(
             branch =
                 continue_speed_from(&fine, start, from_rpm, to_rpm, &opts_at(m), None, progress)?;
             active = (0..branch.points.len()).collect();
+            estimates = alloc::vec![None; branch.points.len()];
         }
         hbm = fine;
         n = m;
         fine = BacklashHbm::new(model, law, 2 * n, nu)?;
-        lifted = branch.lift_at(&fine, 2 * n, &active, None, ESTIMATE_TOLERANCE)?;
-        lifted_tight = false;
-        if raised {
-            for (e, i) in branch
-                .estimates_at(&active, &lifted)?
-                .into_iter()
-                .zip(&active)
-            {
-                estimates[*i] = e;
-            }
-        } else {
-            estimates = branch.estimates_against(&lifted)?;
+        let lifts = branch.lift_at(&fine, 2 * n, &active, None, ESTIMATE_TOLERANCE)?;
+        for (e, &i) in branch
+            .estimates_at(&active, &lifts)?
+            .into_iter()
+            .zip(&active)
+        {
+            estimates[i] = e;
         }
-        let keep = failing(&estimates, tolerance, active.iter().copied());
-        lifted = active
-            .iter()
-            .zip(lifted)
-            .filter(|(i, _)| keep.contains(i))
-            .map(|(_, l)| l)
-            .collect();
-        active = keep;
+        (active, lifted) = failing(&estimates, tolerance, active, lifts);
     }
     if let Some(oracle) = stability {
         branch.attach_stability(&hbm, oracle);
@@ -164,17 +153,20 @@ pub fn continue_speed_auto(
     })
 }
 
-/// The indices among `indices` whose estimate is missing or whose
-/// [`PointError::bound`] (never NaN: infinite where a part is not finite) is not below
-/// `tolerance`.
+/// Of the points `indices` and their corrections `lifted` (one each), those whose
+/// estimate is missing or whose [`PointError::bound`] (never NaN: infinite where a part
+/// is not finite) is not below `tolerance`.
 fn failing(
     estimates: &[Option<PointError>],
     tolerance: f64,
-    indices: impl Iterator<Item = usize>,
-) -> Vec<usize> {
+    indices: Vec<usize>,
+    lifted: Vec<Option<Lifted>>,
+) -> (Vec<usize>, Vec<Option<Lifted>>) {
     indices
-        .filter(|&i| estimates[i].is_none_or(|e| e.bound() >= tolerance))
-        .collect()
+        .into_iter()
+        .zip(lifted)
+        .filter(|&(i, _)| estimates[i].is_none_or(|e| e.bound() >= tolerance))
+        .unzip()
 }
 
 /// [`continue_speed_from`] at order `N = options.order` computed as the order-`N/2`

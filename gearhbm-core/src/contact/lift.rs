@@ -6,9 +6,9 @@
 //! fixed speed instead, so that the branch still starts and ends at the speeds asked for.
 //!
 //! The corrections are independent, so they run on all cores, and each one is the same
-//! on any thread. They serve twice: as the error estimate of the order-`N` branch
-//! (the change to order `2N`, [`SpeedBranch::error_estimates`]) and, where that estimate
-//! fails its tolerance, as the order-`2N` branch itself — a second arclength
+//! on any thread. They serve twice: as the error estimate of an order-`N` point (the
+//! change to order `2N`, [`PointError`]) and, where that estimate fails its tolerance, as
+//! the point's order-`2N` counterpart, which replaces it on the branch — a second arclength
 //! continuation (serial) is not needed.
 
 use alloc::vec::Vec;
@@ -201,9 +201,9 @@ impl SpeedBranch {
                 Some(PointError {
                     change: 2.0 * crate::hbm::auto::change_estimate(&p.dte, &fine, nu),
                     speed_shift,
-                    fixed_speed: self
-                        .at_own_speed(p, l)
-                        .filter(|_| defined)
+                    fixed_speed: defined
+                        .then(|| self.at_own_speed(p, l))
+                        .flatten()
                         .map(|s| 2.0 * crate::hbm::auto::change_estimate(&p.dte, &s, nu)),
                     near_fold: near[i].is_some_and(|d| d <= FOLD_BAND),
                 })
@@ -247,11 +247,10 @@ impl SpeedBranch {
         };
         for f in self.folds() {
             let rpm = self.points[f].speed_rpm;
-            mark(f, 0.0);
-            for i in (0..f).rev().take_while(|&i| distance(i, rpm) <= extent) {
-                mark(i, distance(i, rpm));
-            }
-            for i in (f + 1..n).take_while(|&i| distance(i, rpm) <= extent) {
+            let within = |&i: &usize| distance(i, rpm) <= extent;
+            let before = (0..f).rev().take_while(within);
+            let after = (f + 1..n).take_while(within);
+            for i in core::iter::once(f).chain(before).chain(after) {
                 mark(i, distance(i, rpm));
             }
         }

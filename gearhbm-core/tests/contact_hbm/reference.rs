@@ -10,7 +10,7 @@
 
 use crate::rk4::{Reference, ShootingProblem, eig2};
 use gearhbm_core::contact::branch::{
-    OrbitStability, SpeedBranch, SpeedBranchOptions, StabilityOracle, continue_speed,
+    AutoBranch, OrbitStability, SpeedBranch, SpeedBranchOptions, StabilityOracle, continue_speed,
     continue_speed_auto, continue_speed_from, continue_speed_lifted,
 };
 use gearhbm_core::contact::harmonic_balance::{BacklashHbm, resize, to_series};
@@ -142,6 +142,25 @@ fn compare_orbit(
     (err, st.stable)
 }
 
+/// The automatic order's branch at the CLI's default tolerance (1e-4) and maximum order
+/// (256), without multipliers.
+fn auto_branch(model: &GearModel, law: Backlash, from: f64, to: f64) -> AutoBranch {
+    continue_speed_auto(
+        model,
+        law,
+        1,
+        None,
+        from,
+        to,
+        1e-4,
+        256,
+        &SpeedBranchOptions::default(),
+        None,
+        &mut |_| true,
+    )
+    .unwrap()
+}
+
 /// The fold speeds of the reference's shooting continuation over the same speeds.
 fn reference_folds(
     model: &GearModel,
@@ -265,20 +284,7 @@ fn nasa_like_orbits_folds_and_stability() {
     assert_eq!(flips, 2, "stability changes once at each fold");
     // the automatic order of the branch: its fold-speed estimates are not below the
     // true fold-speed errors (the reference's own error is ≈ (2π/1000)⁴ ≈ 2e-9)
-    let auto = continue_speed_auto(
-        &model,
-        law,
-        1,
-        None,
-        12000.0,
-        19000.0,
-        1e-4,
-        256,
-        &SpeedBranchOptions::default(),
-        None,
-        &mut |_| true,
-    )
-    .unwrap();
+    let auto = auto_branch(&model, law, 12000.0, 19000.0);
     assert!(auto.converged);
     let af = auto.branch.folds();
     assert_eq!(af.len(), reference.len());
@@ -347,20 +353,7 @@ fn branch_estimates_at_fixed_speed_are_honest() {
             22000.0,
         ),
     ] {
-        let auto = continue_speed_auto(
-            &model,
-            law,
-            1,
-            None,
-            from,
-            to,
-            1e-4,
-            256,
-            &SpeedBranchOptions::default(),
-            None,
-            &mut |_| true,
-        )
-        .unwrap();
+        let auto = auto_branch(&model, law, from, to);
         assert!(auto.converged);
         let b = &auto.branch;
         let shooting = BacklashReference::new(
