@@ -96,8 +96,9 @@ pub fn continue_speed_auto(
         ..options.clone()
     };
     let mut n = FIRST_ORDER;
-    let mut hbm = BacklashHbm::new(model, law, n, nu)?;
-    let mut fine = BacklashHbm::new(model, law, 2 * n, nu)?;
+    let prepare = |n: usize| BacklashHbm::new(model, law, n, nu);
+    let (hbm, fine) = both(|| prepare(n), || prepare(2 * n));
+    let (mut hbm, mut fine) = (hbm?, fine?);
     // the first order's branch, its points corrected onto twice the order (tight:
     // they are that order's points wherever the first order is not accepted) as they come
     let (mut branch, lifted) =
@@ -113,16 +114,21 @@ pub fn continue_speed_auto(
         |b: &SpeedBranch| matches!(b.stop, StopReason::Cancelled) && b.branch_point.is_none();
     while !active.is_empty() && !cancelled(&branch) && 4 * n <= max_order {
         let m = 2 * n;
-        let raised = if lifted.iter().any(Option::is_none) {
-            false
-        } else if n == FIRST_ORDER {
-            branch.raise_at(&fine, m, &active, &lifted)?
-        } else {
-            let from: Vec<Lifted> = lifted.into_iter().flatten().collect();
-            let refined = branch.lift_at(&fine, m, &active, Some(&from), POINT_TOLERANCE)?;
-            branch.raise_at(&fine, m, &active, &refined)?
+        // the next order's harmonic balance is needed whatever the raise gives: prepared
+        // beside it
+        let raise = || -> Result<bool> {
+            if lifted.iter().any(Option::is_none) {
+                Ok(false)
+            } else if n == FIRST_ORDER {
+                branch.raise_at(&fine, m, &active, &lifted)
+            } else {
+                let from: Vec<Lifted> = lifted.into_iter().flatten().collect();
+                let refined = branch.lift_at(&fine, m, &active, Some(&from), POINT_TOLERANCE)?;
+                branch.raise_at(&fine, m, &active, &refined)
+            }
         };
-        if !raised {
+        let (raised, next) = both(raise, || prepare(2 * m));
+        if !raised? {
             // a correction failed: the whole branch is continued afresh at order m
             branch =
                 continue_speed_from(&fine, start, from_rpm, to_rpm, &opts_at(m), None, progress)?;
@@ -131,7 +137,7 @@ pub fn continue_speed_auto(
         }
         hbm = fine;
         n = m;
-        fine = BacklashHbm::new(model, law, 2 * n, nu)?;
+        fine = next?;
         let lifts = branch.lift_at(&fine, 2 * n, &active, None, ESTIMATE_TOLERANCE)?;
         for (e, &i) in branch
             .estimates_at(&active, &lifts)?
@@ -151,6 +157,18 @@ pub fn continue_speed_auto(
         estimates,
         converged,
     })
+}
+
+/// `(a(), b())`, side by side on the pool with `std`.
+fn both<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    #[cfg(feature = "std")]
+    {
+        rayon::join(a, b)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        (a(), b())
+    }
 }
 
 /// Of the points `indices` and their corrections `lifted` (one each), those whose

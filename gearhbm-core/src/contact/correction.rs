@@ -151,12 +151,49 @@ impl CorrectionFunctions {
     /// uses the tables when they cover its order. Memory: about `16 (h + 1)` bytes per
     /// quadrature panel, `ω_h/8` panels per unit of `τ` and square-root term.
     pub fn tabulate(&mut self, nu: usize, h: usize) {
-        let of = self
-            .all()
+        let all = self.all();
+        // one table per function, each the same whichever thread builds it
+        #[cfg(feature = "std")]
+        let of = {
+            use rayon::prelude::*;
+            all.into_par_iter()
+                .map(|f| FourierTable::new(f, nu, h))
+                .collect()
+        };
+        #[cfg(not(feature = "std"))]
+        let of = all
             .into_iter()
             .map(|f| FourierTable::new(f, nu, h))
             .collect();
         self.tables = Some(Tables { nu, h, of });
+    }
+
+    /// The bytes [`CorrectionFunctions::tabulate`] would take for `nu` and `h`.
+    pub fn table_bytes(&self, nu: usize, h: usize) -> usize {
+        self.all()
+            .into_iter()
+            .map(|f| FourierTable::bytes(f, nu, h))
+            .fold(0, usize::saturating_add)
+    }
+
+    /// [`CorrectionFunctions::tabulate`] for the harmonics of order `N = max_order`
+    /// (`h = 2N`), `N` halved until the tables take at most `budget` bytes; returns the
+    /// `h` tabulated (0: none; every order is then integrated afresh, as are the orders
+    /// above the tables).
+    pub fn tabulate_within(&mut self, nu: usize, max_order: usize, budget: usize) -> usize {
+        let mut n = max_order;
+        while n > 0 && self.table_bytes(nu, 2 * n) > budget {
+            n /= 2;
+        }
+        if n > 0 {
+            self.tabulate(nu, 2 * n);
+        }
+        2 * n
+    }
+
+    /// The highest harmonic of the tables, if tabulated.
+    pub fn tabulated_harmonics(&self) -> Option<usize> {
+        self.tables.as_ref().map(|t| t.h)
     }
 
     /// Adds the restricted coefficients of function `index` of [`CorrectionFunctions::all`].

@@ -89,9 +89,17 @@ pub struct NewtonSolution {
 }
 
 /// Orders up to which the square-root pieces of the correction are tabulated (above it
-/// they are integrated afresh at every evaluation; the tables of order `N` take about
-/// `0.3 N²` kB for nasa-like).
-pub const TABULATED_ORDER: usize = 64;
+/// they are integrated afresh at every evaluation). The tables of order `N` take about
+/// `0.3 N²` kB for nasa-like (4.9 MB at 128); they make an order-128 evaluation 4–5×
+/// faster there (0.7–0.9 against 3.5 ms, measured), and building them costs about two
+/// evaluations.
+pub const TABULATED_ORDER: usize = 128;
+
+/// Most bytes the tables of one [`BacklashHbm`] may take: a model whose stiffness has
+/// many knots (a fine table from a contact analysis: every segment has at least two
+/// panels per square-root term) gets its tables at the highest order, halved from
+/// [`TABULATED_ORDER`], that fits.
+pub const TABLE_BUDGET: usize = 32 << 20;
 
 /// The nonlinear harmonic balance of one gear model under the backlash law, prepared
 /// for any speed up to its maximum order (lower orders use the leading blocks of the
@@ -126,12 +134,23 @@ impl<'a> BacklashHbm<'a> {
             return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
         }
         let mut functions = CorrectionFunctions::new(model, &law)?;
-        functions.tabulate(nu, 2 * max_order.min(TABULATED_ORDER));
+        let tables = |f: &mut CorrectionFunctions| {
+            f.tabulate_within(nu, max_order.min(TABULATED_ORDER), TABLE_BUDGET)
+        };
+        let operator = || galerkin_operator(model, Variant::Exact, max_order, nu);
+        // the tables and the operator are independent: built side by side with std
+        #[cfg(feature = "std")]
+        let operator = rayon::join(|| tables(&mut functions), operator).1?;
+        #[cfg(not(feature = "std"))]
+        let operator = {
+            tables(&mut functions);
+            operator()?
+        };
         Ok(BacklashHbm {
             model,
             law,
             nu,
-            operator: galerkin_operator(model, Variant::Exact, max_order, nu)?,
+            operator,
             functions,
             force: ForceHarmonics::Exact,
             newton: NewtonOptions::default(),

@@ -454,3 +454,57 @@ fn branch_starts_from_the_homotopy_where_newton_fails() {
     assert!(off < 1e-12, "start {off:e} from the homotopy's orbit");
     assert!(b.points.last().unwrap().speed_rpm >= 14200.0 * (1.0 - 1e-9));
 }
+
+/// A stiffness sampled finely (2,001 points, as from a contact analysis) has tables too
+/// large for the budget at the highest order: they are built at the highest halved order
+/// that fits, and the correction beyond them (integrated afresh) and within them (from the
+/// tables) is the same to round-off.
+#[test]
+fn tables_fit_their_budget_and_give_the_direct_integrals() {
+    use super::correction::CorrectionFunctions;
+    use super::harmonic_balance::{TABLE_BUDGET, TABULATED_ORDER};
+    use crate::stiffness::StiffnessInput;
+    let mut input = nasa_input();
+    let rho: Vec<f64> = (0..=2000).map(|i| 1.64 * i as f64 / 2000.0).collect();
+    let k = rho
+        .iter()
+        .map(|r| 1.5e7 + 8.0e7 * libm::sin(core::f64::consts::PI * r / 1.64))
+        .collect();
+    input.stiffness = StiffnessInput::Profile { rho, k };
+    let model = GearModel::new(&input).unwrap();
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let mut fns = CorrectionFunctions::new(&model, &law).unwrap();
+    let full = fns.table_bytes(1, 2 * TABULATED_ORDER);
+    assert!(
+        full > TABLE_BUDGET,
+        "{full} bytes: the case does not test the budget"
+    );
+    let h = fns.tabulate_within(1, TABULATED_ORDER, TABLE_BUDGET);
+    assert!(h > 0 && h < 2 * TABULATED_ORDER, "h {h}");
+    assert!(fns.table_bytes(1, h) <= TABLE_BUDGET);
+    assert_eq!(fns.tabulated_harmonics(), Some(h));
+    // contact intervals of a separated orbit: separation over two spans of the cycle
+    let intervals = [
+        (0.0, 0.31, ContactState::Drive),
+        (0.31, 0.52, ContactState::Separated),
+        (0.52, 0.58, ContactState::Back),
+        (0.58, 0.77, ContactState::Separated),
+        (0.77, 1.0, ContactState::Drive),
+    ]
+    .map(|(start, end, state)| deflection::ContactInterval { start, end, state });
+    let direct = CorrectionFunctions::new(&model, &law).unwrap();
+    for n in [h / 4, h / 2] {
+        let (a, b) = (fns.exact(&intervals, 1, n), direct.exact(&intervals, 1, n));
+        let scale = b.stiffness.max_abs();
+        for q in 0..=2 * n as i64 {
+            let d = (a.stiffness.complex(q) - b.stiffness.complex(q)).norm();
+            // round-off of the tables' cumulative sums: a few ε of the coefficients' scale
+            assert!(d < 1e-13 * scale, "N {n} q {q}: {d:e} of {scale:e}");
+            let (ca, cb) = (a.damping.complex(q), b.damping.complex(q));
+            assert!(
+                (ca - cb).norm() < 1e-13 * b.damping.max_abs(),
+                "N {n} q {q}"
+            );
+        }
+    }
+}

@@ -67,7 +67,41 @@ impl RootTable {
     }
 }
 
+/// The panels of a square-root term `r` on a segment of length `len` for harmonics up to
+/// `ω_h = wmax`: `(u_a, Δu, panels)`, panels uniform in `u = sqrt(l0 + l1 x)` of phase at
+/// most [`PANEL_PHASE`], at least two.
+fn panels_of(r: &RootTerm, len: f64, wmax: f64) -> (f64, f64, usize) {
+    let [l0, l1] = r.lin;
+    let ua = libm::sqrt(l0.max(0.0));
+    let ub = libm::sqrt((l0 + l1 * len).max(0.0));
+    let dxdu_max = 2.0 * ua.max(ub) / l1.abs();
+    let span = (ub - ua).abs();
+    let panels = (libm::ceil(wmax * dxdu_max * span / PANEL_PHASE) as usize).max(2);
+    (ua, (ub - ua) / panels as f64, panels)
+}
+
+/// Whether a square-root term is constant on a segment of length `len` (folded into the
+/// polynomial part instead of tabulated).
+fn is_constant(r: &RootTerm, len: f64) -> bool {
+    let [l0, l1] = r.lin;
+    l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs()
+}
+
 impl FourierTable {
+    /// The bytes [`FourierTable::new`] would store for `f`, `nu` and `h`: 16 per harmonic
+    /// and panel edge of every square-root term (the rest is small beside it).
+    pub fn bytes(f: &PeriodicFn, nu: usize, h: usize) -> usize {
+        let wmax = core::f64::consts::TAU / nu.max(1) as f64 * (h.max(1)) as f64;
+        let mut edges = 0usize;
+        for (j, s) in f.segs.iter().enumerate() {
+            let len = f.knots[j + 1] - f.knots[j];
+            for r in s.roots.iter().filter(|r| !is_constant(r, len)) {
+                edges = edges.saturating_add(panels_of(r, len, wmax).2 + 1);
+            }
+        }
+        edges.saturating_mul((h + 1) * core::mem::size_of::<Complex64>())
+    }
+
     /// Tables of `f` for harmonics `0..=h` of the period of `nu` mesh cycles.
     pub fn new(f: &PeriodicFn, nu: usize, h: usize) -> Self {
         let nu = nu.max(1);
@@ -80,17 +114,11 @@ impl FourierTable {
             let mut p = s.poly.clone();
             let mut roots = Vec::new();
             for r in &s.roots {
-                let [l0, l1] = r.lin;
-                if l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs() {
-                    p = poly::add(&p, &poly::scale(&r.poly, libm::sqrt(l0.max(0.0))));
+                if is_constant(r, len) {
+                    p = poly::add(&p, &poly::scale(&r.poly, libm::sqrt(r.lin[0].max(0.0))));
                     continue;
                 }
-                let ua = libm::sqrt(l0.max(0.0));
-                let ub = libm::sqrt((l0 + l1 * len).max(0.0));
-                let dxdu_max = 2.0 * ua.max(ub) / l1.abs();
-                let span = (ub - ua).abs();
-                let panels = (libm::ceil(wmax * dxdu_max * span / PANEL_PHASE) as usize).max(2);
-                let du = (ub - ua) / panels as f64;
+                let (ua, du, panels) = panels_of(r, len, wmax);
                 let mut cum = alloc::vec![Complex64::new(0.0, 0.0); (panels + 1) * (h + 1)];
                 for k in 0..panels {
                     let (lo, hi) = cum.split_at_mut((k + 1) * (h + 1));
@@ -190,6 +218,29 @@ impl FourierTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`FourierTable::bytes`] is what [`FourierTable::new`] stores, for square-root
+    /// terms with few panels (the minimum of two), many, and constant radicands.
+    #[test]
+    fn bytes_counts_what_the_table_stores() {
+        let k = PeriodicFn::from_table("k", &[0.0, 0.3, 0.3, 0.7], &[1.0, 3.0, 2.0, 5.0]).unwrap();
+        let flat = PeriodicFn::from_table("k", &[0.0, 0.5], &[2.0, 2.0]).unwrap();
+        let f = k
+            .sqrt_scaled(0.7)
+            .unwrap()
+            .add(&flat.sqrt_scaled(0.2).unwrap());
+        for (nu, h) in [(1, 2), (1, 24), (2, 24), (1, 300)] {
+            let t = FourierTable::new(&f, nu, h);
+            let stored: usize = t
+                .segs
+                .iter()
+                .flat_map(|s| &s.roots)
+                .map(|r| r.cum.len() * core::mem::size_of::<Complex64>())
+                .sum();
+            assert!(stored > 0);
+            assert_eq!(FourierTable::bytes(&f, nu, h), stored, "ν {nu} h {h}");
+        }
+    }
 
     /// The table gives the direct restricted quadrature's coefficients, for ν = 1, 2 and
     /// intervals that start and end inside panels, on knots, and span cycles.
