@@ -147,6 +147,7 @@ fn continue_through_the_folds() {
         .collect();
     assert_eq!(hbm.len(), 2);
     assert_eq!(v["complete"], true);
+    assert_eq!(v["end"], "reached");
     // a given order: every point at it, no estimates (those come with the automatic order)
     for p in v["points"].as_array().unwrap() {
         assert_eq!(p["order"], 16);
@@ -233,4 +234,66 @@ fn continue_refusals() {
         ),
         "solver.order",
     );
+}
+
+/// A branch stopped by `--max-points` is written as it is, says why in the JSON and warns
+/// on stderr, for both methods; a limit below 2 is refused.
+#[test]
+fn continue_point_limit() {
+    let case = PathBuf::from(BACKLASH);
+    for method in [
+        &["--order", "16"][..],
+        &["--method", "time", "--order", "4"],
+    ] {
+        let args = [
+            &[
+                "continue",
+                "--from",
+                "12000",
+                "--to",
+                "19000",
+                "--max-points",
+                "5",
+            ][..],
+            method,
+            &["--format", "json"],
+        ]
+        .concat();
+        let out = run(&case, &args);
+        let v: serde_json::Value = serde_json::from_str(&ok(&out)).unwrap();
+        assert_eq!(v["points"].as_array().unwrap().len(), 5, "{method:?}");
+        assert_eq!(v["complete"], false);
+        assert_eq!(v["end"], "point_limit");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            stderr.contains("warning: the branch did not reach 19000 rpm")
+                && stderr.contains("--max-points"),
+            "{method:?}: {stderr}"
+        );
+    }
+    let out = run(
+        &case,
+        &[
+            "continue", "--from", "12000", "--to", "19000", "--order", "16",
+        ],
+    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+    for bad in ["1", "-3"] {
+        assert_refused(
+            bad,
+            &run(
+                &case,
+                &[
+                    "continue",
+                    "--from",
+                    "12000",
+                    "--to",
+                    "19000",
+                    "--max-points",
+                    bad,
+                ],
+            ),
+            "--max-points",
+        );
+    }
 }

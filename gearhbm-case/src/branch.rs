@@ -15,6 +15,7 @@ use gearhbm_core::hbm::{Method, Order};
 use gearhbm_core::series::Series;
 use gearhbm_core::solution::Stability;
 
+use crate::branch_end::{BranchEnd, DEFAULT_MAX_POINTS};
 use crate::case::Case;
 use crate::engine::{orbit_solution, reference, reference_orbit};
 use crate::error::{CaseError, Result};
@@ -78,17 +79,33 @@ pub struct Branch {
     /// Whether the branch reached the end speed (else it stopped at a bound of the
     /// speeds it may visit, at the point limit, or where the corrector failed).
     pub complete: bool,
+    /// Why it ended.
+    pub end: BranchEnd,
 }
 
 impl Case {
     /// The branch of periodic solutions of `[contact] model = "backlash"` from the one
     /// at `from_rpm` (reached from the linear solution) until the speed reaches
     /// `to_rpm`, through its folds. `progress` sees the fraction of the way from
-    /// `from_rpm` to `to_rpm` of every accepted point (return `false` to stop).
+    /// `from_rpm` to `to_rpm` of every accepted point (return `false` to stop). At most
+    /// [`DEFAULT_MAX_POINTS`] points ([`Case::continue_branch_with`] takes another limit).
     pub fn continue_branch(
         &self,
         from_rpm: f64,
         to_rpm: f64,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<Branch> {
+        self.continue_branch_with(from_rpm, to_rpm, DEFAULT_MAX_POINTS, progress)
+    }
+
+    /// [`Case::continue_branch`] with at most `max_points` points (at least 2; a long
+    /// branch, such as one of double-sided impacts whose amplitude keeps growing, may
+    /// need more than the default). [`Branch::end`] says why it ended.
+    pub fn continue_branch_with(
+        &self,
+        from_rpm: f64,
+        to_rpm: f64,
+        max_points: usize,
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<Branch> {
         let model_err = |source| CaseError::Model {
@@ -103,6 +120,12 @@ impl Case {
         };
         for (key, rpm) in [("--from", from_rpm), ("--to", to_rpm)] {
             self.model().check_speed(key, rpm).map_err(model_err)?;
+        }
+        if max_points < 2 {
+            return Err(model_err(Error::invalid(
+                "max_points",
+                format!("a branch needs at least 2 points, got {max_points}"),
+            )));
         }
         if from_rpm == to_rpm {
             return Err(model_err(Error::invalid(
@@ -123,12 +146,14 @@ impl Case {
                     |p: &gearhbm_core::contact::branch::SpeedPoint| progress(fraction(p.speed_rpm));
                 let oracle_hbm = BacklashHbm::new(self.model(), law, 1, nu).map_err(err)?;
                 let mut oracle = OrbitStability::new(&oracle_hbm);
+                let mut base = SpeedBranchOptions::default();
+                base.continuation.max_points = max_points;
                 let mut run = |start: Option<&Series>| match o.order {
                     Order::Given(n) => {
                         let hbm = BacklashHbm::new(self.model(), law, n, nu)?;
                         let opts = SpeedBranchOptions {
                             order: n,
-                            ..SpeedBranchOptions::default()
+                            ..base.clone()
                         };
                         let b = continue_speed_lifted(
                             &hbm,
@@ -154,7 +179,7 @@ impl Case {
                             to_rpm,
                             tolerance,
                             max_order,
-                            &SpeedBranchOptions::default(),
+                            &base,
                             Some(&mut oracle),
                             &mut step,
                         )?;
@@ -192,10 +217,11 @@ impl Case {
                     )));
                 };
                 let r = reference(self.model(), law, n).map_err(err)?;
-                let opts = ShootingContinuationOptions {
+                let mut opts = ShootingContinuationOptions {
                     periods: nu,
                     ..ShootingContinuationOptions::default()
                 };
+                opts.arclength.max_points = max_points;
                 let mut run = |guess: &OrbitGuess| {
                     r.continuation(from_rpm, to_rpm, guess, &opts, &mut |rpm| {
                         progress(fraction(rpm))
@@ -236,15 +262,18 @@ impl Case {
                         .map(|s| s.speed_rpm)
                         .collect()
                 };
+                let complete = reached(&points, to_rpm);
+                let branch_point = of(SpecialPointKind::BranchPoint).first().copied();
                 Ok(Branch {
                     method: Method::Time,
                     order: n,
                     subharmonic: nu,
-                    complete: reached(&points, to_rpm),
+                    complete,
+                    end: BranchEnd::of(&b.stop, complete, last_speed(&points), branch_point),
                     points,
                     folds: of(SpecialPointKind::Fold),
                     period_doublings: of(SpecialPointKind::PeriodDoubling),
-                    branch_point: of(SpecialPointKind::BranchPoint).first().copied(),
+                    branch_point,
                     error_estimate: None,
                     converged: None,
                 })
@@ -258,6 +287,11 @@ impl Case {
             ))),
         }
     }
+}
+
+/// The speed of the last point, rpm (NaN for none).
+fn last_speed(points: &[BranchPoint]) -> f64 {
+    points.last().map_or(f64::NAN, |p| p.speed_rpm)
 }
 
 /// Whether the last point is at the end speed (to the continuation's round-off).
@@ -298,11 +332,13 @@ fn hbm_branch(b: SpeedBranch, to_rpm: f64, estimates: Option<Estimates>) -> Bran
         .filter(|p| p.fold)
         .map(|p| p.speed_rpm)
         .collect();
+    let complete = reached(&points, to_rpm);
     Branch {
         method: Method::Galerkin,
         order: b.order,
         subharmonic: b.subharmonic,
-        complete: reached(&points, to_rpm),
+        complete,
+        end: BranchEnd::of(&b.stop, complete, last_speed(&points), b.branch_point),
         points,
         folds,
         period_doublings: b.period_doublings.iter().map(|p| p.speed_rpm).collect(),

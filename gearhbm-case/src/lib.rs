@@ -27,6 +27,7 @@
 //! `docs/model.md`. Errors ([`CaseError`]) name the file and the key that is wrong.
 
 mod branch;
+mod branch_end;
 mod build;
 mod case;
 mod chunks;
@@ -47,6 +48,7 @@ mod tables;
 mod text;
 
 pub use branch::{Branch, BranchPoint};
+pub use branch_end::{BranchEnd, DEFAULT_MAX_POINTS};
 pub use case::Case;
 pub use error::{CaseError, Result};
 pub use keys::{NUMERIC_KEYS, resolve as resolve_key};

@@ -240,6 +240,8 @@ class Branch:
     subharmonic: int
     complete: bool
     """Whether the branch reached `to_rpm`."""
+    end: Literal["reached", "speed_bound", "point_limit", "corrector_failed", "branch_point", "cancelled"]
+    """Why it ended ("point_limit": `max_points` points before `to_rpm`)."""
     error_estimate: float | None
     """Largest per-point estimate of the automatic order, relative to |δ_1|; None with
     an explicit order."""
@@ -455,12 +457,14 @@ class Case:
         to_rpm: float,
         *,
         harmonics: int = 8,
+        max_points: int = 2000,
         progress: Callable[[float], object] | None = None,
         **solver: Unpack[_Solver],
     ) -> Branch:
         """The branch of the backlash model from the solution at `from_rpm` (rpm) until
         the speed reaches `to_rpm` (rpm), through its folds, with stability (`gearhbm
-        continue`). Method "galerkin" (default) or "time" (needs `order`). `progress`
+        continue`). Method "galerkin" (default) or "time" (needs `order`). At most
+        `max_points` points (`Branch.end` is "point_limit" when it stops there). `progress`
         gets the fraction of the way after every point; an exception it raises (or
         Ctrl-C) stops the continuation. Releases the GIL while solving."""
     def stability_map(

@@ -32,6 +32,11 @@ pub struct PyBranch {
     /// may visit, at the point limit, or where the corrector failed).
     #[pyo3(get)]
     complete: bool,
+    /// Why it ended: `"reached"`, `"speed_bound"` (it turned back past its start and
+    /// left the speeds it may visit), `"point_limit"` (`max_points`),
+    /// `"corrector_failed"`, `"branch_point"` or `"cancelled"`.
+    #[pyo3(get)]
+    end: &'static str,
     /// Harmonic balance at the automatic order: the largest per-point error estimate
     /// (relative to `|δ_1|`, against twice the order); None with an explicit order.
     #[pyo3(get)]
@@ -162,14 +167,18 @@ pub fn continuation(
     from_rpm: f64,
     to_rpm: f64,
     harmonics: usize,
+    max_points: usize,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyBranch> {
     if harmonics == 0 {
         return Err(argument("harmonics", "must be at least 1"));
     }
+    if max_points < 2 {
+        return Err(argument("max_points", "a branch needs at least 2 points"));
+    }
     let mut stop: Option<PyErr> = None;
     let branch = py.detach(|| {
-        case.continue_branch(from_rpm, to_rpm, &mut |f| {
+        case.continue_branch_with(from_rpm, to_rpm, max_points, &mut |f| {
             Python::attach(|py| {
                 let r = py.check_signals().and_then(|()| match &progress {
                     Some(p) => p.call1(py, (f,)).map(drop),
@@ -235,6 +244,7 @@ impl PyBranch {
             order: b.order,
             subharmonic: b.subharmonic,
             complete: b.complete,
+            end: b.end.name(),
             error_estimate: b.error_estimate,
             converged: b.converged,
             folds_rpm: PyArray1::from_slice(py, &b.folds).unbind(),

@@ -3,7 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use gearhbm_case::{Case, CaseError, ModelKind, resolve_key};
+use gearhbm_case::{Case, CaseError, DEFAULT_MAX_POINTS, ModelKind, resolve_key};
+
+const _: () = assert!(
+    DEFAULT_MAX_POINTS == 2000,
+    "Case.continuation's max_points default"
+);
 use gearhbm_core::contact::ContactModel;
 use gearhbm_core::hbm::Order;
 use pyo3::prelude::*;
@@ -216,25 +221,33 @@ impl PyCase {
     /// harmonic balance; with the automatic order the branch is recomputed at `N = 16,
     /// 32, …` until every point settles to `tolerance`) or "time" (shooting, the
     /// reference branch; needs `order`), `order`, `tolerance`, `max_order`,
-    /// `subharmonic`. `progress`, if given, is called with the fraction (0..1) of the
+    /// `subharmonic`. `max_points` (at least 2) bounds the points; `Branch.end` says why
+    /// the branch ended (`"point_limit"` at it). `progress`, if given, is called with the fraction (0..1) of the
     /// way from `from_rpm` to `to_rpm` after every point; an exception it raises (or
     /// Ctrl-C) stops the continuation and propagates. The GIL is released between
     /// those calls.
-    #[pyo3(signature = (from_rpm, to_rpm, *, harmonics = 8, progress = None, **solver))]
+    // the default written out (a constant would show as `...` in the signature the stubs
+    // are checked against); the assertion below keeps it the library's
+    #[pyo3(signature = (from_rpm, to_rpm, *, harmonics = 8, max_points = 2000, progress = None, **solver))]
+    #[allow(clippy::too_many_arguments)]
     fn continuation(
         &self,
         py: Python<'_>,
         from_rpm: f64,
         to_rpm: f64,
         harmonics: i64,
+        max_points: i64,
         progress: Option<Py<PyAny>>,
         solver: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyBranch> {
         let o = overrides(solver)?;
         let harmonics = usize::try_from(harmonics)
             .map_err(|_| crate::error::argument("harmonics", "must be at least 1"))?;
+        let max_points = usize::try_from(max_points).map_err(|_| {
+            crate::error::argument("max_points", "a branch needs at least 2 points")
+        })?;
         let case = self.case.with_solver(&o).py()?;
-        continuation(py, &case, from_rpm, to_rpm, harmonics, progress)
+        continuation(py, &case, from_rpm, to_rpm, harmonics, max_points, progress)
     }
 
     /// The largest Floquet multiplier of the SDOF equation (docs/model.md §7) on the

@@ -42,7 +42,7 @@ def test_branch_equals_cli_json(branch_and_json):
     b, j = branch_and_json
     pts = j["points"]
     assert isinstance(b, gearhbm.Branch) and len(b) == len(pts)
-    for key in ("method", "order", "subharmonic", "complete", "converged"):
+    for key in ("method", "order", "subharmonic", "complete", "end", "converged"):
         assert getattr(b, key) == j[key], key
     assert b.harmonics == j["order"]
     close(b.error_estimate, j["error_estimate"], "error_estimate")
@@ -181,15 +181,26 @@ def test_progress_sees_the_way_and_can_stop_it(backlash):
     (lambda c, lin: c.continuation(FROM, float("inf")), "to_rpm"),
     (lambda c, lin: c.continuation(FROM, FROM), "to_rpm"),
     (lambda c, lin: c.continuation(FROM, TO, harmonics=0), "harmonics"),
+    (lambda c, lin: c.continuation(FROM, TO, max_points=1), "max_points"),
+    (lambda c, lin: c.continuation(FROM, TO, max_points=-2), "max_points"),
     (lambda c, lin: c.continuation(FROM, TO, method="collocation", order=8),
      "solver.method"),
     (lambda c, lin: c.continuation(FROM, TO, method="time"), "solver.order"),
     (lambda c, lin: c.continuation(FROM, TO, order=0), "solver.order"),
     (lambda c, lin: c.continuation(FROM, TO, subharmonic=0), "solver.subharmonic"),
-], ids=["linear", "from", "to-inf", "same", "harmonics", "method", "time-auto", "order",
-        "subharmonic"])
+], ids=["linear", "from", "to-inf", "same", "harmonics", "max-points", "max-points-negative",
+        "method", "time-auto", "order", "subharmonic"])
 def test_continuation_errors_name_the_key(backlash, nasa, call, key):
     with pytest.raises(gearhbm.CaseError) as e:
         call(backlash, nasa)
     assert e.value.key == key, str(e.value)
     assert key in str(e.value)
+
+
+def test_point_limit_ends_the_branch_as_the_cli_does(cli, backlash, backlash_path):
+    b = backlash.continuation(FROM, TO, order=16, max_points=5)
+    j = cli.json("continue", backlash_path, "--from", FROM, "--to", TO, "--order", 16,
+                 "--max-points", 5, "--quiet")
+    assert len(b) == len(j["points"]) == 5
+    assert (b.complete, b.end) == (False, "point_limit") == (j["complete"], j["end"])
+    close(b.speed_rpm, [p["speed_rpm"] for p in j["points"]], "speed_rpm")

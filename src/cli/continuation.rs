@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use gearhbm_case::{Branch, BranchPoint, Case, Outputs, SweepOptions};
+use gearhbm_case::{Branch, BranchPoint, Case, DEFAULT_MAX_POINTS, Outputs, SweepOptions};
 use serde_json::{Value, json};
 
 use super::args::{DEFAULT_HARMONICS, SolverArgs, csv_harmonics};
@@ -52,6 +52,10 @@ pub struct ContinueArgs {
     /// with its data in FILE's stem .csv; without --output nothing goes to stdout.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// Most points of the branch, at least 2. A branch that stops at this limit before
+    /// --to is written as it is, with a warning on stderr.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POINTS as i64, allow_negative_numbers = true)]
+    pub max_points: i64,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -68,17 +72,29 @@ pub fn run(a: &ContinueArgs) -> Result<String> {
     if a.harmonics == 0 {
         return Err(CliError::flag("--harmonics", "must be at least 1"));
     }
+    let max_points = usize::try_from(a.max_points)
+        .ok()
+        .filter(|&n| n >= 2)
+        .ok_or_else(|| {
+            CliError::flag(
+                "--max-points",
+                format!("a branch needs at least 2 points, got {}", a.max_points),
+            )
+        })?;
     let plot_csv = match &a.plot {
         Some(p) => Some(super::sweep::plot_csv_path(Some(p), a.output.as_deref())?),
         None => None,
     };
     let pb = progress(1000, "of the speed range", a.quiet);
     pb.set_message("continuation");
-    let branch = case.continue_branch(a.from, a.to, &mut |f| {
+    let branch = case.continue_branch_with(a.from, a.to, max_points, &mut |f| {
         pb.set_position((1000.0 * f) as u64);
         true
     })?;
     pb.finish_and_clear();
+    if let Some(w) = branch.end.warning(a.to, branch.points.len()) {
+        eprintln!("warning: {w}");
+    }
     let h = csv_harmonics(a.harmonics, case.options()).min(branch.order);
     let text = match a.format {
         BranchFormat::Csv => branch_csv(&case, &branch, h)?,
@@ -179,6 +195,7 @@ pub fn branch_json(case: &Case, b: &Branch) -> Value {
         "order": b.order,
         "subharmonic": b.subharmonic,
         "complete": b.complete,
+        "end": b.end.name(),
         "error_estimate": b.error_estimate,
         "converged": b.converged,
         "folds_rpm": b.folds,
