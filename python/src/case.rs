@@ -4,11 +4,6 @@
 use std::path::{Path, PathBuf};
 
 use gearhbm_case::{Case, CaseError, DEFAULT_MAX_POINTS, ModelKind, resolve_key};
-
-const _: () = assert!(
-    DEFAULT_MAX_POINTS == 2000,
-    "Case.continuation's max_points default"
-);
 use gearhbm_core::contact::ContactModel;
 use gearhbm_core::hbm::Order;
 use pyo3::prelude::*;
@@ -22,6 +17,12 @@ use crate::solver_args::{model_kind, overrides};
 use crate::stability_map::{PyStabilityMap, stability_map};
 use crate::sweep::{PySweep, SweepRequest, sweep};
 use crate::values::{table_to_py, to_py, to_table, to_toml};
+
+// the default of `Case.continuation`'s `max_points`, written out in its signature
+const _: () = assert!(
+    DEFAULT_MAX_POINTS == 2000,
+    "Case.continuation's max_points default"
+);
 
 /// One gear pair case: geometry, load, mesh, bearings, contact and solver options,
 /// checked like a case file (docs/case-file.md). Immutable: `replace` gives a changed
