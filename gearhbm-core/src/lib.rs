@@ -96,6 +96,8 @@ pub mod response;
 #[cfg(feature = "alloc")]
 pub mod series;
 #[cfg(feature = "alloc")]
+mod side_by_side;
+#[cfg(feature = "alloc")]
 pub mod sixdof;
 #[cfg(feature = "alloc")]
 pub mod solution;

@@ -173,9 +173,6 @@ pub fn continuation(
     if harmonics == 0 {
         return Err(argument("harmonics", "must be at least 1"));
     }
-    if max_points < 2 {
-        return Err(argument("max_points", "a branch needs at least 2 points"));
-    }
     let mut stop: Option<PyErr> = None;
     let branch = py.detach(|| {
         case.continue_branch_with(from_rpm, to_rpm, max_points, &mut |f| {

@@ -21,6 +21,7 @@ use crate::continuation::StopReason;
 use crate::error::{Error, Result};
 use crate::model::GearModel;
 use crate::series::Series;
+use crate::side_by_side::both;
 use alloc::vec::Vec;
 
 /// The first order of the automatic order.
@@ -157,18 +158,6 @@ pub fn continue_speed_auto(
         estimates,
         converged,
     })
-}
-
-/// `(a(), b())`, side by side on the pool with `std`.
-fn both<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    #[cfg(feature = "std")]
-    {
-        rayon::join(a, b)
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        (a(), b())
-    }
 }
 
 /// Of the points `indices` and their corrections `lifted` (one each), those whose
@@ -356,13 +345,7 @@ mod tests {
     #[test]
     fn corrections_during_the_continuation_are_those_after_it() {
         let m = crate::contact::tests::nasa();
-        let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-        let hbm = BacklashHbm::new(&m, law, 8, 1).unwrap();
-        let fine = BacklashHbm::new(&m, law, 16, 1).unwrap();
-        let opts = SpeedBranchOptions {
-            order: 8,
-            ..SpeedBranchOptions::default()
-        };
+        let (hbm, fine, opts) = crate::contact::tests::orders_8_and_16(&m);
         let mut seen = 0;
         let run = |threads: usize, seen: &mut usize| {
             let pool = rayon::ThreadPoolBuilder::new()

@@ -31,6 +31,7 @@ use crate::hbm::linsolve::solve_checked;
 use crate::hbm::projection::harmonic_matrix;
 use crate::model::GearModel;
 use crate::series::Series;
+use crate::side_by_side::both;
 
 /// How the harmonics of the contact correction are computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -134,18 +135,12 @@ impl<'a> BacklashHbm<'a> {
             return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
         }
         let mut functions = CorrectionFunctions::new(model, &law)?;
-        let tables = |f: &mut CorrectionFunctions| {
-            f.tabulate_within(nu, max_order.min(TABULATED_ORDER), TABLE_BUDGET)
-        };
-        let operator = || galerkin_operator(model, Variant::Exact, max_order, nu);
-        // the tables and the operator are independent: built side by side with std
-        #[cfg(feature = "std")]
-        let operator = rayon::join(|| tables(&mut functions), operator).1?;
-        #[cfg(not(feature = "std"))]
-        let operator = {
-            tables(&mut functions);
-            operator()?
-        };
+        // the tables and the operator are independent
+        let (_, operator) = both(
+            || functions.tabulate_within(nu, max_order.min(TABULATED_ORDER), TABLE_BUDGET),
+            || galerkin_operator(model, Variant::Exact, max_order, nu),
+        );
+        let operator = operator?;
         Ok(BacklashHbm {
             model,
             law,

@@ -8,6 +8,23 @@ pub(crate) fn nasa() -> GearModel {
     GearModel::new(&nasa_input()).unwrap()
 }
 
+/// The harmonic balances of orders 8 and 16 of `m` with 0.1 mm backlash (contact
+/// damping) and branch options at order 8: the small branches of the continuation tests.
+pub(crate) fn orders_8_and_16(
+    m: &GearModel,
+) -> (BacklashHbm<'_>, BacklashHbm<'_>, branch::SpeedBranchOptions) {
+    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
+    let opts = branch::SpeedBranchOptions {
+        order: 8,
+        ..branch::SpeedBranchOptions::default()
+    };
+    (
+        BacklashHbm::new(m, law, 8, 1).unwrap(),
+        BacklashHbm::new(m, law, 16, 1).unwrap(),
+        opts,
+    )
+}
+
 #[test]
 fn jacobian_matches_finite_differences() {
     let mut input = nasa_input();
@@ -295,13 +312,7 @@ fn lifted_points_are_the_higher_orders_solutions() {
     use super::branch::*;
     use super::lift::{ESTIMATE_TOLERANCE, POINT_TOLERANCE};
     let m = nasa();
-    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let hbm = BacklashHbm::new(&m, law, 8, 1).unwrap();
-    let fine = BacklashHbm::new(&m, law, 16, 1).unwrap();
-    let opts = SpeedBranchOptions {
-        order: 8,
-        ..SpeedBranchOptions::default()
-    };
+    let (hbm, fine, opts) = orders_8_and_16(&m);
     let b = continue_speed(&hbm, 17000.0, 18000.0, &opts, None, &mut |_| true).unwrap();
     assert!(b.points.len() > 8, "{}", b.points.len());
     let loose = b.lift(&fine, 16, None, ESTIMATE_TOLERANCE).unwrap();
@@ -353,13 +364,7 @@ fn fixed_speed_estimates_and_points_raised_alone() {
     use super::branch::*;
     use super::lift::POINT_TOLERANCE;
     let m = nasa();
-    let law = Backlash::new(1e-4, ContactDamping::Contact).unwrap();
-    let hbm = BacklashHbm::new(&m, law, 8, 1).unwrap();
-    let fine = BacklashHbm::new(&m, law, 16, 1).unwrap();
-    let opts = SpeedBranchOptions {
-        order: 8,
-        ..SpeedBranchOptions::default()
-    };
+    let (hbm, fine, opts) = orders_8_and_16(&m);
     let b = continue_speed(&hbm, 13300.0, 14200.0, &opts, None, &mut |_| true).unwrap();
     let fold_at = b.folds();
     // the branch turns at the upper fold, runs down to the lower one and back up
@@ -457,8 +462,8 @@ fn branch_starts_from_the_homotopy_where_newton_fails() {
 
 /// A stiffness sampled finely (2,001 points, as from a contact analysis) has tables too
 /// large for the budget at the highest order: they are built at the highest halved order
-/// that fits, and the correction beyond them (integrated afresh) and within them (from the
-/// tables) is the same to round-off.
+/// that fits, and the correction from them is the one integrated afresh (what the orders
+/// above the tables get) to round-off.
 #[test]
 fn tables_fit_their_budget_and_give_the_direct_integrals() {
     use super::correction::CorrectionFunctions;
