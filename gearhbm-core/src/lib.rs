@@ -83,6 +83,7 @@ pub mod mesh_stiffness;
 pub mod model;
 #[cfg(feature = "alloc")]
 pub mod modes;
+mod on_cpu;
 #[cfg(feature = "alloc")]
 pub mod periodic;
 #[doc(hidden)]

@@ -14,6 +14,8 @@
 //! has (9–65 unknowns) the padded elimination is faster than nalgebra's LU (measured
 //! 1.2–1.4× at 17 and 33 unknowns, random systems) and no slower than faer's at 65.
 
+use crate::on_cpu::{Kernel, dispatch};
+
 /// Below this estimated reciprocal condition number a solve is refused: the solution
 /// would have lost more than 12 of its 16 significant digits. In harmonic balance that
 /// happens only at (or within round-off of) an undamped resonance.
@@ -231,44 +233,6 @@ fn norm1(n: usize, entry: impl Fn(usize, usize) -> f64) -> f64 {
 /// multiple of 4.
 pub const fn padded_width(d: usize) -> usize {
     (d + 2).div_ceil(4) * 4
-}
-
-/// One padded solve, run by [`dispatch`] in the best copy for this CPU.
-trait Kernel {
-    type Output;
-    /// Must be `#[inline(always)]`: under [`pulp::Arch::dispatch`] the work has to land
-    /// inside the function compiled for the CPU's features. (A closure would not do: it
-    /// is compiled on its own, without them, once it is too large to inline.)
-    fn run(self) -> Self::Output;
-}
-
-/// Runs `kernel` in the copy compiled for AVX2 when the CPU has it (std on x86-64; the
-/// instruction set is detected once per process), else in the portable copy.
-#[inline]
-fn dispatch<K: Kernel>(kernel: K) -> K::Output {
-    #[cfg(feature = "std")]
-    {
-        static ARCH: std::sync::OnceLock<pulp::Arch> = std::sync::OnceLock::new();
-        ARCH.get_or_init(pulp::Arch::new).dispatch(OnCpu(kernel))
-    }
-    #[cfg(not(feature = "std"))]
-    {
-        kernel.run()
-    }
-}
-
-/// A [`Kernel`] as pulp's operation.
-#[cfg(feature = "std")]
-struct OnCpu<K>(K);
-
-#[cfg(feature = "std")]
-impl<K: Kernel> pulp::WithSimd for OnCpu<K> {
-    type Output = K::Output;
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        self.0.run()
-    }
 }
 
 /// A solve of fixed size `D` (padded width `W`) of the matrix with entries `entry(i, j)`,

@@ -135,6 +135,9 @@ pub struct Pencil {
     modes: Vec<Complex64>,
     /// Indices of the poles summed (`Im μ ≥ 0`) and their weights.
     kept: Vec<(usize, f64)>,
+    /// `μ_k` of the poles summed and `|μ_k|²`, in the order of `kept`: a speed's weights
+    /// then take no square root (`Complex::norm` was a tenth of a sweep's time).
+    kept_mu: Vec<(Complex64, f64)>,
     /// `β⁰`, `β¹` of every pole.
     beta0: Vec<Complex64>,
     beta1: Vec<Complex64>,
@@ -232,13 +235,23 @@ impl Pencil {
             });
         }
         let kept = conjugate_halves(&mu)?;
+        let poles: Vec<Complex64> = mu.iter().map(|z| z * scale).collect();
+        // as `residues` takes them, from the poles in rad/s
+        let kept_mu = kept
+            .iter()
+            .map(|&(k, _)| {
+                let m = poles[k] / scale;
+                (m, m.norm_sqr())
+            })
+            .collect();
         Ok(Pencil {
             order: n_ord,
             subharmonic: op.subharmonic,
             scale,
-            poles: mu.iter().map(|z| z * scale).collect(),
+            poles,
             modes,
             kept,
+            kept_mu,
             beta0,
             beta1,
             x0c: (r0.0 / k00, scale * r0.1 / k00),
@@ -326,32 +339,89 @@ impl Pencil {
     /// is a pole to round-off (an undamped resonance: `K_h` is singular there).
     pub fn weights(&self, w: f64) -> Option<Vec<Complex64>> {
         let s = w / self.scale;
-        let mut out = Vec::with_capacity(self.kept.len());
-        for &(k, _) in &self.kept {
-            let mu = self.poles[k] / self.scale;
-            let d = Complex64::new(s, 0.0) - mu;
-            if d.norm() <= 1e-13 * mu.norm().max(s.abs()) {
+        let mut out = Vec::with_capacity(self.kept_mu.len());
+        for &(mu, mu2) in &self.kept_mu {
+            let d = Complex64::new(s - mu.re, -mu.im);
+            // |d| ≤ 1e-13 max(|μ|, |s|), squared
+            let d2 = d.norm_sqr();
+            if d2 <= 1e-26 * mu2.max(s * s) {
                 return None;
             }
-            out.push(d.inv());
+            out.push(Complex64::new(d.re / d2, -d.im / d2));
         }
         Some(out)
     }
 
-    /// The outputs of `res` at `w` with the weights of [`Pencil::weights`] at that `w`.
+    /// The outputs of `res` at `w` with the weights `z` of [`Pencil::weights`] at that
+    /// `w`: `o_r = C_0 + s C_1 + Σ_k (Re R_kr Re z_k − Im R_kr Im z_k)`, summed pole by
+    /// pole in the order of the poles.
     pub fn evaluate(&self, res: &Residues, w: f64, z: &[Complex64], out: &mut Vec<f64>) {
         let s = w / self.scale;
         let rows = res.rows;
         out.clear();
         out.extend((0..rows).map(|r| res.c0[r] + s * res.c1[r]));
-        for (k, zk) in z.iter().enumerate() {
-            let re = &res.re[k * rows..(k + 1) * rows];
-            let im = &res.im[k * rows..(k + 1) * rows];
-            for ((o, a), b) in out.iter_mut().zip(re).zip(im) {
+        crate::on_cpu::dispatch(PoleSum {
+            re: &res.re,
+            im: &res.im,
+            z,
+            out,
+        });
+    }
+}
+
+/// The pole sums of [`Pencil::evaluate`] onto `out` (the rows), four poles per pass over
+/// the rows so that each output is loaded and stored once per four poles; each row still
+/// adds its poles one at a time in order, so the sum rounds as a pass per pole would.
+struct PoleSum<'a> {
+    re: &'a [f64],
+    im: &'a [f64],
+    z: &'a [Complex64],
+    out: &'a mut [f64],
+}
+
+impl crate::on_cpu::Kernel for PoleSum<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run(self) {
+        let rows = self.out.len();
+        if rows == 0 {
+            return;
+        }
+        let blocks = self
+            .re
+            .chunks_exact(4 * rows)
+            .zip(self.im.chunks_exact(4 * rows));
+        let whole = self.z.len() / 4;
+        for ((re, im), z) in blocks.zip(self.z.chunks_exact(4)).take(whole) {
+            let (r0, r1, r2, r3) = quarters(re, rows);
+            let (i0, i1, i2, i3) = quarters(im, rows);
+            for (r, o) in self.out.iter_mut().enumerate() {
+                let mut v = *o;
+                v += r0[r] * z[0].re - i0[r] * z[0].im;
+                v += r1[r] * z[1].re - i1[r] * z[1].im;
+                v += r2[r] * z[2].re - i2[r] * z[2].im;
+                v += r3[r] * z[3].re - i3[r] * z[3].im;
+                *o = v;
+            }
+        }
+        for (k, zk) in self.z.iter().enumerate().skip(4 * whole) {
+            let re = &self.re[k * rows..(k + 1) * rows];
+            let im = &self.im[k * rows..(k + 1) * rows];
+            for ((o, a), b) in self.out.iter_mut().zip(re).zip(im) {
                 *o += a * zk.re - b * zk.im;
             }
         }
     }
+}
+
+/// The four pole-major blocks of `rows` in `block` (`4 rows` long).
+#[inline(always)]
+fn quarters(block: &[f64], rows: usize) -> (&[f64], &[f64], &[f64], &[f64]) {
+    let (a, rest) = block.split_at(rows);
+    let (b, rest) = rest.split_at(rows);
+    let (c, d) = rest.split_at(rows);
+    (a, b, c, &d[..rows])
 }
 
 /// The poles with `Im μ ≥ 0`, each conjugate pair once with weight 2 and real poles with
