@@ -116,10 +116,15 @@ impl<'a> Deflection<'a> {
         self.dte_and_slope(s).0 - self.eps_at(s)
     }
 
+    /// Points of the uniform grid, `max(4H, 64)`.
+    fn grid_points(&self) -> usize {
+        (POINTS_PER_WAVE * self.dte.harmonics()).max(MIN_POINTS)
+    }
+
     /// `(s, δ(s), dδ/ds)` on the uniform grid `s_j = j/m`, `m = max(4H, 64)`, closed by
     /// `s = 1` (which is `s = 0` again).
     fn uniform_samples(&self) -> Vec<(f64, f64, f64)> {
-        let m = (POINTS_PER_WAVE * self.dte.harmonics()).max(MIN_POINTS);
+        let m = self.grid_points();
         let (v, dv) = uniform_values(self.dte, m);
         let mut out: Vec<(f64, f64, f64)> =
             (0..m).map(|j| (j as f64 / m as f64, v[j], dv[j])).collect();
@@ -131,6 +136,26 @@ impl<'a> Deflection<'a> {
     /// is the uniform one of [`Deflection::uniform_samples`] merged with the nodes of `ε`
     /// (a uniform point within 1e-14 of a node gives way to it).
     fn scan(&self) -> Vec<Scan> {
+        if self.eps_knots.is_empty() {
+            // the grid is the uniform one alone and `ε′ = 0`: the intervals straight from
+            // the samples (a sweep's contact metrics are a sixth of its time, and the
+            // intermediate list of points was a third of that)
+            let m = self.grid_points();
+            let (v, dv) = uniform_values(self.dte, m);
+            return (0..m)
+                .map(|j| {
+                    let k = (j + 1) % m;
+                    Scan {
+                        a: j as f64 / m as f64,
+                        b: (j + 1) as f64 / m as f64,
+                        da: v[j],
+                        db: v[k],
+                        sa: dv[j],
+                        sb: dv[k],
+                    }
+                })
+                .collect();
+        }
         let uniform = self.uniform_samples();
         let pts: Vec<(f64, f64, f64)> = if self.eps_knots.is_empty() {
             uniform
