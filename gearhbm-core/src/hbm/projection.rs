@@ -86,18 +86,49 @@ fn product_block(
 /// `P[X] + s P[Y] D` (`2H+1` rows for harmonics `0..=H`, `2N+1` columns) from the
 /// coefficients `x[q] = (A_q, B_q)` of `X` and, when given, `(y, s)`; both must reach
 /// harmonic `H + N`. Filled by 2×2 blocks of harmonics `(m, n)`, each from four
-/// coefficients (the table above), so that the index arithmetic is done once per block.
+/// coefficients (the table above), so that the index arithmetic is done once per block,
+/// written straight into the two columns of harmonic `n` (column-major storage: this is
+/// a third of the backlash model's Jacobian, and entry-by-entry indexing through a
+/// closure cost twice the arithmetic).
 fn product_matrix(
     rows: usize,
     order: usize,
     x: &[(f64, f64)],
     y: Option<(&[(f64, f64)], f64)>,
 ) -> DMatrix<f64> {
-    let mut p = DMatrix::zeros(2 * rows + 1, 2 * order + 1);
-    let mut put = |r: usize, c: usize, v: f64| p[(r, c)] = v;
-    for n in 0..=order {
+    let nr = 2 * rows + 1;
+    let mut p = DMatrix::zeros(nr, 2 * order + 1);
+    let data = p.as_mut_slice();
+    // column 0: `D` annihilates the mean, so `Y` does not enter
+    let (first, rest) = data.split_at_mut(nr);
+    first[0] = block(x, 0, 0)[0];
+    for m in 1..=rows {
+        let v = block(x, m, 0);
+        first[2 * m - 1] = v[0];
+        first[2 * m] = v[2];
+    }
+    for (n, pair) in (1..=order).zip(rest.chunks_exact_mut(2 * nr)) {
+        let (col_a, col_b) = pair.split_at_mut(nr);
         for m in 0..=rows {
-            product_block(m, n, x, y, &mut put);
+            let mut v = block(x, m, n);
+            if let Some((y, s)) = y {
+                // (P[Y] D)[:, A_n] = −n P[Y][:, B_n], (P[Y] D)[:, B_n] = n P[Y][:, A_n]
+                let b = block(y, m, n);
+                let sn = s * n as f64;
+                v[0] -= sn * b[1];
+                v[1] += sn * b[0];
+                v[2] -= sn * b[3];
+                v[3] += sn * b[2];
+            }
+            if m == 0 {
+                col_a[0] = v[0];
+                col_b[0] = v[1];
+            } else {
+                col_a[2 * m - 1] = v[0];
+                col_b[2 * m - 1] = v[1];
+                col_a[2 * m] = v[2];
+                col_b[2 * m] = v[3];
+            }
         }
     }
     p
