@@ -74,8 +74,13 @@ impl<T: Send> Stages<'_, '_, T> {
             Some(plan) => {
                 let (built, ahead) = rayon::join(
                     || plan.build_deferred(),
-                    || self.ahead(plan, &chunks, responders),
+                    || {
+                        plan.build_others()
+                            .map(|()| self.ahead(plan, &chunks, responders))
+                    },
                 );
+                // a serial plan builds the others before the deferred one
+                let ahead = ahead.map_err(|e| self.case.model_error(e))?;
                 built.map_err(|e| self.case.model_error(e))?;
                 ahead
             }

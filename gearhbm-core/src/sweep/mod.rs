@@ -200,6 +200,9 @@ struct Context<'a> {
     /// The order whose decomposition [`SweepPlan::new`] left to
     /// [`SweepPlan::build_deferred`] (or to the first speed that needs it).
     deferred: Option<usize>,
+    /// The other decompositions, when [`SweepPlan::new`] left them too (a parallel plan
+    /// with a deferred one): [`SweepPlan::build_others`] builds them beside it.
+    others: Vec<usize>,
 }
 
 /// A sweep prepared for a list of speeds: the decompositions those speeds will use (by
@@ -302,6 +305,7 @@ impl<'a> SweepPlan<'a> {
             levels: possible.iter().map(|&n| (n, OnceLock::new())).collect(),
             expected: Vec::new(),
             deferred: None,
+            others: Vec::new(),
         };
         ctx.expected = expected_speeds(&ctx, speeds, parallel);
         // the decompositions the speeds will use, built side by side (largest first, one
@@ -326,11 +330,17 @@ impl<'a> SweepPlan<'a> {
         {
             ctx.deferred = Some(wanted.remove(0).0);
         }
-        let build = |(n, _): &(usize, usize)| ctx.level(*n).map(|_| ());
-        if parallel {
-            wanted.par_iter().with_max_len(1).try_for_each(build)?;
+        if parallel && ctx.deferred.is_some() {
+            // built beside the deferred one rather than before it: the largest of these
+            // (N = 32, about 8 ms) held one thread while the other had nothing to do
+            ctx.others = wanted.iter().map(|&(n, _)| n).collect();
         } else {
-            wanted.iter().try_for_each(build)?;
+            let build = |(n, _): &(usize, usize)| ctx.level(*n).map(|_| ());
+            if parallel {
+                wanted.par_iter().with_max_len(1).try_for_each(build)?;
+            } else {
+                wanted.iter().try_for_each(build)?;
+            }
         }
         Ok(SweepPlan {
             route: PlanRoute::Orders(Box::new(ctx)),
@@ -382,6 +392,22 @@ impl<'a> SweepPlan<'a> {
         }
     }
 
+    /// Builds the decompositions other than the deferred one that a parallel
+    /// [`SweepPlan::new`] left to be built beside it (largest first, side by side; none
+    /// left, or already built: nothing to do). A speed that needs one of them before
+    /// builds it itself, so this only takes that work ahead of the speeds. Its errors
+    /// are those [`SweepPlan::new`] returns when it builds them (a serial plan).
+    pub fn build_others(&self) -> Result<()> {
+        match &self.route {
+            PlanRoute::Orders(ctx) => ctx
+                .others
+                .par_iter()
+                .with_max_len(1)
+                .try_for_each(|&n| ctx.level(n).map(|_| ())),
+            PlanRoute::PerSpeed(_) => Ok(()),
+        }
+    }
+
     /// Every speed of `speeds`, in order (in parallel with [`SweepOptions::parallel`]:
     /// the deferred decomposition on one thread while the other threads take the speeds
     /// that do not need it). An error is that of the first speed in `speeds` that fails
@@ -400,12 +426,16 @@ impl<'a> SweepPlan<'a> {
             let (built, early) = rayon::join(
                 || self.build_deferred(),
                 || {
-                    speeds
-                        .par_iter()
-                        .map(|rpm| self.try_point(*rpm))
-                        .collect::<Vec<_>>()
+                    self.build_others().map(|()| {
+                        speeds
+                            .par_iter()
+                            .map(|rpm| self.try_point(*rpm))
+                            .collect::<Vec<_>>()
+                    })
                 },
             );
+            // a serial plan builds the others before the deferred one
+            let early = early?;
             built?;
             early
                 .into_par_iter()

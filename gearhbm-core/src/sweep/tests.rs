@@ -285,3 +285,31 @@ fn parallel_errors_come_in_the_order_of_the_speeds() {
     let err = pool.install(|| plan.points(&bad)).unwrap_err().to_string();
     assert!(err.contains("-5"), "{err}");
 }
+
+/// A parallel plan with a deferred decomposition leaves the others to `build_others`
+/// (built beside the deferred one): before it, no order is built; after it and
+/// `build_deferred`, the plan reports the orders of a serial plan, which builds them in
+/// `SweepPlan::new`, and answers every speed bit for bit as that plan does.
+#[test]
+fn a_parallel_plan_builds_the_other_decompositions_beside_the_deferred_one() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let speeds = crate::solver::speed_grid(500.0, 6000.0, expected::SAMPLE_FROM);
+    let opts = SolverOptions::default();
+    let parallel = SweepPlan::new(&model, &opts, &speeds, &whole_dte(true, Route::Poles)).unwrap();
+    assert!(parallel.is_deferred());
+    assert!(parallel.orders().is_empty(), "{:?}", parallel.orders());
+    let serial = SweepPlan::new(&model, &opts, &speeds, &whole_dte(false, Route::Poles)).unwrap();
+    let built_by_new = serial.orders();
+    assert!(built_by_new.len() >= 2, "{built_by_new:?}");
+    parallel.build_others().unwrap();
+    assert_eq!(parallel.orders(), built_by_new);
+    parallel.build_deferred().unwrap();
+    serial.build_deferred().unwrap();
+    assert_eq!(parallel.orders(), serial.orders());
+    for &rpm in &speeds {
+        assert!(
+            parallel.point(rpm).unwrap() == serial.point(rpm).unwrap(),
+            "{rpm} rpm"
+        );
+    }
+}
