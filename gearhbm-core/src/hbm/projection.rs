@@ -44,7 +44,9 @@ fn block(c: &[(f64, f64)], m: usize, n: usize) -> [f64; 4] {
 }
 
 /// The block of harmonics `(m, n)` of `P[X] + s P[Y] D`, placed by `put(row, column,
-/// value)` (one entry for `(0, 0)`, two for row or column 0, four otherwise).
+/// value)` (one entry for `(0, 0)`, two for row or column 0, four otherwise): the banded
+/// part of `K_h` for the iterative solves (`std`).
+#[cfg(feature = "std")]
 fn product_block(
     m: usize,
     n: usize,
