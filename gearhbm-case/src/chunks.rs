@@ -61,8 +61,8 @@ pub(crate) fn in_order<V>(each: Vec<Result<V>>) -> Result<Vec<V>> {
 
 impl<T: Send> Stages<'_, '_, T> {
     /// Solves and answers every speed, handing the responses to `sink` in the order of
-    /// `speeds`; the first error in that order stops it (the deferred decomposition's,
-    /// if it fails, before any).
+    /// `speeds`; the first error in that order stops it (those of the plan's other
+    /// decompositions and then of its deferred one, if they fail, before any).
     pub(crate) fn run(
         &self,
         speeds: &[f64],

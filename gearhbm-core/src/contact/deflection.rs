@@ -156,27 +156,21 @@ impl<'a> Deflection<'a> {
                 })
                 .collect();
         }
-        let uniform = self.uniform_samples();
-        let pts: Vec<(f64, f64, f64)> = if self.eps_knots.is_empty() {
-            uniform
-        } else {
-            let mut pts: Vec<(f64, f64, f64)> = self
-                .eps_knots
-                .iter()
-                .map(|&s| {
-                    let (v, dv) = self.dte_and_slope(s);
-                    (s, v, dv)
-                })
-                .collect();
-            pts.extend(uniform);
-            // stable: at equal s the node (first) stays
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            pts.dedup_by(|a, b| (a.0 - b.0).abs() <= 1e-14);
-            for p in &mut pts {
-                p.1 -= self.eps_at(p.0);
-            }
-            pts
-        };
+        let mut pts: Vec<(f64, f64, f64)> = self
+            .eps_knots
+            .iter()
+            .map(|&s| {
+                let (v, dv) = self.dte_and_slope(s);
+                (s, v, dv)
+            })
+            .collect();
+        pts.extend(self.uniform_samples());
+        // stable: at equal s the node (first) stays
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pts.dedup_by(|a, b| (a.0 - b.0).abs() <= 1e-14);
+        for p in &mut pts {
+            p.1 -= self.eps_at(p.0);
+        }
         pts.windows(2)
             .map(|w| {
                 let ((a, da, va), (b, db, vb)) = (w[0], w[1]);

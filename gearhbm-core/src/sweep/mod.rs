@@ -213,9 +213,11 @@ struct Context<'a> {
 ///
 /// With the automatic order, the largest decomposition (the one the slowest speeds need,
 /// and the longest by far: `O(N³)`) is left out of [`SweepPlan::new`]: a caller builds
-/// it on one thread ([`SweepPlan::build_deferred`]) while the others solve the speeds
-/// that do not need it ([`SweepPlan::try_point`]). Which speeds used it, and when it was
-/// built, changes no result: it is built once, the same way, whoever builds it.
+/// it on one thread ([`SweepPlan::build_deferred`]) while the others build the other
+/// decompositions, which a parallel plan also leaves out ([`SweepPlan::build_others`]),
+/// and then solve the speeds that do not need it ([`SweepPlan::try_point`]). Which
+/// speeds used a decomposition, and when or by which thread it was built, changes no
+/// result: each is built once, the same way, whoever builds it.
 pub struct SweepPlan<'a> {
     route: PlanRoute<'a>,
     parallel: bool,
@@ -239,9 +241,11 @@ impl<'a> SweepPlan<'a> {
     /// Prepares a sweep of `model` with `options` (any method; Galerkin and collocation
     /// by pole–residue sums, the automatic order included; fixed and time per speed) over
     /// `speeds` (rpm): checks the options and speeds, and builds the decompositions the
-    /// speeds will use (side by side with [`SweepOptions::parallel`]) but the deferred one
-    /// (see [`SweepPlan`]), whose errors [`SweepPlan::build_deferred`],
-    /// [`SweepPlan::point`] and [`SweepPlan::points`] return.
+    /// speeds will use but the deferred one (see [`SweepPlan`]). A parallel plan with a
+    /// deferred decomposition leaves the others too, to be built beside it
+    /// ([`SweepPlan::build_others`]). The errors of what is left are returned by
+    /// [`SweepPlan::build_others`], [`SweepPlan::build_deferred`], [`SweepPlan::point`]
+    /// and [`SweepPlan::points`].
     pub fn new(
         model: &'a GearModel,
         options: &SolverOptions,
@@ -371,7 +375,8 @@ impl<'a> SweepPlan<'a> {
         }
     }
 
-    /// Whether a decomposition is still to be built ([`SweepPlan::build_deferred`]).
+    /// Whether the deferred decomposition is still to be built
+    /// ([`SweepPlan::build_deferred`]).
     pub fn is_deferred(&self) -> bool {
         match &self.route {
             PlanRoute::Orders(ctx) => ctx.deferred.is_some_and(|n| ctx.pending(n)),
@@ -409,9 +414,10 @@ impl<'a> SweepPlan<'a> {
     }
 
     /// Every speed of `speeds`, in order (in parallel with [`SweepOptions::parallel`]:
-    /// the deferred decomposition on one thread while the other threads take the speeds
-    /// that do not need it). An error is that of the first speed in `speeds` that fails
-    /// (after that of the deferred decomposition), as in a serial run.
+    /// the deferred decomposition on one thread while the other threads build the other
+    /// decompositions and take the speeds that do not need it). An error is that of the
+    /// first speed in `speeds` that fails (after those of the other decompositions and
+    /// of the deferred one, in that order), as in a serial run.
     pub fn points(&self, speeds: &[f64]) -> Result<Vec<SweepPoint>> {
         let run = |rpm: &f64| self.point(*rpm);
         if !self.parallel {
@@ -443,6 +449,8 @@ impl<'a> SweepPlan<'a> {
                 .map(|(p, rpm)| p.transpose().unwrap_or_else(|| self.point(*rpm)))
                 .collect()
         } else {
+            // the deferred one may have been built by the caller: the others still wait
+            self.build_others()?;
             speeds.par_iter().map(run).collect()
         };
         each.into_iter().collect()

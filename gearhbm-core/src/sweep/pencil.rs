@@ -341,7 +341,8 @@ impl Pencil {
         let s = w / self.scale;
         let mut out = Vec::with_capacity(self.kept_mu.len());
         for &(mu, mu2) in &self.kept_mu {
-            let d = Complex64::new(s - mu.re, -mu.im);
+            // `0.0 − Im μ` as `Complex::sub` forms it (a real pole's +0.0 gives −0.0)
+            let d = Complex64::new(s - mu.re, 0.0 - mu.im);
             // |d| ≤ 1e-13 max(|μ|, |s|), squared
             let d2 = d.norm_sqr();
             if d2 <= 1e-26 * mu2.max(s * s) {
@@ -358,6 +359,10 @@ impl Pencil {
     pub fn evaluate(&self, res: &Residues, w: f64, z: &[Complex64], out: &mut Vec<f64>) {
         let s = w / self.scale;
         let rows = res.rows;
+        assert!(
+            res.re.len() == z.len() * rows,
+            "Pencil::evaluate: weights of another pencil than the residues'"
+        );
         out.clear();
         out.extend((0..rows).map(|r| res.c0[r] + s * res.c1[r]));
         crate::on_cpu::dispatch(PoleSum {
