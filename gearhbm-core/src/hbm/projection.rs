@@ -43,17 +43,10 @@ fn block(c: &[(f64, f64)], m: usize, n: usize) -> [f64; 4] {
     }
 }
 
-/// The block of harmonics `(m, n)` of `P[X] + s P[Y] D`, placed by `put(row, column,
-/// value)` (one entry for `(0, 0)`, two for row or column 0, four otherwise): the banded
-/// part of `K_h` for the iterative solves (`std`).
-#[cfg(feature = "std")]
-fn product_block(
-    m: usize,
-    n: usize,
-    x: &[(f64, f64)],
-    y: Option<(&[(f64, f64)], f64)>,
-    put: &mut impl FnMut(usize, usize, f64),
-) {
+/// The four values of block `(m, n)` of `P[X] + s P[Y] D` (as [`block`] lays them out)
+/// from the coefficients `x` of `X` and, when given, `(y, s)`.
+#[inline(always)]
+fn block_values(x: &[(f64, f64)], y: Option<(&[(f64, f64)], f64)>, m: usize, n: usize) -> [f64; 4] {
     let mut v = block(x, m, n);
     if let Some((y, s)) = y
         && n > 0
@@ -66,6 +59,21 @@ fn product_block(
         v[2] -= sn * b[3];
         v[3] += sn * b[2];
     }
+    v
+}
+
+/// The block of harmonics `(m, n)` of `P[X] + s P[Y] D`, placed by `put(row, column,
+/// value)` (one entry for `(0, 0)`, two for row or column 0, four otherwise): the banded
+/// part of `K_h` for the iterative solves (`std`).
+#[cfg(feature = "std")]
+fn product_block(
+    m: usize,
+    n: usize,
+    x: &[(f64, f64)],
+    y: Option<(&[(f64, f64)], f64)>,
+    put: &mut impl FnMut(usize, usize, f64),
+) {
+    let v = block_values(x, y, m, n);
     match (m, n) {
         (0, 0) => put(0, 0, v[0]),
         (0, n) => {
@@ -112,16 +120,7 @@ fn product_matrix(
     for (n, pair) in (1..=order).zip(rest.chunks_exact_mut(2 * nr)) {
         let (col_a, col_b) = pair.split_at_mut(nr);
         for m in 0..=rows {
-            let mut v = block(x, m, n);
-            if let Some((y, s)) = y {
-                // (P[Y] D)[:, A_n] = −n P[Y][:, B_n], (P[Y] D)[:, B_n] = n P[Y][:, A_n]
-                let b = block(y, m, n);
-                let sn = s * n as f64;
-                v[0] -= sn * b[1];
-                v[1] += sn * b[0];
-                v[2] -= sn * b[3];
-                v[3] += sn * b[2];
-            }
+            let v = block_values(x, y, m, n);
             if m == 0 {
                 col_a[0] = v[0];
                 col_b[0] = v[1];
