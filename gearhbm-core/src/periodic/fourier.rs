@@ -54,6 +54,27 @@ const GL16_W: [f64; 16] = [
     0.013576229705877029,
 ];
 
+/// Most terms of [`monomial_moments`]' series: `2⁶⁰/60!` is far below any sum's round-off.
+const SERIES_TERMS: usize = 60;
+
+/// `1/j` for the series' denominators, a table for the usual ones: a division per term
+/// was most of the series' time.
+fn reciprocal(j: usize) -> f64 {
+    const TABLE: [f64; 128] = {
+        let mut r = [0.0; 128];
+        let mut j = 1;
+        while j < 128 {
+            r[j] = 1.0 / j as f64;
+            j += 1;
+        }
+        r
+    };
+    match TABLE.get(j) {
+        Some(r) => *r,
+        None => 1.0 / j as f64,
+    }
+}
+
 /// `∫₀ʰ x^k e^{−iωx} dx` for `k = 0..=deg`.
 ///
 /// Taylor series of the exponential for `|ωh| < 2` (where integration by parts would
@@ -72,21 +93,33 @@ pub(crate) fn monomial_moments(
     out.clear();
     let wh = omega * h;
     if wh.abs() < 2.0 {
-        let mut hk1 = 1.0;
-        for k in 0..=deg {
-            // Σ_m (−iω)^m h^{m+k+1} / (m! (m+k+1))
-            hk1 *= h;
-            let mut term = Complex64::new(hk1, 0.0); // (−iωh)^m/m! · h^{k+1}
-            let mut sum = term / (k as f64 + 1.0);
-            for m in 1..60 {
-                term *= Complex64::new(0.0, -wh) / m as f64;
-                let add = term / (m + k + 1) as f64;
-                sum += add;
-                if add.norm_sqr() <= 1e-36 * sum.norm_sqr() {
-                    break;
-                }
+        // M_k = h^{k+1} Σ_m (−iωh)^m / (m! (m+k+1)). Every degree shares the terms
+        // t_m = (ωh)^m/m!, and (−i)^m is 1, −i, −1, i for m ≡ 0..3 (mod 4), so the
+        // terms are taken in pairs (m even to the real part, m + 1 to the imaginary) in
+        // real arithmetic: measured 2–3× faster than complex terms with a division each
+        out.resize(deg + 1, Complex64::new(0.0, 0.0));
+        let mut t = 1.0; // ±t_m, m even: the sign of (−i)^m
+        let mut m = 0;
+        while m < SERIES_TERMS {
+            let t1 = t * wh * reciprocal(m + 1);
+            let mut converged = true;
+            for (k, o) in out.iter_mut().enumerate() {
+                let odd = t1 * reciprocal(m + k + 2);
+                o.re += t * reciprocal(m + k + 1);
+                o.im -= odd;
+                // the terms fall from here on (m + 1 ≥ |ωh| once they are this small)
+                converged &= odd.abs() <= 1e-18 * (o.re.abs() + o.im.abs());
             }
-            out.push(sum);
+            if converged {
+                break;
+            }
+            t = -t1 * wh * reciprocal(m + 2);
+            m += 2;
+        }
+        let mut hk1 = 1.0;
+        for o in out.iter_mut() {
+            hk1 *= h;
+            *o *= hk1;
         }
     } else {
         let e = phasor();
@@ -612,6 +645,41 @@ mod tests {
                         "function {i}, h = {h}, n = {n}: {a} vs {b}"
                     );
                 }
+            }
+        }
+    }
+
+    /// The series branch against 24-point Gauss–Legendre of `x^k e^{−iωx}` on `[0, h]`
+    /// (an entire integrand with at most one radian of phase per point there: the rule is
+    /// exact to round-off), for both signs of `ω`, `ωh` down to zero and up to the switch.
+    #[test]
+    fn series_moments_match_quadrature() {
+        let (x, w) = crate::quadrature::gauss_legendre(24);
+        let mut m = Vec::new();
+        for (omega, h) in [
+            (0.0, 0.7),
+            (3e-9, 0.5),
+            (1.0, 0.3),
+            (6.0, 0.33),
+            (-4.0, 0.45),
+            (19.0, 0.1),
+        ] {
+            monomial_moments(omega, h, 3, || unreachable!("series branch only"), &mut m);
+            for (k, mk) in m.iter().enumerate() {
+                let q: Complex64 = x
+                    .iter()
+                    .zip(&w)
+                    .map(|(&s, &ws)| {
+                        let t = s * h;
+                        Complex64::from_polar(ws * h * libm::pow(t, k as f64), -omega * t)
+                    })
+                    .sum();
+                // below the switch |M_k| stays of the size h^{k+1}/(k+1) (little
+                // cancellation): 1e-14 relative is a few ulps over the rule's 24 points
+                assert!(
+                    (mk - q).norm() <= 1e-14 * q.norm(),
+                    "ω {omega}, h {h}, k {k}: {mk} vs {q}"
+                );
             }
         }
     }
