@@ -255,11 +255,12 @@ pub(crate) fn continue_and_lift(
                 let tangent = (seen > 0).then(|| p.tangent.clone());
                 seen += 1;
                 let (rpm, dte) = (p.speed_rpm, p.dte.clone());
+                let leading = 2 * dte.harmonics() + 1;
                 let early = &early;
                 s.spawn(move |_| {
                     let mut problem = SpeedProblem::new(fine, m, ds, from_rpm);
                     let plane = tangent.as_ref().map_or(Plane::FixedSpeed, Plane::Normal);
-                    let l = lift_point(&mut problem, &u, lambda, plane, POINT_TOLERANCE);
+                    let l = lift_point(&mut problem, &u, lambda, plane, POINT_TOLERANCE, leading);
                     if let Ok(mut e) = early.lock() {
                         e.push((rpm, dte, l));
                     }

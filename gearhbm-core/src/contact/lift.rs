@@ -17,7 +17,9 @@ use nalgebra::DVector;
 use super::branch::{FOLD_BAND, PointError, SpeedBranch, SpeedPoint, SpeedProblem};
 use super::harmonic_balance::{BacklashHbm, resize, to_series};
 use super::{ContactModel, ContactSummary};
-use crate::continuation::{ContinuationOptions, StopReason, correct_on_hyperplane};
+use crate::continuation::{
+    ContinuationOptions, StopReason, correct_on_hyperplane, correct_on_hyperplane_from_lower,
+};
 use crate::error::{Error, Result};
 use crate::series::Series;
 
@@ -126,12 +128,15 @@ impl SpeedBranch {
             |problem: &mut SpeedProblem<'_, '_>, (k, &i): (usize, &usize)| -> Option<Lifted> {
                 let p = &self.points[i];
                 let plane = self.plane(i);
+                // the point's own order's block preconditions also the refinement of a
+                // previous correction
+                let leading = 2 * p.dte.harmonics() + 1;
                 match from {
-                    Some(f) => lift_point(problem, &f[k].u, f[k].lambda, plane, tolerance),
+                    Some(f) => lift_point(problem, &f[k].u, f[k].lambda, plane, tolerance, leading),
                     None => {
                         let u = resize(&DVector::from_vec(p.dte.to_vec()), m) / self.delta_scale;
                         let lambda = p.speed_rpm / self.rpm_scale;
-                        lift_point(problem, &u, lambda, plane, tolerance)
+                        lift_point(problem, &u, lambda, plane, tolerance, leading)
                     }
                 }
             };
@@ -359,13 +364,18 @@ impl SpeedBranch {
 
 /// Newton for one point from `(u, λ)` (order `(problem.dim() − 1)/2`) on `plane` through
 /// it, stopping at a last relative step below `tolerance`; `None` where it fails or the
-/// inputs do not fit the order.
+/// inputs do not fit the order. `leading` is the number of harmonics entries `[A_0, A_1,
+/// B_1, …]` of the order the point came from: below the order corrected onto, the Newton
+/// systems are solved by GMRES preconditioned by that order's block
+/// ([`correct_on_hyperplane_from_lower`]; the added harmonics of an order that has begun
+/// to converge lie above the natural frequency), with the LU where that fails.
 pub(crate) fn lift_point(
     problem: &mut SpeedProblem<'_, '_>,
     u: &DVector<f64>,
     lambda: f64,
     plane: Plane<'_>,
     tolerance: f64,
+    leading: usize,
 ) -> Option<Lifted> {
     use crate::continuation::ContinuationProblem;
     let dim = problem.dim();
@@ -389,6 +399,11 @@ pub(crate) fn lift_point(
         tolerance,
         ..Default::default()
     };
-    let (u, lambda, _) = correct_on_hyperplane(problem, u, lambda, &border, &opts).ok()?;
+    let (u, lambda, _) = if leading < dim {
+        correct_on_hyperplane_from_lower(problem, u, lambda, &border, leading, &opts)
+    } else {
+        correct_on_hyperplane(problem, u, lambda, &border, &opts)
+    }
+    .ok()?;
     Some(Lifted { u, lambda })
 }

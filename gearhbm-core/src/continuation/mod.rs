@@ -26,12 +26,15 @@
 mod arclength;
 mod branch;
 mod factor;
+mod leading_block;
 mod options;
 
 #[cfg(test)]
 mod tests;
 
-pub use arclength::{continue_branch, correct_fixed, correct_on_hyperplane};
+pub use arclength::{
+    continue_branch, correct_fixed, correct_on_hyperplane, correct_on_hyperplane_from_lower,
+};
 pub use branch::{Branch, BranchPoint, StopReason};
 pub use options::ContinuationOptions;
 
