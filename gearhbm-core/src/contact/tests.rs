@@ -355,6 +355,46 @@ fn lifted_points_are_the_higher_orders_solutions() {
     assert!(b.lift(&fine, 32, None, POINT_TOLERANCE).is_err());
 }
 
+/// A correction from order 8 onto 16 whose Newton systems are solved by GMRES with the
+/// order-8 block as preconditioner is the one by the dense LU: each step agrees to the
+/// GMRES residual (1e-12), so the points agree to far below the Newton tolerance's
+/// leftover (about 1e-10 of the deflection). GMRES does converge on each point's system
+/// at its fixed speed (so the LU fallback is not what is compared).
+#[test]
+fn preconditioned_corrections_are_the_lus() {
+    use super::branch::*;
+    use super::lift::{POINT_TOLERANCE, lift_point};
+    use crate::continuation::ContinuationProblem;
+    use crate::continuation::leading_block::LeadingBlock;
+    let m = nasa();
+    let (hbm, fine, opts) = orders_8_and_16(&m);
+    let b = continue_speed(&hbm, 17000.0, 18000.0, &opts, None, &mut |_| true).unwrap();
+    let mut problem = SpeedProblem::new(&fine, 16, b.delta_scale, b.rpm_scale);
+    for (i, p) in b.points.iter().enumerate() {
+        let u =
+            super::harmonic_balance::resize(&DVector::from_vec(p.dte.to_vec()), 16) / b.delta_scale;
+        let lambda = p.speed_rpm / b.rpm_scale;
+        let plane = b.plane(i);
+        let lift = |problem: &mut SpeedProblem<'_, '_>, leading| {
+            lift_point(problem, &u, lambda, plane, POINT_TOLERANCE, leading).unwrap()
+        };
+        let lin = problem.linearize(&u, lambda).unwrap();
+        let mut a = nalgebra::DMatrix::zeros(34, 34);
+        a.view_mut((0, 0), (33, 33)).copy_from(&lin.du);
+        a.view_mut((0, 33), (33, 1)).copy_from(&lin.dlambda);
+        a[(33, 33)] = 1.0;
+        let f = DVector::from_fn(34, |r, _| if r < 33 { -lin.residual[r] } else { 0.0 });
+        let solved = LeadingBlock::new(&a, 17).and_then(|p| p.solve(&a, &f));
+        assert!(solved.is_some(), "{i}: GMRES did not converge");
+        let (gmres, lu) = (lift(&mut problem, 17), lift(&mut problem, 33));
+        let du = (&gmres.u - &lu.u).amax() / lu.u.amax();
+        assert!(
+            du < 1e-11 && (gmres.lambda - lu.lambda).abs() < 1e-11 * lu.lambda,
+            "{i}: {du:e}"
+        );
+    }
+}
+
 /// The estimate at a point's own speed is the change to order 16 at that speed: away from
 /// the fold it matches Newton at the fixed speed from the point to within the slide's
 /// first-order error; the points within 0.1 % of the fold are flagged, the others not;

@@ -26,7 +26,7 @@
 mod arclength;
 mod branch;
 mod factor;
-mod leading_block;
+pub(crate) mod leading_block;
 mod options;
 
 #[cfg(test)]
