@@ -6,10 +6,17 @@
 //! a scan of the few lengths a thread uses: the planner's own cache answers too, but
 //! through its recipe and hash lookups, which cost about as much as a transform of 64
 //! points (3 % of a sweep's time at `N = 5`, measured).
+//!
+//! The transforms run with a scratch buffer the thread keeps ([`run`],
+//! [`inverse_in_place`]): `Fft::process` allocates and zeroes a new one at every call,
+//! which perf put at 7 % of a one-thread sweep over 500–6,000 rpm (2026-12-24); the
+//! sweep then took 1–2 % less time (fastest of 10, six alternating runs: 174.9–186.2
+//! against 176.5–189.8 ms), the CSV byte for byte the same.
 
 use std::cell::RefCell;
 use std::sync::Arc;
 
+use num_complex::Complex64;
 use rustfft::{Fft, FftDirection, FftPlanner};
 
 /// A thread's planner and the plans it made: (length, direction, plan).
@@ -23,6 +30,8 @@ std::thread_local! {
         planner: FftPlanner::new(),
         made: Vec::new(),
     });
+    /// The scratch of this thread's transforms (grown to the largest needed).
+    static SCRATCH: RefCell<Vec<Complex64>> = const { RefCell::new(Vec::new()) };
 }
 
 fn plan(m: usize, direction: FftDirection) -> Arc<dyn Fft<f64>> {
@@ -45,4 +54,28 @@ pub(crate) fn inverse(m: usize) -> Arc<dyn Fft<f64>> {
 /// The forward transform `X_k = Σ_j x_j e^{−2πi jk/m}` (unnormalised) of length `m`.
 pub(crate) fn forward(m: usize) -> Arc<dyn Fft<f64>> {
     plan(m, FftDirection::Forward)
+}
+
+/// `plan` applied to `buf` in place (its length must be the plan's), with this thread's
+/// scratch buffer instead of one allocated per call.
+pub(crate) fn run(plan: &dyn Fft<f64>, buf: &mut [Complex64]) {
+    SCRATCH.with(|s| {
+        // a transform never calls back into this module, so the scratch is free here;
+        // should it not be, a buffer of its own does the same work
+        match s.try_borrow_mut() {
+            Ok(mut scratch) => {
+                let need = plan.get_inplace_scratch_len();
+                if scratch.len() < need {
+                    scratch.resize(need, Complex64::new(0.0, 0.0));
+                }
+                plan.process_with_scratch(buf, &mut scratch[..need]);
+            }
+            Err(_) => plan.process(buf),
+        }
+    })
+}
+
+/// [`inverse`] of `buf.len()` points applied to `buf` in place ([`run`]).
+pub(crate) fn inverse_in_place(buf: &mut [Complex64]) {
+    run(&*inverse(buf.len()), buf);
 }

@@ -356,7 +356,7 @@ fn uniform_values(dte: &Series, m: usize) -> (Vec<f64>, Vec<f64>) {
         z[q] = zq * (1.0 - w);
         z[m - q] = zq.conj() * (1.0 + w);
     }
-    crate::fft_plans::inverse(m).process(&mut z);
+    crate::fft_plans::inverse_in_place(&mut z);
     z.iter().map(|c| (c.re, c.im)).unzip()
 }
 

@@ -80,7 +80,7 @@ fn samples(coef: &dyn Fn(usize) -> (f64, f64), h: usize, inverse: &dyn Fft<f64>)
             z[m - q] = Complex64::new(0.5 * a, 0.5 * b);
         }
     }
-    inverse.process(&mut z);
+    crate::fft_plans::run(inverse, &mut z);
     z.iter().map(|v| v.re).collect()
 }
 
@@ -130,11 +130,11 @@ impl FftOperator {
             z[q] = xq * (1.0 - q as f64);
             z[m - q] = xq.conj() * (1.0 + q as f64);
         }
-        self.inverse.process(&mut z);
+        crate::fft_plans::run(&*self.inverse, &mut z);
         for ((v, k), c) in z.iter_mut().zip(&self.k).zip(&self.c) {
             *v = Complex64::new(k * v.re + self.w * c * v.im, 0.0);
         }
-        self.forward.process(&mut z);
+        crate::fft_plans::run(&*self.forward, &mut z);
         let s = 1.0 / m as f64;
         y[0] = z[0].re * s;
         for q in 1..=n {

@@ -42,7 +42,7 @@ pub(super) struct Spectrum {
     w: f64,
     /// `δ(t_j) + i δ̇(t_j)/ω` on `L` uniform points, per `L` the FFT route has used.
     #[cfg(feature = "std")]
-    samples: RefCell<Vec<(usize, alloc::rc::Rc<[Complex64]>)>>,
+    samples: RefCell<Vec<(usize, alloc::rc::Rc<Vec<Complex64>>)>>,
 }
 
 impl Spectrum {
@@ -75,7 +75,7 @@ impl Spectrum {
     /// signals, so the packed spectrum's transform has them as its real and imaginary
     /// parts), taken once per `L`.
     #[cfg(feature = "std")]
-    fn samples(&self, l: usize) -> alloc::rc::Rc<[Complex64]> {
+    fn samples(&self, l: usize) -> alloc::rc::Rc<Vec<Complex64>> {
         if let Some((_, x)) = self.samples.borrow().iter().find(|(m, _)| *m == l) {
             return x.clone();
         }
@@ -87,8 +87,8 @@ impl Spectrum {
             let idx = n.rem_euclid(l as i64) as usize;
             z[idx] = Complex64::new(self.dr[j] - r * self.ddi[j], self.di[j] + r * self.ddr[j]);
         }
-        crate::fft_plans::inverse(l).process(&mut z);
-        let x: alloc::rc::Rc<[Complex64]> = z.into();
+        crate::fft_plans::inverse_in_place(&mut z);
+        let x = alloc::rc::Rc::new(z);
         self.samples.borrow_mut().push((l, x.clone()));
         x
     }
@@ -210,7 +210,7 @@ impl CoefficientSamples {
             let (a, b) = (f.complex(p), g.complex(p) * s);
             z[p.rem_euclid(l as i64) as usize] = Complex64::new(a.re - b.im, a.im + b.re);
         }
-        crate::fft_plans::inverse(l).process(&mut z);
+        crate::fft_plans::inverse_in_place(&mut z);
         CoefficientSamples {
             fg: z,
             unscale: 1.0 / s,
@@ -313,7 +313,7 @@ fn modulate_fft(
             let im = b.as_ref().map_or(0.0, |b| real_product(b, j));
             *zj = Complex64::new(real_product(&a, j), im);
         }
-        forward.process(&mut z);
+        crate::fft_plans::run(&*forward, &mut z);
         let mirror = |q: usize| z[(l - q) % l].conj();
         out.push(
             (0..=h)
