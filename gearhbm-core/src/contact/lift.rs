@@ -17,9 +17,7 @@ use nalgebra::DVector;
 use super::branch::{FOLD_BAND, PointError, SpeedBranch, SpeedPoint, SpeedProblem};
 use super::harmonic_balance::{BacklashHbm, resize, to_series};
 use super::{ContactModel, ContactSummary};
-use crate::continuation::{
-    ContinuationOptions, StopReason, correct_on_hyperplane, correct_on_hyperplane_from_lower,
-};
+use crate::continuation::{ContinuationOptions, StopReason, correct_on_hyperplane_from_lower};
 use crate::error::{Error, Result};
 use crate::series::Series;
 
@@ -399,11 +397,8 @@ pub(crate) fn lift_point(
         tolerance,
         ..Default::default()
     };
-    let (u, lambda, _) = if leading < dim {
-        correct_on_hyperplane_from_lower(problem, u, lambda, &border, leading, &opts)
-    } else {
-        correct_on_hyperplane(problem, u, lambda, &border, &opts)
-    }
-    .ok()?;
+    // with `leading` not below `dim` there is no block to precondition by: the LU
+    let (u, lambda, _) =
+        correct_on_hyperplane_from_lower(problem, u, lambda, &border, leading, &opts).ok()?;
     Some(Lifted { u, lambda })
 }

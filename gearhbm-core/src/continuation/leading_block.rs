@@ -12,13 +12,15 @@
 //! `−m_e Ω² q²`, their coupling to the rest is small beside it, and the preconditioned
 //! system is close to the identity. Measured on nasa-like with 0.1 mm of backlash over
 //! 12,000–19,000 rpm (all 240 points of the order-16 branch corrected onto 32, 64 and
-//! 128): 4–6 iterations to a relative residual of 1e-10, against the dense LU 33 against
+//! 128, in a prototype stopping at 1e-10): 4–6 iterations, at 1e-12 inside the default
+//! branch 5–6 on average, never the LU fallback; against the dense LU 33 against
 //! 56 µs at 66 unknowns, 66 against 268 µs at 130 and 0.42 against 2.3 ms at 258
 //! (nalgebra's LU; faer's at 258 is about 1.2 ms).
 //!
 //! Unrestarted GMRES with right preconditioning (faer has BiCGStab, not GMRES): it
-//! minimises the true residual `‖f + A δx‖₂` over the Krylov space at every iteration,
-//! so its stopping test is on the residual itself and the residual never grows. It
+//! minimises the residual `‖f + A δx‖₂` over the Krylov space at every iteration, so the
+//! residual never grows, and its stopping test is on that residual's norm as the Givens
+//! rotations carry it (the true one in exact arithmetic; the test checks the true one). It
 //! stops at [`RELATIVE_RESIDUAL`]; where it does not reach it within [`MAX_ITERATIONS`]
 //! (added harmonics near a resonance, a singular pair block) the caller falls back to
 //! the LU, so the preconditioner only decides the cost, never the answer beyond the
