@@ -6,14 +6,19 @@
 //! converges; the error of `Δ_N` is estimated as
 //!
 //! ```text
-//! e_N = c_N / (min(r, R_MAX) − 1)   if r > 2 (the asymptotic regime),   e_N = c_N otherwise,
+//! e_N = c_N / (min(r, R_MAX) − 1)   if 2 < r ≤ R_REGULAR (regular convergence),
+//! e_N = c_N                          otherwise,
 //! ```
 //!
 //! and the order stops at the first `N` with `e_N` below the tolerance. With convergence
 //! `N^{−p}` the error of `Δ_N` is `c_N / (2^p − 1)`; variant E converges as `N^{−3}`
 //! (`r → 8`) once `N` is past the harmonic of the natural frequency, and `R_MAX = 4`
 //! (that is, `p ≥ 2` credited at most) keeps `e_N` above the error where `r` is still
-//! settling. Before the asymptotic regime (`r ≤ 2`) the change itself is the estimate.
+//! settling. Before the asymptotic regime (`r ≤ 2`), and after a drop far faster than it
+//! (`r > R_REGULAR = 32`, faster than `N^{−5}`), the change itself is the estimate. It is an estimate, not a
+//! bound: near critical speeds the errors of successive doublings alternate between fast
+//! and slow steps, and on generated pairs it fell below the error at 0.8 % of the speeds
+//! (docs/performance.md "Automatic order").
 //!
 //! When the ratio is stable over three steps (`|log₂ r − log₂ r_prev| < 1/2`), the
 //! result is Richardson-extrapolated, `Δ_N + (Δ_N − Δ_{N/2})/(r̂ − 1)` with
@@ -28,10 +33,21 @@ use crate::series::Series;
 
 /// Mesh orders compared by the error estimate: 0..=4.
 pub const COMPARED_ORDERS: usize = 4;
-/// The smallest first order.
-pub const MIN_FIRST_ORDER: usize = 4;
+/// The smallest first order, in mesh orders. Not 4: an order-4 solution does not resolve
+/// the stiffness steps of a pair whose contact ratio lies between 1 and 3 (its error is
+/// that of the under-resolved mesh stiffness, often larger than at order 8), so the first
+/// observed ratio from a start at 4 (`c_8 / c_16`) was often 20–90 while the next step
+/// converged by 1.5–3, and the estimate fell below the error (measured on 800 speeds of
+/// random pairs, `tests/random/auto_order.py`, docs/performance.md "Automatic order").
+pub const MIN_FIRST_ORDER: usize = 8;
 /// Largest convergence ratio credited to the error estimate (`p = 2`).
 pub const R_MAX: f64 = 4.0;
+/// Largest observed ratio taken as a sign of regular convergence: far above variant E's
+/// asymptotic 8, a ratio says that the order before was not yet converging (a drop as
+/// the order passes what the solution needs), not how fast the next doubling will; the
+/// change itself is then the estimate. On generated pairs a ratio of 20–100 was followed
+/// by doublings that converged by 0.8–3 (docs/performance.md "Automatic order").
+pub const R_REGULAR: f64 = 32.0;
 /// Largest ratio used by the Richardson extrapolation (`p = 3`, variant E's rate).
 pub const R_EXTRAPOLATION_MAX: f64 = 8.0;
 /// Largest difference of `log₂ r` between two steps for the ratio to count as stable.
@@ -63,7 +79,7 @@ pub fn natural_harmonic(k_m: f64, m_e: f64, t_c: f64) -> f64 {
 }
 
 /// The orders tried for ϑ-harmonic `h = ν t_c f_n` of the natural frequency: powers of
-/// two from the first `≥ max(4ν, h/2)`, then `max_order` if not a power of two; the first
+/// two from the first `≥ max(8ν, h/2)` ([`MIN_FIRST_ORDER`]), then `max_order` if not a power of two; the first
 /// is lowered so that at least two orders are compared.
 pub fn orders(natural_theta_harmonic: f64, nu: usize, max_order: usize) -> Vec<usize> {
     let want = (0.5 * natural_theta_harmonic).max((MIN_FIRST_ORDER * nu.max(1)) as f64);
@@ -127,7 +143,7 @@ pub fn solve_auto_with(
             let c = change_estimate(p, &dte, nu);
             let ratio = change_prev.map(|cp| if c > 0.0 { cp / c } else { f64::INFINITY });
             let est = match ratio {
-                Some(r) if r > 2.0 => c / (r.min(R_MAX) - 1.0),
+                Some(r) if r > 2.0 && r <= R_REGULAR => c / (r.min(R_MAX) - 1.0),
                 _ => c,
             };
             let stable = match (ratio, ratio_prev) {
@@ -179,12 +195,40 @@ mod tests {
 
     #[test]
     fn orders_start_at_the_natural_harmonic() {
-        assert_eq!(orders(0.5, 1, 256), [4, 8, 16, 32, 64, 128, 256]);
+        assert_eq!(orders(0.5, 1, 256), [8, 16, 32, 64, 128, 256]);
         assert_eq!(orders(31.6, 1, 256), [16, 32, 64, 128, 256]);
         assert_eq!(orders(31.6, 1, 100), [16, 32, 64, 100]);
         // a start beyond the maximum still compares two orders
         assert_eq!(orders(1000.0, 1, 16), [8, 16]);
-        assert_eq!(orders(0.5, 3, 256), [16, 32, 64, 128, 256]);
+        assert_eq!(orders(0.5, 3, 256), [32, 64, 128, 256]);
+        // a maximum below the smallest first order still compares two orders
+        assert_eq!(orders(0.5, 1, 8), [4, 8]);
+    }
+
+    /// After a drop far faster than `N^{-3}` (ratio 165 > `R_REGULAR`) the next doubling
+    /// converges by only 2.5 here, as it did on generated pairs near a critical speed: the
+    /// change itself is the estimate, which bounds the error, where crediting the ratio
+    /// (`c / 3`) would not.
+    #[test]
+    fn no_credit_after_a_drop_far_faster_than_regular() {
+        let error = |n: usize| match n {
+            8 => 1e-2,
+            16 => 1e-4,
+            _ => 4e-5,
+        };
+        let at = |n: usize| {
+            let mut s = Series::zeros(n);
+            s.cos[0] = 1.0 + error(n);
+            s
+        };
+        let a = solve_auto_with(&[8, 16, 32], 1, 1e-9, |n, _| Ok(at(n))).unwrap();
+        // relative to |δ_1| of the order-32 solution, as change_estimate takes it
+        let change = (error(16) - error(32)) / (1.0 + error(32));
+        assert_eq!(a.order, 32);
+        assert!(a.observed_ratio.unwrap() > R_REGULAR, "{a:?}");
+        assert!((a.error_estimate - change).abs() < 1e-15, "{a:?}");
+        assert!(a.error_estimate > error(32), "{a:?}");
+        assert!(change / (R_MAX - 1.0) < error(32));
     }
 
     /// A sequence converging exactly as `N^{-3}` is extrapolated to its limit, and the

@@ -202,35 +202,43 @@ fn too_many_load_harmonics_are_refused() {
     assert!(e.to_string().contains("harmonics"), "{e}");
 }
 
-/// A sweep whose speeds mostly need a fourth order (nasa-like at 2,000–6,000 rpm: the
-/// sequence starts at N = 4, the tolerance is met at N = 32 by most speeds, at 16 by
-/// some) decomposes that order rather than solving it at every speed: the samples of the
-/// plan found where the speeds stop, and expected at least the speeds that did stop
-/// there. Without the samples (fewer speeds than `SAMPLE_FROM`), the plan expects the
-/// first three orders only.
+/// A sweep whose speeds mostly need a fourth order (nasa-like, 400 speeds over 2,000–6,000
+/// rpm with a tolerance of 1e-5: the sequence starts at N = 8, and most speeds meet the
+/// tolerance at N = 64, none below 32; at 64 BiCGStab per speed would cost less than a
+/// decomposition for fewer than about 250 speeds) decomposes that order rather than solving it at every speed:
+/// the samples of the plan found where the speeds stop, and expected at least the speeds
+/// that did stop there. Without the samples (fewer speeds than `SAMPLE_FROM`), the plan
+/// expects the first three orders only.
 #[test]
 fn the_plan_decomposes_the_order_the_speeds_stop_at() {
     let model = GearModel::new(&nasa_input()).unwrap();
     let options = whole_dte(false, Route::Cheapest);
-    let speeds = crate::solver::speed_grid(2000.0, 6000.0, expected::SAMPLE_FROM);
-    let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
+    let solver = SolverOptions {
+        order: Order::Auto {
+            tolerance: 1e-5,
+            max_order: crate::hbm::options::DEFAULT_MAX_ORDER,
+        },
+        ..SolverOptions::default()
+    };
+    let speeds = crate::solver::speed_grid(2000.0, 6000.0, 400);
+    let plan = SweepPlan::new(&model, &solver, &speeds, &options).unwrap();
     let points = plan.points(&speeds).unwrap();
-    let at_32 = points.iter().filter(|p| p.solution.order == 32).count();
+    let at_64 = points.iter().filter(|p| p.solution.order == 64).count();
     assert!(
-        at_32 > speeds.len() / 2 && points.iter().all(|p| p.solution.order >= 16),
-        "{at_32} of {} speeds at N = 32",
+        at_64 > speeds.len() / 2 && points.iter().all(|p| p.solution.order >= 32),
+        "{at_64} of {} speeds at N = 64",
         speeds.len()
     );
     let orders = plan.orders();
     let at = |n: usize| orders.iter().find(|o| o.order == n).unwrap();
-    assert!(at(32).poles, "{orders:?}");
-    assert!(at(32).expected_speeds >= at_32, "{orders:?}");
+    assert!(at(64).poles, "{orders:?}");
+    assert!(at(64).expected_speeds >= at_64, "{orders:?}");
     let few = &speeds[..expected::SAMPLE_FROM - 1];
-    let plan = SweepPlan::new(&model, &SolverOptions::default(), few, &options).unwrap();
+    let plan = SweepPlan::new(&model, &solver, few, &options).unwrap();
     plan.points(few).unwrap();
     let orders = plan.orders();
     let at = |n: usize| orders.iter().find(|o| o.order == n).unwrap();
-    assert_eq!(at(32).expected_speeds, 0, "{orders:?}");
+    assert_eq!(at(64).expected_speeds, 0, "{orders:?}");
 }
 
 /// With the automatic order the plan leaves its largest decomposition (nasa-like, 72
