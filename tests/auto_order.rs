@@ -78,3 +78,40 @@ fn estimate_bounds_the_error_at_every_speed() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+/// The generated pair whose true error exceeded the tolerance under the rule of before
+/// 2026-12-24 (a first order of 4: N = 16, estimate 9.0e-5, error 1.06e-4 at 3,406 rpm,
+/// its first critical speed; `docs/performance.md`, "Automatic order"): the error is
+/// within the tolerance and at most the estimate, at that speed and beside it.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "time-domain references and automatic orders up to N = 32: run with --release"
+)]
+fn generated_pair_at_its_critical_speed() {
+    let file = format!(
+        "{}/tests/data/random-pair-548.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let c = Case::load(Path::new(&file)).unwrap();
+    let reference = Solver::new(
+        c.model(),
+        SolverOptions::given(Method::Time, 8, Variant::Exact),
+    )
+    .unwrap();
+    let auto = Solver::new(c.model(), SolverOptions::default()).unwrap();
+    for rpm in [3400.0, 3406.0, 3410.0] {
+        let a = auto.solve(rpm).unwrap();
+        let est = a.error_estimate.unwrap();
+        let err = error(&a.dte, &reference.solve(rpm).unwrap().dte);
+        println!(
+            "{rpm} rpm: N = {}, estimate {est:.2e}, error {err:.2e}",
+            a.order
+        );
+        assert!(
+            a.converged == Some(true) && est >= err && err <= TOLERANCE,
+            "{rpm} rpm: N {} est {est:e} err {err:e}",
+            a.order
+        );
+    }
+}
