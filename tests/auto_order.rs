@@ -41,40 +41,7 @@ fn estimate_bounds_the_error_at_every_speed() {
     let mut failures = Vec::new();
     for case in CASES {
         let file = format!("{}/examples/cases/{case}.toml", env!("CARGO_MANIFEST_DIR"));
-        let c = Case::load(Path::new(&file)).unwrap();
-        let reference = Solver::new(
-            c.model(),
-            SolverOptions::given(Method::Time, 8, Variant::Exact),
-        )
-        .unwrap();
-        let auto = Solver::new(
-            c.model(),
-            SolverOptions {
-                order: Order::Auto {
-                    tolerance: TOLERANCE,
-                    max_order: 256,
-                },
-                ..SolverOptions::default()
-            },
-        )
-        .unwrap();
-        for rpm in SPEEDS {
-            let r = reference.solve(rpm).unwrap().dte;
-            let a = auto.solve(rpm).unwrap();
-            let est = a.error_estimate.unwrap();
-            let err = error(&a.dte, &r);
-            println!(
-                "{case:>12} {rpm:>6} rpm: N = {:>3}, estimate {est:.2e}, error {err:.2e}, estimate/error {:.2}",
-                a.order,
-                est / err
-            );
-            if !(a.converged == Some(true) && est >= err && err <= TOLERANCE) {
-                failures.push(format!(
-                    "{case} {rpm} rpm: N {} est {est:e} err {err:e}",
-                    a.order
-                ));
-            }
-        }
+        check(case, &file, &SPEEDS, &mut failures);
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
@@ -93,25 +60,47 @@ fn generated_pair_at_its_critical_speed() {
         "{}/tests/data/random-pair-548.toml",
         env!("CARGO_MANIFEST_DIR")
     );
-    let c = Case::load(Path::new(&file)).unwrap();
+    let mut failures = Vec::new();
+    check("pair 548", &file, &[3400.0, 3406.0, 3410.0], &mut failures);
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Solves `file` at `speeds` by the automatic order (tolerance [`TOLERANCE`], the
+/// default maximum) and by the time reference, and records each speed where the order
+/// did not converge, the estimate is below the error or the error above the tolerance.
+fn check(name: &str, file: &str, speeds: &[f64], failures: &mut Vec<String>) {
+    let c = Case::load(Path::new(file)).unwrap();
     let reference = Solver::new(
         c.model(),
         SolverOptions::given(Method::Time, 8, Variant::Exact),
     )
     .unwrap();
-    let auto = Solver::new(c.model(), SolverOptions::default()).unwrap();
-    for rpm in [3400.0, 3406.0, 3410.0] {
+    let auto = Solver::new(
+        c.model(),
+        SolverOptions {
+            order: Order::Auto {
+                tolerance: TOLERANCE,
+                max_order: 256,
+            },
+            ..SolverOptions::default()
+        },
+    )
+    .unwrap();
+    for &rpm in speeds {
+        let r = reference.solve(rpm).unwrap().dte;
         let a = auto.solve(rpm).unwrap();
         let est = a.error_estimate.unwrap();
-        let err = error(&a.dte, &reference.solve(rpm).unwrap().dte);
+        let err = error(&a.dte, &r);
         println!(
-            "{rpm} rpm: N = {}, estimate {est:.2e}, error {err:.2e}",
-            a.order
+            "{name:>12} {rpm:>6} rpm: N = {:>3}, estimate {est:.2e}, error {err:.2e}, estimate/error {:.2}",
+            a.order,
+            est / err
         );
-        assert!(
-            a.converged == Some(true) && est >= err && err <= TOLERANCE,
-            "{rpm} rpm: N {} est {est:e} err {err:e}",
-            a.order
-        );
+        if !(a.converged == Some(true) && est >= err && err <= TOLERANCE) {
+            failures.push(format!(
+                "{name} {rpm} rpm: N {} est {est:e} err {err:e}",
+                a.order
+            ));
+        }
     }
 }

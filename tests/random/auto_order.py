@@ -30,11 +30,10 @@ ORDERS = [4, 8, 16, 32, 64, 128, 256]
 
 
 def solve(binary, path, rpm, *args):
-    p = subprocess.run([binary, "solve", path, "--speed-rpm", f"{rpm:.3f}", "--format", "json", *args],
-                       capture_output=True, text=True)
-    if p.returncode:
+    """random_pairs.solve at `rpm`, with the complex mesh harmonics 0-4 of delta."""
+    d, _ = random_pairs.solve(binary, path, "--speed-rpm", f"{rpm:.3f}", *args)
+    if d is None:
         return None, None
-    d = json.loads(p.stdout)
     t = d["dte"]
     z = [[t["mean"], 0.0]] + [[t["cos"][i], -t["sin"][i]] if i < len(t["cos"]) else [0.0, 0.0] for i in range(4)]
     return z, d

@@ -15,10 +15,10 @@
 //! (`r → 8`) once `N` is past the harmonic of the natural frequency, and `R_MAX = 4`
 //! (that is, `p ≥ 2` credited at most) keeps `e_N` above the error where `r` is still
 //! settling. Before the asymptotic regime (`r ≤ 2`), and after a drop far faster than it
-//! (`r > R_REGULAR = 32`, faster than `N^{−5}`), the change itself is the estimate. It is an estimate, not a
-//! bound: near critical speeds the errors of successive doublings alternate between fast
-//! and slow steps, and on generated pairs it fell below the error at 0.8 % of the speeds
-//! (docs/performance.md "Automatic order").
+//! (`r > R_REGULAR = 32`, faster than `N^{−5}`), the change itself is the estimate. It
+//! is an estimate, not a bound: near critical speeds the errors of successive doublings
+//! alternate between fast and slow steps, and on generated pairs it fell below the error
+//! at 0.8 % of the speeds (docs/performance.md "Automatic order").
 //!
 //! When the ratio is stable over three steps (`|log₂ r − log₂ r_prev| < 1/2`), the
 //! result is Richardson-extrapolated, `Δ_N + (Δ_N − Δ_{N/2})/(r̂ − 1)` with
@@ -37,7 +37,7 @@ pub const COMPARED_ORDERS: usize = 4;
 /// the stiffness steps of a pair whose contact ratio lies between 1 and 3 (its error is
 /// that of the under-resolved mesh stiffness, often larger than at order 8), so the first
 /// observed ratio from a start at 4 (`c_8 / c_16`) was often 20–90 while the next step
-/// converged by 1.5–3, and the estimate fell below the error (measured on 800 speeds of
+/// converged by 1.2–3.5, and the estimate fell below the error (measured on 800 speeds of
 /// random pairs, `tests/random/auto_order.py`, docs/performance.md "Automatic order").
 pub const MIN_FIRST_ORDER: usize = 8;
 /// Largest convergence ratio credited to the error estimate (`p = 2`).
@@ -79,8 +79,8 @@ pub fn natural_harmonic(k_m: f64, m_e: f64, t_c: f64) -> f64 {
 }
 
 /// The orders tried for ϑ-harmonic `h = ν t_c f_n` of the natural frequency: powers of
-/// two from the first `≥ max(8ν, h/2)` ([`MIN_FIRST_ORDER`]), then `max_order` if not a power of two; the first
-/// is lowered so that at least two orders are compared.
+/// two from the first `≥ max(8ν, h/2)` ([`MIN_FIRST_ORDER`]), then `max_order` if not a
+/// power of two; the first is lowered so that at least two orders are compared.
 pub fn orders(natural_theta_harmonic: f64, nu: usize, max_order: usize) -> Vec<usize> {
     let want = (0.5 * natural_theta_harmonic).max((MIN_FIRST_ORDER * nu.max(1)) as f64);
     let mut first = MIN_FIRST_ORDER;
