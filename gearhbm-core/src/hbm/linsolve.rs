@@ -10,14 +10,14 @@ use crate::lu::lu_solve_columns;
 pub use crate::lu::MIN_RCOND;
 
 /// Size from which [`solve_checked`] factors with faer (blocked, with the SIMD width the
-/// machine has) instead of the crate's padded LU ([`crate::lu::lu_solve_columns`]).
-/// Measured on `K_h` of nasa-like at 2,000 rpm (one run, this 2-core x86-64 machine with
-/// AVX2): the padded LU 1.3× faster than the scalar row LU at 33 unknowns, 1.5× at 47,
-/// and no slower than faer at 65; the automatic order at 2,000–4,000 rpm, whose last
-/// solve has 65 unknowns, 8–30 % faster with 65 below the threshold than above it (two
-/// alternating runs of both builds).
+/// machine has) instead of the crate's LU ([`crate::lu::lu_solve_columns`]). Measured on
+/// random systems (one run, 2026-12-24, this 2-core x86-64 machine with AVX2), after the
+/// crate's LU became panels of four steps by columns: faer's 1.5× slower at 95 unknowns,
+/// 1.9× at 129, 1.5× at 257, 1.2× at 385, and as fast at 513 (2.87 against 2.93 ms),
+/// where its blocking starts to pay (before, with the padded rows, faer was the faster
+/// one from 96 on).
 #[cfg(feature = "std")]
-pub const FAER_FROM: usize = 96;
+pub const FAER_FROM: usize = 512;
 
 /// Solves `A x = b` with partial pivoting, refused below [`MIN_RCOND`] by the estimated
 /// reciprocal condition number of [`crate::lu::lu_solve_columns`] (the same criterion, and
@@ -97,7 +97,7 @@ mod tests {
     #[cfg(feature = "std")]
     #[test]
     fn faer_route_equals_the_scalar_lu() {
-        for n in [FAER_FROM - 1, FAER_FROM, 97] {
+        for n in [FAER_FROM - 1, FAER_FROM, FAER_FROM + 1] {
             let mut random = crate::test_random::TestRandom::new(7);
             let mut rnd = || random.next_centered();
             let a = DMatrix::from_fn(n, n, |r, c| rnd() + if r == c { 3.0 } else { 0.0 });

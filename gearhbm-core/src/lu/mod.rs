@@ -8,13 +8,29 @@
 //! unknowns factored once for several right-hand sides, keep their own small LU in
 //! `time`.)
 //!
+//! Two eliminations, one arithmetic: at the fixed sizes (`D` of [`lu_solve_padded`], and
+//! the odd sizes up to 17 of [`lu_solve_columns`], `2N + 1` for the orders `N ≤ 8`) the
+//! matrix is stored by rows padded to blocks of four columns, one step at a time, whose
+//! loops unroll on the constant size; at every other size by columns, in panels of four steps
+//! (`columns`), whose inner loops run down contiguous columns. Both do the same
+//! operations on every entry in the same order, so they give the same solution to the
+//! bit (tested against plain step-by-step elimination).
+//!
 //! Written here rather than taken from nalgebra so that the generated solvers need
 //! nothing but `core` (no `libm` feature wiring, no `SMatrix` in the generated API) and
 //! their stack use is one padded `D×W` array; and because at the sizes harmonic balance
-//! has (9–65 unknowns) the padded elimination is faster than nalgebra's LU (measured
-//! 1.2–1.4× at 17 and 33 unknowns, random systems) and no slower than faer's at 65.
+//! has it is faster than the libraries' LUs. Measured on random systems (one run each on
+//! a 2-core x86-64 machine, 2026-12-24): the padded rows 1.2–1.4× faster than nalgebra's
+//! LU at 17 and 33 unknowns; the panels by columns 1.2× faster than the padded rows at
+//! 33 and 1.6× at 65 (2.3 against 2.8 µs, 9.5 against 14.9 µs), but 1.2× slower at 11
+//! and 17 (where the rows stay); and 1.5–1.9× faster than faer's partial-pivoting LU at
+//! 95–257 (docs/performance.md, "Dense LU").
 
 use crate::on_cpu::{Kernel, dispatch};
+
+#[cfg(feature = "alloc")]
+mod columns;
+mod rows;
 
 /// Below this estimated reciprocal condition number a solve is refused: the solution
 /// would have lost more than 12 of its 16 significant digits. In harmonic balance that
@@ -172,8 +188,9 @@ pub fn lu_solve_padded<const D: usize, const W: usize>(
 
 /// [`lu_solve_padded`] for a size known only at run time, `n = b.len()`: `a` is the
 /// `n × n` matrix stored column by column (nalgebra's layout), left as it is; on return
-/// `b` holds `x`. The same elimination, criterion and SIMD dispatch, on a padded copy
-/// on the heap.
+/// `b` holds `x`. The same criterion and SIMD dispatch, and the same solution to the bit;
+/// at the odd sizes up to 17 the same padded rows on the stack, at every other size a
+/// copy by columns on the heap eliminated in panels of four steps (module docs).
 ///
 /// # Panics
 /// If `a.len() != n²` (a programming error, not user data).
@@ -249,7 +266,11 @@ impl<const D: usize, const W: usize, E: Fn(usize, usize) -> f64> Kernel for Padd
     fn run(self) -> Self::Output {
         let mut m = [[0.0; W]; D];
         let mut probe = [0.0; D];
-        solve_in(m.as_flattened_mut(), W, self.entry, self.b, &mut probe)
+        let scratch = Scratch::Rows {
+            m: m.as_flattened_mut(),
+            width: W,
+        };
+        solve_in(scratch, self.entry, self.b, &mut probe)
     }
 }
 
@@ -267,21 +288,33 @@ impl Kernel for OnHeap<'_> {
     #[inline(always)]
     fn run(self) -> Self::Output {
         let (a, n) = (self.a, self.b.len());
-        let w = padded_width(n);
-        let mut m = alloc::vec![0.0; n * w];
+        let mut m = alloc::vec![0.0; n * (n + 2)];
         let mut probe = alloc::vec![0.0; n];
-        solve_in(&mut m, w, |i, j| a[j * n + i], self.b, &mut probe)
+        solve_in(
+            Scratch::Columns(&mut m),
+            |i, j| a[j * n + i],
+            self.b,
+            &mut probe,
+        )
     }
 }
 
-/// The padded solve of `A x = b` (`n = b.len()`, `A` given by `entry(i, j)`) in the
-/// scratch `m` (`n` rows of width `w`, zero) and `probe` (length `n`): the criterion of
-/// [`lu_solve_rows`] around [`eliminate`]. On return `b` holds `x`.
+/// The scratch of an elimination (zero on entry), which also says which elimination.
+enum Scratch<'a> {
+    /// `n` rows of `width` (a multiple of 4, at least `n + 2`): [`rows::eliminate`].
+    Rows { m: &'a mut [f64], width: usize },
+    /// `n + 2` columns of `n`: [`columns::eliminate`].
+    #[cfg(feature = "alloc")]
+    Columns(&'a mut [f64]),
+}
+
+/// The solve of `A x = b` (`n = b.len()`, `A` given by `entry(i, j)`) in `scratch` and
+/// `probe` (length `n`): the criterion of [`lu_solve_rows`] around the elimination that
+/// the scratch's layout says. On return `b` holds `x`.
 // always inlined: with constant sizes (the fixed solvers) the loops unroll
 #[inline(always)]
 fn solve_in(
-    m: &mut [f64],
-    w: usize,
+    scratch: Scratch<'_>,
     entry: impl Fn(usize, usize) -> f64,
     b: &mut [f64],
     probe: &mut [f64],
@@ -294,99 +327,35 @@ fn solve_in(
     }
     fill_probe(probe);
     let norm_b: f64 = b.iter().map(|v| abs(*v)).sum();
-    for (i, row) in m.chunks_exact_mut(w).enumerate() {
-        for (j, v) in row[..n].iter_mut().enumerate() {
-            *v = entry(i, j);
+    let regular = match scratch {
+        Scratch::Rows { m, width } => {
+            for (i, row) in m.chunks_exact_mut(width).enumerate() {
+                for (j, v) in row[..n].iter_mut().enumerate() {
+                    *v = entry(i, j);
+                }
+                row[n] = b[i];
+                row[n + 1] = probe[i];
+            }
+            rows::eliminate(m, width, b, probe)
         }
-        row[n] = b[i];
-        row[n + 1] = probe[i];
-    }
-    if !eliminate(m, w, b, probe) {
+        #[cfg(feature = "alloc")]
+        Scratch::Columns(m) => {
+            for (j, col) in m.chunks_exact_mut(n).take(n).enumerate() {
+                for (i, v) in col.iter_mut().enumerate() {
+                    *v = entry(i, j);
+                }
+            }
+            m[n * n..n * (n + 1)].copy_from_slice(b);
+            m[n * (n + 1)..n * (n + 2)].copy_from_slice(probe);
+            columns::eliminate(m, b, probe)
+        }
+    };
+    if !regular {
         return Err(singular);
     }
     let norm_x: f64 = b.iter().map(|v| abs(*v)).sum();
     let norm_y: f64 = probe.iter().map(|v| abs(*v)).sum();
     checked_rcond(norm_a, norm_b, n as f64, norm_x, norm_y)
-}
-
-/// Gaussian elimination with partial pivoting on `m`, `n = x.len()` rows of width `w`
-/// (a multiple of 4, at least `n + 2`) holding `[A | b | r | 0…]`, then back
-/// substitution: on return `x = A⁻¹b`, `y = A⁻¹r`. `false` on an exactly zero pivot.
-/// The contents of `m` are consumed.
-// always inlined: with constant `n` and `w` (the fixed solvers) the loops unroll, and
-// under `pulp::Arch::dispatch` it must land inside the AVX2 copy
-#[inline(always)]
-fn eliminate(m: &mut [f64], w: usize, x: &mut [f64], y: &mut [f64]) -> bool {
-    let n = x.len();
-    for k in 0..n {
-        // selects instead of a branch: which row wins is data, unpredictable
-        let (mut p, mut best) = (k, abs(m[k * w + k]));
-        for (i, row) in m.chunks_exact(w).enumerate().take(n).skip(k + 1) {
-            let v = abs(row[k]);
-            let better = v > best;
-            p = if better { i } else { p };
-            best = if better { v } else { best };
-        }
-        if best == 0.0 {
-            return false;
-        }
-        if p != k {
-            let (top, bottom) = m.split_at_mut(p * w);
-            let from = k & !3;
-            swap_blocks(&mut top[k * w + from..(k + 1) * w], &mut bottom[from..w]);
-        }
-        let start = (k + 1) & !3;
-        let (top, bottom) = m.split_at_mut((k + 1) * w);
-        let row_k = &top[k * w..];
-        let inv = 1.0 / row_k[k];
-        for row in bottom.chunks_exact_mut(w).take(n - k - 1) {
-            let f = row[k] * inv;
-            if f != 0.0 {
-                subtract_blocks(&mut row[start..], &row_k[start..], f);
-            }
-        }
-    }
-    // column by column: the updates of the rows above are independent of each other,
-    // where a row's dot product would be one chain of dependent additions
-    for k in (0..n).rev() {
-        let (top, rest) = m.split_at_mut(k * w);
-        let row_k = &rest[..w];
-        let (xk, yk) = (row_k[n] / row_k[k], row_k[n + 1] / row_k[k]);
-        x[k] = xk;
-        y[k] = yk;
-        for row in top.chunks_exact_mut(w) {
-            let u = row[k];
-            row[n] -= u * xk;
-            row[n + 1] -= u * yk;
-        }
-    }
-    true
-}
-
-/// `row -= f · pivot_row`, four columns at a time. All loads of a block come before its
-/// stores, so the compiler packs each block into vector registers although it cannot
-/// prove that the two rows (of one array) do not overlap.
-#[inline(always)]
-fn subtract_blocks(row: &mut [f64], pivot_row: &[f64], f: f64) {
-    for (r, p) in row.chunks_exact_mut(4).zip(pivot_row.chunks_exact(4)) {
-        let (p0, p1, p2, p3) = (p[0], p[1], p[2], p[3]);
-        let (r0, r1, r2, r3) = (r[0], r[1], r[2], r[3]);
-        r[0] = r0 - f * p0;
-        r[1] = r1 - f * p1;
-        r[2] = r2 - f * p2;
-        r[3] = r3 - f * p3;
-    }
-}
-
-/// Exchanges two row tails, four columns at a time (see [`subtract_blocks`]).
-#[inline(always)]
-fn swap_blocks(x: &mut [f64], y: &mut [f64]) {
-    for (u, v) in x.chunks_exact_mut(4).zip(y.chunks_exact_mut(4)) {
-        let (u0, u1, u2, u3) = (u[0], u[1], u[2], u[3]);
-        let (v0, v1, v2, v3) = (v[0], v[1], v[2], v[3]);
-        u.copy_from_slice(&[v0, v1, v2, v3]);
-        v.copy_from_slice(&[u0, u1, u2, u3]);
-    }
 }
 
 /// The probe `r` of [`lu_solve_rows`]: a fixed pseudo-random sequence of signs (xorshift),
@@ -519,6 +488,81 @@ mod tests {
         assert_eq!(padded_width(17), 20);
         assert_eq!(padded_width(18), 20);
         assert_eq!(padded_width(19), 24);
+    }
+
+    /// Step-by-step elimination row by row, written plainly: `m` holds `n` rows
+    /// `[A | b | r]` of width `n + 2`, each step updates every row below it with the
+    /// multiplier `a_ik · (1/a_kk)`.
+    fn eliminate_by_steps(m: &mut [f64], x: &mut [f64], y: &mut [f64]) -> bool {
+        let n = x.len();
+        let w = n + 2;
+        for k in 0..n {
+            let (mut p, mut best) = (k, abs(m[k * w + k]));
+            for i in k + 1..n {
+                if abs(m[i * w + k]) > best {
+                    (p, best) = (i, abs(m[i * w + k]));
+                }
+            }
+            if best == 0.0 {
+                return false;
+            }
+            for j in 0..w {
+                m.swap(k * w + j, p * w + j);
+            }
+            let inv = 1.0 / m[k * w + k];
+            for i in k + 1..n {
+                let f = m[i * w + k] * inv;
+                if f != 0.0 {
+                    for j in k + 1..w {
+                        m[i * w + j] -= f * m[k * w + j];
+                    }
+                }
+            }
+        }
+        for k in (0..n).rev() {
+            (x[k], y[k]) = (m[k * w + n] / m[k * w + k], m[k * w + n + 1] / m[k * w + k]);
+            for i in 0..k {
+                let u = m[i * w + k];
+                m[i * w + n] -= u * x[k];
+                m[i * w + n + 1] -= u * y[k];
+            }
+        }
+        true
+    }
+
+    /// The padded rows (blocks of four columns, rounding residue in dead columns) and the
+    /// panels by columns change where the work is done, not what is computed: both give
+    /// the solutions of plain step-by-step elimination to the bit, at every size modulo
+    /// the block and panel width, with pivoting at almost every step (no diagonal
+    /// dominance) or at none.
+    #[test]
+    fn both_eliminations_give_the_step_by_step_solution_to_the_bit() {
+        let bits = |v: &[f64]| v.iter().map(|u| u.to_bits()).collect::<Vec<_>>();
+        for n in [1, 2, 3, 4, 5, 7, 8, 9, 16, 17, 33, 64, 65, 66, 67] {
+            for (seed, dominance) in [(11, 0.0), (12, 0.0), (13, 50.0)] {
+                let w = n + 2;
+                let mut rng = crate::test_random::TestRandom::new(seed + n as u64);
+                let plain: Vec<f64> = (0..n * w)
+                    .map(|q| rng.next_centered() + if q / w == q % w { dominance } else { 0.0 })
+                    .collect();
+                let (mut xr, mut yr) = (alloc::vec![0.0; n], alloc::vec![0.0; n]);
+                assert!(eliminate_by_steps(&mut plain.clone(), &mut xr, &mut yr));
+                let mut by_columns: Vec<f64> =
+                    (0..n * w).map(|q| plain[(q % n) * w + q / n]).collect();
+                let (mut x, mut y) = (alloc::vec![0.0; n], alloc::vec![0.0; n]);
+                assert!(columns::eliminate(&mut by_columns, &mut x, &mut y));
+                assert_eq!(bits(&x), bits(&xr), "columns, n = {n}, seed {seed}");
+                assert_eq!(bits(&y), bits(&yr), "columns, n = {n}, seed {seed}");
+                let width = padded_width(n);
+                let mut by_rows = alloc::vec![0.0; n * width];
+                for (row, from) in by_rows.chunks_exact_mut(width).zip(plain.chunks_exact(w)) {
+                    row[..w].copy_from_slice(from);
+                }
+                assert!(rows::eliminate(&mut by_rows, width, &mut x, &mut y));
+                assert_eq!(bits(&x), bits(&xr), "rows, n = {n}, seed {seed}");
+                assert_eq!(bits(&y), bits(&yr), "rows, n = {n}, seed {seed}");
+            }
+        }
     }
 
     #[test]
