@@ -19,12 +19,15 @@
 //! Written here rather than taken from nalgebra so that the generated solvers need
 //! nothing but `core` (no `libm` feature wiring, no `SMatrix` in the generated API) and
 //! their stack use is one padded `D×W` array; and because at the sizes harmonic balance
-//! has it is faster than the libraries' LUs. Measured on random systems (one run each on
-//! a 2-core x86-64 machine, 2026-12-24): the padded rows 1.2–1.4× faster than nalgebra's
-//! LU at 17 and 33 unknowns; the panels by columns 1.2× faster than the padded rows at
-//! 33 and 1.6× at 65 (2.3 against 2.8 µs, 9.5 against 14.9 µs), but 1.2× slower at 11
-//! and 17 (where the rows stay); and 1.5–1.9× faster than faer's partial-pivoting LU at
-//! 95–257 (docs/performance.md, "Dense LU").
+//! has up to 65 unknowns it is faster than the libraries' LUs. Measured on random systems
+//! (`cargo bench --bench dense_lu`, 2026-12-24, a 2-core x86-64 machine): the padded rows
+//! 1.2–1.4× faster than nalgebra's LU at 17 and 33 unknowns (an earlier round); the
+//! panels by columns as fast as the padded rows of constant size at 33 (2.37 against 2.22
+//! µs) and 1.2× faster at 65 (10.0 against 11.8 µs), but 1.1× slower at 11 and 17 (where
+//! the rows stay); faer's LU 1.2× slower than the columns at 65 and faster from about 95
+//! on. Against the padded rows at a run-time size (what this path was before) the
+//! automatic order's single speed at 1,500–6,000 rpm, whose last solve has 65 unknowns,
+//! went from 22–24 to 15–16 µs (docs/performance.md, "Dense LU").
 
 use crate::on_cpu::{Kernel, dispatch};
 
