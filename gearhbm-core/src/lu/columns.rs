@@ -15,11 +15,9 @@ use super::abs;
 /// steps, and then every column right of the panel (with `b` and `r`) is updated by all
 /// of the panel's steps in one pass, `a_ij − f_ik a_kj − f_i,k+1 a_k+1,j − …` in the order
 /// of the steps. Every entry sees the same operations in the same order as in
-/// step-by-step elimination, so the result is that of [`super::rows::eliminate`] to the bit (tested). Measured at
-/// 65 unknowns (the automatic order's last solve at 1,500–6,000 rpm on nasa-like) in
-/// docs/performance.md.
-// always inlined: with constant `n` (the fixed solvers) the loops unroll, and under
-// `pulp::Arch::dispatch` it must land inside the AVX2 copy
+/// step-by-step elimination, so the result is that of [`super::rows::eliminate`] to the
+/// bit (tested). Measured in docs/performance.md, "Dense LU".
+// always inlined: under `pulp::Arch::dispatch` it must land inside the AVX2 copy
 #[inline(always)]
 pub(super) fn eliminate(m: &mut [f64], x: &mut [f64], y: &mut [f64]) -> bool {
     let n = x.len();

@@ -1,7 +1,7 @@
 //! Step-by-step elimination on a matrix stored by rows, padded to blocks of four
 //! columns: the fixed sizes of [`super::lu_solve_padded`] (and of
-//! [`super::lu_solve_columns`] up to 17 unknowns), where with constant sizes the loops
-//! unroll.
+//! [`super::lu_solve_columns`] at the odd sizes up to 17), where with constant sizes the
+//! loops unroll.
 
 use super::abs;
 
