@@ -32,6 +32,20 @@ def heartbeat_during(work):
     return box, np.array(beats)
 
 
+def long_enough(works):
+    """`heartbeat_during` of the first of `works` (each larger than the one before) that
+    takes over 0.1 s: one call, so that a GIL held through it would show as one pause of
+    its whole duration, and long enough that such a pause stands far above the
+    scheduler's time slices and the interpreter's 5 ms switch interval on a fast machine
+    too (on a 2026 machine 2,000 speeds of nasa-like took 55 ms)."""
+    for work in works:
+        box, beats = heartbeat_during(work)
+        duration = box["end"] - box["start"]
+        if duration > 0.1:
+            return box, beats, duration
+    raise AssertionError(f"the largest work took {duration:.3f} s: too short to tell")
+
+
 def longest_pause(beats, start, end):
     """The longest interval between two heartbeats that overlaps [start, end]."""
     lo, hi = beats[:-1], beats[1:]
@@ -44,13 +58,11 @@ def test_python_runs_while_a_sweep_solves(nasa):
     sweep's start and end: one pause would span the whole sweep. Released, the pauses
     are scheduler time slices (milliseconds); half the sweep's duration separates the
     two cases by a wide margin on a loaded machine too."""
-    # four passes over the speeds: one pass (pole-residue sums) can take under 50 ms
-    box, beats = heartbeat_during(
-        lambda: [nasa.sweep(SPEEDS, threads=1) for _ in range(4)][-1]
+    sizes = [2000, 8000, 32000]
+    box, beats, duration = long_enough(
+        (lambda n=n: nasa.sweep(np.linspace(100.0, 20000.0, n), threads=1)) for n in sizes
     )
-    duration = box["end"] - box["start"]
-    assert duration > 0.05, "the sweep is too short to tell"
-    assert len(box["result"]) == len(SPEEDS)
+    assert len(box["result"]) in sizes
     pause = longest_pause(beats, box["start"], box["end"])
     assert pause < 0.5 * duration, (pause, duration)
 
@@ -89,12 +101,13 @@ def test_python_runs_while_a_continuation_or_a_map_solves(nasa, cases_dir):
     """`continuation` holds the GIL only between points (for `progress` and Ctrl-C),
     `stability_map` not at all while it computes."""
     backlash = gearhbm.Case.from_toml(cases_dir / "nasa-like-backlash.toml")
-    for work in (lambda: backlash.continuation(12000.0, 19000.0, harmonics=2),
-                 lambda: nasa.stability_map(np.linspace(1000.0, 40000.0, 200),
-                                            "damping_ratio", np.linspace(0.0, 0.05, 6),
-                                            threads=1)):
-        box, beats = heartbeat_during(work)
-        duration = box["end"] - box["start"]
-        assert duration > 0.05, "too short to tell"
+    # the same 240-point branch at higher given orders, and larger maps
+    branches = ((lambda o=o: backlash.replace(order=o).continuation(
+        12000.0, 19000.0, harmonics=2)) for o in (32, 128, 256))
+    maps = ((lambda n=n: nasa.stability_map(np.linspace(1000.0, 40000.0, n), "damping_ratio",
+                                            np.linspace(0.0, 0.05, 6), threads=1))
+            for n in (200, 800, 3200))
+    for works in (branches, maps):
+        box, beats, duration = long_enough(works)
         pause = longest_pause(beats, box["start"], box["end"])
         assert pause < 0.5 * duration, (pause, duration)
