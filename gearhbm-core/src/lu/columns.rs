@@ -1,7 +1,7 @@
 //! Elimination on a matrix stored by columns, in panels of four steps: the run-time sizes
 //! of [`super::lu_solve_columns`].
 
-use super::abs;
+use super::pivot;
 
 /// Gaussian elimination with partial pivoting on `m`, `n = x.len()`: `n + 2` columns of
 /// `n` entries, one after the other, holding `[A | b | r]`, then back substitution: on
@@ -28,17 +28,9 @@ pub(super) fn eliminate(m: &mut [f64], x: &mut [f64], y: &mut [f64]) -> bool {
             let (left, right) = m.split_at_mut(k * n);
             let col = &mut right[..n];
             apply_steps(col, &left[k0 * n..], k0, k);
-            // selects instead of a branch: which row wins is data, unpredictable
-            let (mut p, mut best) = (k, abs(col[k]));
-            for (i, v) in col.iter().enumerate().skip(k + 1) {
-                let v = abs(*v);
-                let better = v > best;
-                p = if better { i } else { p };
-                best = if better { v } else { best };
-            }
-            if best == 0.0 {
+            let Some(p) = pivot(k, col[k..].iter().copied()) else {
                 return false;
-            }
+            };
             if p != k {
                 // the panel's multipliers and everything right of them; the columns of
                 // earlier panels are never read again
@@ -110,8 +102,8 @@ fn update_by_panel(col: &mut [f64], panel: &[f64], k0: usize) {
     let (f1, rest) = rest.split_at(n);
     let (f2, f3) = rest.split_at(n);
     // written out: as loops of 3, 2 and 1 entries their overheads cost more than the rest
-    // (and an 8-step panel, its triangle and in-panel steps, was slower: 16.7 against
-    // 11.1 µs at 65 unknowns)
+    // (and an 8-step panel, its triangle and in-panel steps, was 1.5× slower at 65
+    // unknowns)
     let f = |c: &[f64]| -> [f64; PANEL] { [c[k0], c[k0 + 1], c[k0 + 2], c[k0 + 3]] };
     let (g0, g1, g2) = (f(f0), f(f1), f(f2));
     let mut u = f(col);

@@ -56,6 +56,22 @@ fn abs(x: f64) -> f64 {
     if x < 0.0 { -x } else { x }
 }
 
+/// The partial pivot of step `k`: the row of the first largest `|a_ik|` among the
+/// entries `column` of rows `k, k + 1, …` (in that order), `None` if all are zero. Both
+/// eliminations choose by it, so they pivot alike.
+#[inline(always)]
+fn pivot(k: usize, column: impl Iterator<Item = f64>) -> Option<usize> {
+    let (mut p, mut best) = (k, 0.0);
+    // selects instead of a branch: which row wins is data, unpredictable
+    for (i, v) in (k..).zip(column) {
+        let v = abs(v);
+        let better = v > best;
+        p = if better { i } else { p };
+        best = if better { v } else { best };
+    }
+    (best != 0.0).then_some(p)
+}
+
 /// Solves `a x = b` in place for a fixed size `D`: on return `b` holds `x` and `a` its LU
 /// factors. The criterion is that of [`lu_solve_rows`].
 pub fn lu_solve<const D: usize>(

@@ -3,7 +3,7 @@
 //! [`super::lu_solve_columns`] at the odd sizes up to 17), where with constant sizes the
 //! loops unroll.
 
-use super::abs;
+use super::pivot;
 
 /// Gaussian elimination with partial pivoting on `m`, `n = x.len()` rows of width `w`
 /// (a multiple of 4, at least `n + 2`) holding `[A | b | r | 0…]`, then back
@@ -15,17 +15,9 @@ use super::abs;
 pub(super) fn eliminate(m: &mut [f64], w: usize, x: &mut [f64], y: &mut [f64]) -> bool {
     let n = x.len();
     for k in 0..n {
-        // selects instead of a branch: which row wins is data, unpredictable
-        let (mut p, mut best) = (k, abs(m[k * w + k]));
-        for (i, row) in m.chunks_exact(w).enumerate().take(n).skip(k + 1) {
-            let v = abs(row[k]);
-            let better = v > best;
-            p = if better { i } else { p };
-            best = if better { v } else { best };
-        }
-        if best == 0.0 {
+        let Some(p) = pivot(k, (k..n).map(|i| m[i * w + k])) else {
             return false;
-        }
+        };
         if p != k {
             let (top, bottom) = m.split_at_mut(p * w);
             let from = k & !3;
