@@ -5,13 +5,17 @@
 //! forces of every pair, the four bearing displacements, the contact summary. The
 //! `…_csv8` sides compute what `gearhbm sweep`'s CSV prints at its default
 //! `--harmonics 8`: the loads and `x` to 16, the friction and `y` to 24 harmonics
-//! (`Outputs::Truncated { harmonics: 8 }`, the same numbers to round-off).
+//! (`Outputs::Truncated { harmonics: 8 }`, the same numbers to round-off). The
+//! `…_csv8_stream` sides take the same responses through `Case::sweep_map_each`, as
+//! `gearhbm sweep` does: each response is reduced on its worker thread to the numbers of
+//! its CSV row (the amplitudes, `min_deflection`) and dropped, so no sweep-long
+//! `Vec<Response>` is built, filled and freed.
 //!
 //! Groups:
-//! - `case_sweep_10k_500_6000/{default,time8,default_csv8,time8_csv8}`: 10⁴ speeds
+//! - `case_sweep_10k_500_6000/{default,time8}{,_csv8,_csv8_stream}`: 10⁴ speeds
 //!   500–6,000 rpm, the default (automatic order, pole–residue sums where cheaper)
 //!   against `method = "time"`, `order = 8`;
-//! - `case_sweep_10k_100_20000/{default,time8}`: 10⁴ speeds 100–20,000 rpm;
+//! - `case_sweep_10k_100_20000/…`: the same six over 10⁴ speeds 100–20,000 rpm;
 //! - `threads_2000/{1,2}`: the default over 2,000 speeds 500–6,000 rpm in a rayon pool of
 //!   1 and of 2 threads (the results are bit-identical, gearhbm-case/tests/sweep_route.rs).
 //!
@@ -44,6 +48,41 @@ fn sweep_of(case: &Case, speeds: &[f64], outputs: Outputs) -> usize {
     case.sweep(speeds, &options).expect("sweep").len()
 }
 
+/// The numbers of a CSV row of `gearhbm sweep` at `--harmonics 8` (the DTE mean and
+/// amplitudes, `x_p` and `y_p` amplitudes, the minimum deflection), summed so that the
+/// optimiser keeps them, from responses streamed as the CLI streams them.
+fn streamed(case: &Case, speeds: &[f64]) -> f64 {
+    let options = SweepOptions {
+        outputs: Outputs::Truncated { harmonics: 8 },
+        ..SweepOptions::default()
+    };
+    let amplitudes = |s: &gearhbm::core::series::Series| -> f64 {
+        (1..=s.harmonics()).map(|q| s.amplitude(q)).sum()
+    };
+    let mut total = 0.0;
+    case.sweep_map_each(
+        speeds,
+        &options,
+        |r| {
+            let dte = &r.solution.dte;
+            let mut row = dte.mean + r.contact.min_deflection;
+            row += (1..=dte.harmonics().min(8))
+                .map(|q| dte.amplitude(q))
+                .sum::<f64>();
+            if let Some(b) = &r.bearings {
+                row += amplitudes(&b.xp) + amplitudes(&b.yp);
+            }
+            Ok(row)
+        },
+        |row| {
+            total += row;
+            Ok(())
+        },
+    )
+    .expect("sweep");
+    total
+}
+
 fn ranges(c: &mut Criterion, default: &Case, time8: &Case) {
     let n = if quick() { 1_000 } else { 10_000 };
     for (name, from, to) in [
@@ -63,6 +102,12 @@ fn ranges(c: &mut Criterion, default: &Case, time8: &Case) {
         });
         g.bench_function("time8_csv8", |b| {
             b.iter(|| sweep_of(time8, black_box(&speeds), csv8))
+        });
+        g.bench_function("default_csv8_stream", |b| {
+            b.iter(|| streamed(default, black_box(&speeds)))
+        });
+        g.bench_function("time8_csv8_stream", |b| {
+            b.iter(|| streamed(time8, black_box(&speeds)))
         });
         g.finish();
     }

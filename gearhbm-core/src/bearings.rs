@@ -96,44 +96,38 @@ impl Bearings {
         friction: &[Series],
         fundamental: f64,
     ) -> BearingMotion {
-        let total = |v: &[Series]| {
-            v.iter()
-                .fold(Series::zeros(0), |acc, s| acc.add_scaled(1.0, s))
-        };
         let n = total(loads);
         let f = total(friction);
         let (mp, mg) = (self.mass_pinion, self.mass_gear);
+        let (zp, zg) = (self.damping_ratio_pinion, self.damping_ratio_gear);
         BearingMotion {
-            xp: response(
-                &n.scaled(-1.0),
-                self.stiffness_x_pinion,
-                mp,
-                self.damping_ratio_pinion,
-                fundamental,
-            ),
-            yp: response(
-                &f,
-                self.stiffness_y_pinion,
-                mp,
-                self.damping_ratio_pinion,
-                fundamental,
-            ),
-            xg: response(
-                &n,
-                self.stiffness_x_gear,
-                mg,
-                self.damping_ratio_gear,
-                fundamental,
-            ),
-            yg: response(
-                &f.scaled(-1.0),
-                self.stiffness_y_gear,
-                mg,
-                self.damping_ratio_gear,
-                fundamental,
-            ),
+            xp: response(&n, -1.0, self.stiffness_x_pinion, mp, zp, fundamental),
+            yp: response(&f, 1.0, self.stiffness_y_pinion, mp, zp, fundamental),
+            xg: response(&n, 1.0, self.stiffness_x_gear, mg, zg, fundamental),
+            yg: response(&f, -1.0, self.stiffness_y_gear, mg, zg, fundamental),
         }
     }
+}
+
+/// `Σ_i s_i` harmonic by harmonic, to the longest of the series (one series built in
+/// place: the bearing motion is a tenth of a sweep's responses, and a sum series per
+/// pair and a negated copy per force were most of that).
+fn total(v: &[Series]) -> Series {
+    let h = v.iter().map(Series::harmonics).max().unwrap_or(0);
+    let mut acc = Series::zeros(h);
+    for s in v {
+        acc.mean += s.mean;
+        for ((a, b), (&c, &d)) in acc
+            .cos
+            .iter_mut()
+            .zip(acc.sin.iter_mut())
+            .zip(s.cos.iter().zip(&s.sin))
+        {
+            *a += c;
+            *b += d;
+        }
+    }
+    acc
 }
 
 /// `H(Ω) = 1/(K − mΩ² + i c Ω)`, `c = 2ζ sqrt(K m)`: the complex receptance, m/N. Its
@@ -144,17 +138,24 @@ pub fn receptance(k: f64, m: f64, zeta: f64, omega: f64) -> Complex64 {
     Complex64::new(1.0, 0.0) / Complex64::new(k - m * omega * omega, c * omega)
 }
 
-/// Harmonic by harmonic: force `A cos + B sin` has complex amplitude `A − iB`; the
-/// displacement is `H(qΩ_f)(A − iB)`.
-fn response(force: &Series, k: f64, m: f64, zeta: f64, fundamental: f64) -> Series {
-    let z: Vec<Complex64> = (0..=force.harmonics())
-        .map(|q| {
-            let (a, b) = force.coef(q);
-            let h = receptance(k, m, zeta, q as f64 * fundamental);
-            let x = h * Complex64::new(a, -b);
-            // back to the half-amplitude complex coefficient of Series::from_complex
-            if q == 0 { x } else { x * 0.5 }
-        })
-        .collect();
-    Series::from_complex(&z)
+/// Harmonic by harmonic: force `sign (A cos + B sin)` has complex amplitude
+/// `sign (A − iB)`; the displacement is `H(qΩ_f) sign (A − iB)`.
+fn response(force: &Series, sign: f64, k: f64, m: f64, zeta: f64, fundamental: f64) -> Series {
+    let h = force.harmonics();
+    let displacement = |q: usize| {
+        let (a, b) = force.coef(q);
+        receptance(k, m, zeta, q as f64 * fundamental) * Complex64::new(sign * a, -(sign * b))
+    };
+    let mut s = Series {
+        mean: displacement(0).re,
+        cos: Vec::with_capacity(h),
+        sin: Vec::with_capacity(h),
+    };
+    for q in 1..=h {
+        // the half-amplitude complex coefficient of `Series::from_complex`, and back
+        let x = displacement(q) * 0.5;
+        s.cos.push(2.0 * x.re);
+        s.sin.push(-2.0 * x.im);
+    }
+    s
 }

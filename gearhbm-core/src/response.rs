@@ -11,7 +11,7 @@ use crate::model::GearModel;
 use crate::series::Series;
 use crate::sixdof::SixDofResponse;
 use crate::solution::Solution;
-use crate::solution::check_series;
+use crate::solution::{check_series, check_series_named};
 
 /// Which equations produced a [`Response`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -63,15 +63,15 @@ impl Response {
     pub fn check_finite(&self) -> Result<()> {
         self.solution.check_finite()?;
         for (i, s) in self.loads.iter().enumerate() {
-            check_series(
-                &alloc::format!("mesh_load[{i}]"),
+            check_series_named(
+                || alloc::format!("mesh_load[{i}]"),
                 s,
                 "the dynamic mesh load k_i (δ - ε) + c_i (δ' - ε')/t_c overflowed; it scales with mesh.stiffness and the DTE",
             )?;
         }
         for (i, s) in self.friction.iter().enumerate() {
-            check_series(
-                &alloc::format!("friction_force[{i}]"),
+            check_series_named(
+                || alloc::format!("friction_force[{i}]"),
                 s,
                 "the friction force μ s_i N_i overflowed; it scales with mesh.friction_coefficient and the mesh load",
             )?;

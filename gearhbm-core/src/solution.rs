@@ -58,12 +58,23 @@ impl Solution {
 
 /// `Err(Error::Overflow)` naming `quantity` when a series has a non-finite coefficient.
 pub(crate) fn check_series(quantity: &str, s: &Series, reason: &str) -> Result<()> {
+    check_series_named(|| quantity.into(), s, reason)
+}
+
+/// [`check_series`] with the quantity's name made only when it is reported (a sweep
+/// checks every series of every response, and formatting the per-pair names up front was
+/// a tenth of its allocations).
+pub(crate) fn check_series_named(
+    quantity: impl FnOnce() -> alloc::string::String,
+    s: &Series,
+    reason: &str,
+) -> Result<()> {
     let finite = s.mean.is_finite() && s.cos.iter().chain(&s.sin).all(|v| v.is_finite());
     if finite {
         Ok(())
     } else {
         Err(Error::Overflow {
-            quantity: quantity.into(),
+            quantity: quantity(),
             reason: reason.into(),
         })
     }

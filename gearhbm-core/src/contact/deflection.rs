@@ -125,10 +125,13 @@ impl<'a> Deflection<'a> {
     /// `s = 1` (which is `s = 0` again).
     fn uniform_samples(&self) -> Vec<(f64, f64, f64)> {
         let m = self.grid_points();
-        let (v, dv) = uniform_values(self.dte, m);
-        let mut out: Vec<(f64, f64, f64)> =
-            (0..m).map(|j| (j as f64 / m as f64, v[j], dv[j])).collect();
-        out.push((1.0, v[0], dv[0]));
+        let g = uniform_values(self.dte, m);
+        let mut out: Vec<(f64, f64, f64)> = g
+            .iter()
+            .enumerate()
+            .map(|(j, &(v, dv))| (j as f64 / m as f64, v, dv))
+            .collect();
+        out.push((1.0, g[0].0, g[0].1));
         out
     }
 
@@ -141,17 +144,17 @@ impl<'a> Deflection<'a> {
             // the samples (a sweep's contact metrics are a sixth of its time, and the
             // intermediate list of points was a third of that)
             let m = self.grid_points();
-            let (v, dv) = uniform_values(self.dte, m);
+            let g = uniform_values(self.dte, m);
             return (0..m)
                 .map(|j| {
                     let k = (j + 1) % m;
                     Scan {
                         a: j as f64 / m as f64,
                         b: (j + 1) as f64 / m as f64,
-                        da: v[j],
-                        db: v[k],
-                        sa: dv[j],
-                        sb: dv[k],
+                        da: g[j].0,
+                        db: g[k].0,
+                        sa: g[j].1,
+                        sb: g[k].1,
                     }
                 })
                 .collect();
@@ -337,15 +340,16 @@ impl<'a> Deflection<'a> {
     }
 }
 
-/// `δ(s_j)` and `dδ/ds(s_j)` at `s_j = j/m`, `j = 0..m`, for `m ≥ 4H` a multiple of 4.
+/// `(δ(s_j), dδ/ds(s_j))` at `s_j = j/m`, `j = 0..m`, for `m ≥ 4H` a multiple of 4.
 ///
 /// With `δ(s) = Σ_{|q|≤H} Z_q e^{2πiqs}` (`Z_q = (a_q − i b_q)/2`), the two real signals
 /// are the real and imaginary parts of one inverse FFT of `Z_q (1 − 2πq)` (`q = −H..H`;
 /// `m > 2H`, so the negative harmonics do not overlap the positive ones): `m log m`
 /// operations where the direct sums take `2 m H`, the largest part of a sweep's contact
-/// summaries before.
+/// summaries before. The pairs are collected in the transform's own buffer (same size and
+/// alignment), so the grid costs one allocation where it took three.
 #[cfg(feature = "std")]
-fn uniform_values(dte: &Series, m: usize) -> (Vec<f64>, Vec<f64>) {
+fn uniform_values(dte: &Series, m: usize) -> Vec<(f64, f64)> {
     use num_complex::Complex64;
     let mut z = alloc::vec![Complex64::new(0.0, 0.0); m];
     z[0] = Complex64::new(dte.mean, 0.0);
@@ -357,15 +361,16 @@ fn uniform_values(dte: &Series, m: usize) -> (Vec<f64>, Vec<f64>) {
         z[m - q] = zq.conj() * (1.0 + w);
     }
     crate::fft_plans::inverse_in_place(&mut z);
-    z.iter().map(|c| (c.re, c.im)).unzip()
+    z.into_iter().map(|c| (c.re, c.im)).collect()
 }
 
 /// [`uniform_values`] without an FFT library (`no_std`): `cos 2πq s_j` and `sin 2πq s_j`
 /// are entry `q j mod m` of one table of the `m`-th roots of unity, so the sums over
 /// harmonics need no trigonometric recurrence and `m` sine–cosine pairs in all.
 #[cfg(not(feature = "std"))]
-fn uniform_values(dte: &Series, m: usize) -> (Vec<f64>, Vec<f64>) {
-    uniform_values_direct(dte, m)
+fn uniform_values(dte: &Series, m: usize) -> Vec<(f64, f64)> {
+    let (v, dv) = uniform_values_direct(dte, m);
+    v.into_iter().zip(dv).collect()
 }
 
 /// The direct sums behind [`uniform_values`] without `std` (also the check of the FFT

@@ -68,7 +68,8 @@ impl ContactSummary {
         dte: &Series,
         subharmonic: usize,
     ) -> Result<Self> {
-        if !dte.to_vec().iter().all(|v| v.is_finite()) {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !(dte.mean.is_finite() && finite(&dte.cos) && finite(&dte.sin)) {
             return Err(Error::invalid(
                 "dte",
                 format!("the series has non-finite coefficients (mean {})", dte.mean),
