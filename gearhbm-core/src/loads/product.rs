@@ -298,10 +298,8 @@ fn modulate_fft(
         (Some(c), Some(k)) => c.get((k, top, l), || CoefficientSamples::new(p.f, p.g, top, l)),
         _ => Arc::new(CoefficientSamples::new(p.f, p.g, top, l)),
     };
-    let real_product = |c: &CoefficientSamples, j: usize| {
-        let w = sp.w * c.unscale;
-        c.fg[j].re * x[j].re + w * c.fg[j].im * x[j].im
-    };
+    // `f δ + g δ̇` at one point from `f + i s g` and `δ + i δ̇/ω` (`w = ω/s`)
+    let real_product = |fg: &Complex64, x: &Complex64, w: f64| fg.re * x.re + w * fg.im * x.im;
     let scale = 1.0 / l as f64;
     let forward = crate::fft_plans::forward(l);
     let mut out = Vec::with_capacity(products.len());
@@ -309,9 +307,20 @@ fn modulate_fft(
     for two in products.chunks(2) {
         let a = samples(&two[0]);
         let b = two.get(1).map(samples);
-        for (j, zj) in z.iter_mut().enumerate() {
-            let im = b.as_ref().map_or(0.0, |b| real_product(b, j));
-            *zj = Complex64::new(real_product(&a, j), im);
+        // zipped slices rather than indices: no bounds checks, one branch per product
+        let wa = sp.w * a.unscale;
+        match &b {
+            Some(b) => {
+                let wb = sp.w * b.unscale;
+                for (((zj, xj), fa), fb) in z.iter_mut().zip(x.iter()).zip(&a.fg).zip(&b.fg) {
+                    *zj = Complex64::new(real_product(fa, xj, wa), real_product(fb, xj, wb));
+                }
+            }
+            None => {
+                for ((zj, xj), fa) in z.iter_mut().zip(x.iter()).zip(&a.fg) {
+                    *zj = Complex64::new(real_product(fa, xj, wa), 0.0);
+                }
+            }
         }
         crate::fft_plans::run(&*forward, &mut z);
         let mirror = |q: usize| z[(l - q) % l].conj();
