@@ -220,6 +220,27 @@ fn thread_count_does_not_change_the_result() {
     assert!(one == two);
 }
 
+/// The backlash model's sweeps too: its loads are exact restricted integrals multiplied
+/// by FFT, whose plans each thread makes as it meets their lengths. Over 300–20,000 rpm
+/// the orders (and so the lengths) change along the sweep, and the two threads meet them
+/// in other orders than one thread does; with one planner per thread this gave other bits
+/// in the bearing motion (seen in the CLI's 3,000-speed sweep of this case; this test
+/// failed then).
+#[test]
+fn thread_count_does_not_change_a_backlash_sweep() {
+    let case = example("nasa-like-backlash");
+    let speeds = speed_grid(300.0, 20000.0, 40);
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| run(&case, &speeds, SweepOptions::default()))
+    };
+    let (one, two) = (on(1), on(2));
+    assert!(one == two);
+}
+
 /// `Outputs::Truncated { harmonics: H }` (what a CSV of H harmonics needs) keeps the
 /// loads and `x` to 2H and the friction and `y` to 3H harmonics, each equal to the same
 /// harmonic of the whole responses to round-off: on nasa-like with its bearings, at the

@@ -109,9 +109,9 @@ impl Bearings {
     }
 }
 
-/// `Σ_i s_i` harmonic by harmonic, to the longest of the series (one series built in
-/// place: the bearing motion is a tenth of a sweep's responses, and a sum series per
-/// pair and a negated copy per force were most of that).
+/// The sum of the series `v` (the pairs' forces), harmonic by harmonic, to the longest
+/// of them, built in place: the bearing motion took a tenth of a sweep's time (perf, one
+/// thread), when it built a new sum series per pair and a negated copy per force.
 fn total(v: &[Series]) -> Series {
     let h = v.iter().map(Series::harmonics).max().unwrap_or(0);
     let mut acc = Series::zeros(h);
