@@ -17,7 +17,9 @@
 //!   against `method = "time"`, `order = 8`;
 //! - `case_sweep_10k_100_20000/…`: the same six over 10⁴ speeds 100–20,000 rpm;
 //! - `threads_2000/{1,2}`: the default over 2,000 speeds 500–6,000 rpm in a rayon pool of
-//!   1 and of 2 threads (the results are bit-identical, gearhbm-case/tests/sweep_route.rs).
+//!   1 and of 2 threads (the results are bit-identical, gearhbm-case/tests/sweep_route.rs);
+//!   `threads_2000/{1,2}_stream` the same with the CSV's outputs streamed (no
+//!   `Vec<Response>` to fill and free on the calling thread).
 //!
 //! `BENCH_QUICK=1` uses 10³ speeds instead of 10⁴ (smoke test).
 
@@ -126,6 +128,9 @@ fn threads(c: &mut Criterion, case: &Case) {
             .expect("rayon pool");
         g.bench_function(t.to_string(), |b| {
             b.iter(|| pool.install(|| sweep(case, black_box(&speeds))))
+        });
+        g.bench_function(format!("{t}_stream"), |b| {
+            b.iter(|| pool.install(|| streamed(case, black_box(&speeds))))
         });
     }
     g.finish();
