@@ -148,7 +148,8 @@ fn route_difference(case: &Case, speeds: &[f64], options: SweepOptions) -> f64 {
 #[test]
 fn fastest_route_equals_direct_route() {
     let case = nasa();
-    let speeds = speed_grid(2500.0, 9000.0, 160);
+    // enough speeds that the cost model decomposes (about 300 per order and up)
+    let speeds = speed_grid(2500.0, 9000.0, 500);
     assert_poles(&case, &speeds);
     let e = route_difference(&case, &speeds, SweepOptions::default());
     assert!(e < CHECK_TOLERANCE, "{e:e}");
@@ -163,7 +164,7 @@ fn fastest_route_equals_direct_route() {
     ignore = "direct solves at N = 128-256 take seconds unoptimised: run with --release"
 )]
 fn fastest_route_equals_direct_route_on_every_case_300_to_20000_rpm() {
-    let speeds = speed_grid(300.0, 20000.0, 150);
+    let speeds = speed_grid(300.0, 20000.0, 600);
     for name in ["nasa-like", "unequal", "high-contact"] {
         let case = example(name);
         assert_poles(&case, &speeds);
@@ -186,7 +187,7 @@ fn fastest_route_equals_direct_route_given_order_with_stability() {
             ..Default::default()
         })
         .unwrap();
-    let speeds = speed_grid(700.0, 20000.0, 120);
+    let speeds = speed_grid(700.0, 20000.0, 400);
     assert_poles(&case, &speeds);
     for outputs in [Outputs::Dte, Outputs::All] {
         let options = SweepOptions {
@@ -200,15 +201,28 @@ fn fastest_route_equals_direct_route_given_order_with_stability() {
 }
 
 /// One thread or two: the same responses bit for bit (every speed's work is
-/// deterministic and independent of which speed ran first). Over 1,500–20,000 rpm the
-/// plan defers its largest decomposition (N = 32, which the speeds below about 6,000 rpm
-/// need), and with two threads the three chunks are taken while it is built: the first
-/// waits for it, the other two (above 9,000 rpm) do not and are answered before it (seen
-/// in a debug print).
+/// deterministic and independent of which speed ran first). Over 500–3,000 rpm with
+/// 1,100 speeds the plan defers its largest decomposition (N = 64, which the 350 or so
+/// speeds below about 1,200 rpm need; for fewer than about 300 the cost model solves
+/// them one by one instead), and with two threads the chunks of the speeds above that
+/// are answered while it is built, before the ones that wait for it.
 #[test]
 fn thread_count_does_not_change_the_result() {
     let case = nasa();
-    let speeds = speed_grid(1500.0, 20000.0, 600);
+    let speeds = speed_grid(500.0, 3000.0, 1100);
+    let plan = SweepPlan::new(
+        case.model(),
+        case.options(),
+        &speeds,
+        &sweep::SweepOptions {
+            harmonics: usize::MAX,
+            loads: false,
+            parallel: true,
+            route: Route::Cheapest,
+        },
+    )
+    .unwrap();
+    assert!(plan.is_deferred(), "{:?}", plan.orders());
     let on = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)

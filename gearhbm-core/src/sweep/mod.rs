@@ -57,13 +57,29 @@ pub const CHECK_TOLERANCE: f64 = 1e-8;
 /// are zero rows.
 pub const MAX_LOAD_HARMONICS: usize = 3 * crate::limits::MAX_ORDER;
 
-/// Cost model of the choice per order between one eigendecomposition and a solve per
-/// speed, in seconds (measured on the development machine, `benches/sweep.rs` and
-/// `benches/iterative.rs`; only their ratios matter): the decomposition of the `4N × 4N`
-/// companion matrix, a dense LU of `K_h`, and BiCGStab with FFT products.
-const EIGEN_SECONDS_PER_CUBE: f64 = 2e-9;
-const LU_SECONDS_PER_CUBE: f64 = 2.5e-10;
-const ITERATIVE_SECONDS_PER_ORDER: f64 = 2.1e-6;
+/// Cost model of the choice per order `N` between one decomposition and a solve per
+/// speed, in seconds of one core (only the ratios matter). Fitted on 2026-12-24 to
+/// fixed-order sweeps of nasa-like over 1,500–6,000 rpm, 2,000 and 4,000 speeds by both
+/// routes, one thread (docs/performance.md, "Sweeps", the cost model):
+///
+/// - the decomposition, with `m = 4N` the companion matrix's size:
+///   `EIG_FIXED + EIG_SQUARE m² + EIG_CUBE m³` (its eigendecomposition, the residues of
+///   the outputs and the check solves; measured 0.31, 0.63, 3.5, 18.3, 132 ms at
+///   N = 8 … 128, the fit within 16 %);
+/// - what each speed then saves, a dense solve of `K_h` less the pole sums that replace
+///   it: `LU_FIXED + LU_CUBE (2N + 1)³` (measured 0.9, 2.6, 10.5 µs at N = 8, 16, 32);
+/// - or, from [`ITERATIVE_FROM`] on with the automatic order, BiCGStab with FFT products
+///   less the pole sums: `ITERATIVE_SECONDS_PER_ORDER · N` (61 µs at N = 64, 122 at 128).
+///
+/// The break-even is some 250–450 speeds per order up to N = 64 and 1,100 at N = 128.
+/// The choice depends on the speeds alone, not on the threads, so that a sweep's result
+/// does not either.
+const EIG_FIXED: f64 = 2.5e-4;
+const EIG_SQUARE: f64 = 5.3e-8;
+const EIG_CUBE: f64 = 8.84e-10;
+const LU_FIXED: f64 = 6e-7;
+const LU_CUBE: f64 = 3.6e-11;
+const ITERATIVE_SECONDS_PER_ORDER: f64 = 9.5e-7;
 
 /// What a sweep returns besides `δ`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -535,7 +551,8 @@ impl Context<'_> {
         }
     }
 
-    /// Whether one decomposition of order `n` costs less than `speeds` solves.
+    /// Whether one decomposition of order `n` costs less than the `speeds` solves it
+    /// replaces (the cost model above).
     fn worth_poles(&self, n: usize, speeds: usize) -> bool {
         match self.route {
             Route::Poles => return true,
@@ -543,12 +560,13 @@ impl Context<'_> {
             Route::Cheapest => {}
         }
         let nf = n as f64;
-        let eig = EIGEN_SECONDS_PER_CUBE * (4.0 * nf).powi(3);
-        let mut per_speed = LU_SECONDS_PER_CUBE * (2.0 * nf + 1.0).powi(3);
+        let m = 4.0 * nf;
+        let decomposition = EIG_FIXED + EIG_SQUARE * m * m + EIG_CUBE * m.powi(3);
+        let mut per_speed = LU_FIXED + LU_CUBE * (2.0 * nf + 1.0).powi(3);
         if self.exact.is_some() && n >= ITERATIVE_FROM {
             per_speed = per_speed.min(ITERATIVE_SECONDS_PER_ORDER * nf);
         }
-        eig < speeds as f64 * per_speed
+        decomposition < speeds as f64 * per_speed
     }
 
     fn build(&self, n: usize) -> Result<Level> {

@@ -205,7 +205,7 @@ fn too_many_load_harmonics_are_refused() {
 /// A sweep whose speeds mostly need a fourth order (nasa-like, 400 speeds over 2,000–6,000
 /// rpm with a tolerance of 1e-5: the sequence starts at N = 8, and most speeds meet the
 /// tolerance at N = 64, none below 32; at 64 BiCGStab per speed would cost less than a
-/// decomposition for fewer than about 250 speeds) decomposes that order rather than
+/// decomposition for fewer than about 300 speeds) decomposes that order rather than
 /// solving it at every speed: the samples of the plan found where the speeds stop, and
 /// expected at least the speeds that did stop there. Without the samples (fewer speeds than `SAMPLE_FROM`), the plan
 /// expects the first three orders only.
