@@ -180,7 +180,13 @@ type Slot = OnceLock<core::result::Result<Arc<Level>, String>>;
 
 /// One order, prepared.
 struct Level {
-    op: HarmonicOperator,
+    /// `P[K]`, `P[C] D` of the order: kept for its decomposition, its check solves and
+    /// the dense solves per speed; `None` for an order from [`ITERATIVE_FROM`] on that is
+    /// solved per speed by BiCGStab with the exact series (their dense LU, where BiCGStab
+    /// fails, assembles `K_h` from the series instead: at N = 128–256 building both
+    /// matrices up front was most of what a short sweep over 100–20,000 rpm spent beyond
+    /// its solves).
+    op: Option<HarmonicOperator>,
     estimate: Functional,
     outputs: Functional,
     evaluation: Evaluation,
@@ -576,7 +582,12 @@ impl Context<'_> {
             .iter()
             .position(|(m, _)| *m == n)
             .map_or(0, |i| self.expected[i]);
-        let op = self.operator(n)?;
+        let worth_poles = self.worth_poles(n, expected);
+        let op = if !worth_poles && n >= ITERATIVE_FROM && self.exact.is_some() {
+            None
+        } else {
+            Some(self.operator(n)?)
+        };
         let estimate = estimate_functional(n, nu);
         let outputs = functional(self.model, &self.layout, n, nu)?;
         let mut level = Level {
@@ -591,10 +602,10 @@ impl Context<'_> {
                 check_error: None,
             },
         };
-        if !self.worth_poles(n, expected) {
+        let Some(op) = level.op.as_ref().filter(|_| worth_poles) else {
             return Ok(level);
-        }
-        let Ok(pencil) = Pencil::new(&level.op) else {
+        };
+        let Ok(pencil) = Pencil::new(op) else {
             return Ok(level);
         };
         let (Ok(estimate), Ok(outputs)) = (
@@ -626,11 +637,12 @@ impl Context<'_> {
             return None;
         };
         let (pencil, outputs) = (&p.pencil, &p.outputs);
+        let op = level.op.as_ref()?;
         let mut worst: Option<f64> = None;
         let mut got = Vec::new();
         for &rpm in &self.checks {
             let (t_c, w) = self.periods(rpm);
-            let Ok(delta) = direct(&level.op, t_c) else {
+            let Ok(delta) = direct(op, t_c) else {
                 continue;
             };
             let want = level.outputs.apply(w, &delta);
@@ -669,7 +681,7 @@ impl Context<'_> {
                     rcond: 0.0,
                 })?)
             }
-            Evaluation::Direct => State::Direct(self.direct(&level.op, n, t_c, w, prev)?),
+            Evaluation::Direct => State::Direct(self.direct(level.op.as_ref(), n, t_c, w, prev)?),
         };
         Ok(AtSpeed { level, state })
     }
@@ -809,10 +821,11 @@ mod tests;
 
 impl Context<'_> {
     /// `Δ` by a solve at mesh period `t_c`: BiCGStab with FFT products from
-    /// [`ITERATIVE_FROM`] on (automatic order), else or on failure a dense LU.
+    /// [`ITERATIVE_FROM`] on (automatic order), else or on failure a dense LU (of the
+    /// kept operator, or of `K_h` assembled from the exact series where none is kept).
     fn direct(
         &self,
-        op: &HarmonicOperator,
+        op: Option<&HarmonicOperator>,
         n: usize,
         t_c: f64,
         w: f64,
@@ -829,7 +842,17 @@ impl Context<'_> {
         {
             return Ok(DVector::from_vec(d));
         }
-        direct(op, t_c)
+        match (op, &self.exact) {
+            (Some(op), _) => direct(op, t_c),
+            (None, Some(ex)) => {
+                let s = ex.system(n, self.options.subharmonic, t_c)?;
+                crate::hbm::linsolve::solve_checked(s.matrix, &s.rhs, "K_h")
+            }
+            (None, None) => Err(Error::invalid(
+                "sweep",
+                "an order without its operator or exact series",
+            )),
+        }
     }
 }
 

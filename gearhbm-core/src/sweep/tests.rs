@@ -321,3 +321,37 @@ fn a_parallel_plan_builds_the_other_decompositions_beside_the_deferred_one() {
         );
     }
 }
+
+/// Without damping BiCGStab does not apply, so an order from `ITERATIVE_FROM` on that a
+/// sweep solves per speed falls back to a dense LU; such an order keeps no operator, and
+/// `K_h` is assembled from the exact series for it. nasa-like undamped at 600–900 rpm
+/// (N = 64 at the top, too few speeds for a decomposition): the same orders, and the same
+/// solutions as per-speed solves, to 1e-9 as the other comparisons here (both are dense
+/// solves of one `K_h`, assembled by two routes).
+#[test]
+fn undamped_orders_without_a_kept_operator_equal_per_speed_solves() {
+    let mut input = nasa_input();
+    input.damping_ratio = 0.0;
+    let model = GearModel::new(&input).unwrap();
+    let speeds = crate::solver::speed_grid(600.0, 900.0, 5);
+    let options = whole_dte(false, Route::Cheapest);
+    let plan = SweepPlan::new(&model, &SolverOptions::default(), &speeds, &options).unwrap();
+    let points = plan.points(&speeds).unwrap();
+    assert!(
+        plan.orders().iter().all(|o| !o.poles),
+        "{:?}",
+        plan.orders()
+    );
+    assert!(
+        points.iter().any(|p| p.solution.order >= ITERATIVE_FROM),
+        "{:?}",
+        points.iter().map(|p| p.solution.order).collect::<Vec<_>>()
+    );
+    let solver = Solver::new(&model, SolverOptions::default()).unwrap();
+    for (p, &rpm) in points.iter().zip(&speeds) {
+        let d = solver.solve(rpm).unwrap();
+        assert_eq!(p.solution.order, d.order, "{rpm} rpm");
+        let e = rel(&p.solution.dte, &d.dte);
+        assert!(e < 1e-9, "{rpm} rpm: {e:e}");
+    }
+}
