@@ -188,9 +188,38 @@ struct Level {
     /// its solves).
     op: Option<HarmonicOperator>,
     estimate: Functional,
-    outputs: Functional,
+    outputs: LevelOutputs,
     evaluation: Evaluation,
     report: OrderReport,
+}
+
+/// The output rows of one order.
+enum LevelOutputs {
+    /// Affine functionals of `Δ` (with loads, or for a decomposition's residues).
+    Rows(Functional),
+    /// The first rows of `Δ` itself, as [`Functional::unknowns`] would give them, for an
+    /// order solved per speed without loads: at N = 256 that functional is two 513 × 513
+    /// matrices, zeroed and then multiplied with every speed's `Δ`.
+    Unknowns(usize),
+}
+
+impl LevelOutputs {
+    /// The functional, where one was built.
+    fn functional(&self) -> Option<&Functional> {
+        match self {
+            LevelOutputs::Rows(f) => Some(f),
+            LevelOutputs::Unknowns(_) => None,
+        }
+    }
+
+    /// The outputs of a solved `Δ` at `w`. The unknowns are `0 + Δ_r`, the sum the
+    /// identity functional forms (the same numbers, also for a zero's sign).
+    fn apply(&self, w: f64, delta: &DVector<f64>) -> Vec<f64> {
+        match self {
+            LevelOutputs::Rows(f) => f.apply(w, delta).as_slice().to_vec(),
+            LevelOutputs::Unknowns(rows) => delta.iter().take(*rows).map(|x| 0.0 + x).collect(),
+        }
+    }
 }
 
 /// An order's values at one speed: `Δ`'s compared harmonics and the outputs, computed
@@ -589,7 +618,11 @@ impl Context<'_> {
             Some(self.operator(n)?)
         };
         let estimate = estimate_functional(n, nu);
-        let outputs = functional(self.model, &self.layout, n, nu)?;
+        let outputs = if worth_poles || self.layout.spec.loads {
+            LevelOutputs::Rows(functional(self.model, &self.layout, n, nu)?)
+        } else {
+            LevelOutputs::Unknowns(self.layout.dte_rows(n))
+        };
         let mut level = Level {
             op,
             estimate,
@@ -602,7 +635,10 @@ impl Context<'_> {
                 check_error: None,
             },
         };
-        let Some(op) = level.op.as_ref().filter(|_| worth_poles) else {
+        let (Some(op), Some(functional)) = (
+            level.op.as_ref().filter(|_| worth_poles),
+            level.outputs.functional(),
+        ) else {
             return Ok(level);
         };
         let Ok(pencil) = Pencil::new(op) else {
@@ -610,7 +646,7 @@ impl Context<'_> {
         };
         let (Ok(estimate), Ok(outputs)) = (
             pencil.residues(&level.estimate),
-            pencil.residues(&level.outputs),
+            pencil.residues(functional),
         ) else {
             return Ok(level);
         };
@@ -810,7 +846,7 @@ impl AtSpeed {
                 p.pencil.evaluate(&p.outputs, w, g, &mut out);
                 out
             }
-            (State::Direct(delta), _) => self.level.outputs.apply(w, delta).as_slice().to_vec(),
+            (State::Direct(delta), _) => self.level.outputs.apply(w, delta),
             _ => Vec::new(),
         }
     }
