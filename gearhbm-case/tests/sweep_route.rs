@@ -96,7 +96,20 @@ fn run(case: &Case, speeds: &[f64], options: SweepOptions) -> Vec<Response> {
 /// sweep from 300 rpm, is solved directly where the cost model finds a decomposition
 /// dearer than those few solves).
 fn assert_poles(case: &Case, speeds: &[f64]) {
-    let plan = SweepPlan::new(
+    let plan = plan(case, speeds);
+    plan.points(speeds).unwrap();
+    let orders = plan.orders();
+    let busiest = orders.iter().max_by_key(|o| o.expected_speeds);
+    assert!(busiest.is_some_and(|o| o.poles), "{orders:?}");
+    for o in orders.iter().filter(|o| o.poles) {
+        assert!(o.check_error.is_some_and(|e| e < CHECK_TOLERANCE), "{o:?}");
+    }
+}
+
+/// The plan `Case::sweep` makes for `speeds` (every harmonic of `δ`, the cheapest route
+/// per order).
+fn plan<'c>(case: &'c Case, speeds: &[f64]) -> SweepPlan<'c> {
+    SweepPlan::new(
         case.model(),
         case.options(),
         speeds,
@@ -107,14 +120,20 @@ fn assert_poles(case: &Case, speeds: &[f64]) {
             route: Route::Cheapest,
         },
     )
-    .unwrap();
-    plan.points(speeds).unwrap();
-    let orders = plan.orders();
-    let busiest = orders.iter().max_by_key(|o| o.expected_speeds);
-    assert!(busiest.is_some_and(|o| o.poles), "{orders:?}");
-    for o in orders.iter().filter(|o| o.poles) {
-        assert!(o.check_error.is_some_and(|e| e < CHECK_TOLERANCE), "{o:?}");
-    }
+    .unwrap()
+}
+
+/// Whether the sweep of `speeds` gives the same responses, bit for bit, in a rayon pool
+/// of one thread and of two.
+fn same_on_one_and_two_threads(case: &Case, speeds: &[f64]) -> bool {
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| run(case, speeds, SweepOptions::default()))
+    };
+    on(1) == on(2)
 }
 
 /// The worst [`worst`] over a sweep by both routes.
@@ -210,28 +229,9 @@ fn fastest_route_equals_direct_route_given_order_with_stability() {
 fn thread_count_does_not_change_the_result() {
     let case = nasa();
     let speeds = speed_grid(500.0, 3000.0, 1100);
-    let plan = SweepPlan::new(
-        case.model(),
-        case.options(),
-        &speeds,
-        &sweep::SweepOptions {
-            harmonics: usize::MAX,
-            loads: false,
-            parallel: true,
-            route: Route::Cheapest,
-        },
-    )
-    .unwrap();
+    let plan = plan(&case, &speeds);
     assert!(plan.is_deferred(), "{:?}", plan.orders());
-    let on = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| run(&case, &speeds, SweepOptions::default()))
-    };
-    let (one, two) = (on(1), on(2));
-    assert!(one == two);
+    assert!(same_on_one_and_two_threads(&case, &speeds));
 }
 
 /// The backlash model's sweeps too: its loads are exact restricted integrals multiplied
@@ -244,15 +244,7 @@ fn thread_count_does_not_change_the_result() {
 fn thread_count_does_not_change_a_backlash_sweep() {
     let case = example("nasa-like-backlash");
     let speeds = speed_grid(300.0, 20000.0, 40);
-    let on = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| run(&case, &speeds, SweepOptions::default()))
-    };
-    let (one, two) = (on(1), on(2));
-    assert!(one == two);
+    assert!(same_on_one_and_two_threads(&case, &speeds));
 }
 
 /// `Outputs::Truncated { harmonics: H }` (what a CSV of H harmonics needs) keeps the

@@ -35,6 +35,11 @@ impl Series {
         s
     }
 
+    /// Whether every coefficient (`A_0`, the `A_n` and `B_n`) is finite.
+    pub fn is_finite(&self) -> bool {
+        self.mean.is_finite() && self.cos.iter().chain(&self.sin).all(|v| v.is_finite())
+    }
+
     /// Number of harmonics `H`.
     pub fn harmonics(&self) -> usize {
         self.cos.len()

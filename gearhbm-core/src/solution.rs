@@ -69,8 +69,7 @@ pub(crate) fn check_series_named(
     s: &Series,
     reason: &str,
 ) -> Result<()> {
-    let finite = s.mean.is_finite() && s.cos.iter().chain(&s.sin).all(|v| v.is_finite());
-    if finite {
+    if s.is_finite() {
         Ok(())
     } else {
         Err(Error::Overflow {

@@ -68,8 +68,7 @@ impl ContactSummary {
         dte: &Series,
         subharmonic: usize,
     ) -> Result<Self> {
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !(dte.mean.is_finite() && finite(&dte.cos) && finite(&dte.sin)) {
+        if !dte.is_finite() {
             return Err(Error::invalid(
                 "dte",
                 format!("the series has non-finite coefficients (mean {})", dte.mean),
