@@ -265,6 +265,7 @@ pub(crate) fn non_negative(key: &str, v: f64) -> Result<()> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use alloc::string::ToString;
 
     pub(crate) fn nasa() -> PairInput {
         PairInput {

@@ -13,7 +13,10 @@
 //! `gearhbm-case` crate instead):
 //!
 //! ```
-//! # #[cfg(feature = "std")] {
+//! # #[cfg(not(feature = "std"))]
+//! # fn main() {}
+//! # #[cfg(feature = "std")]
+//! # fn main() -> Result<(), gearhbm_core::error::Error> {
 //! use gearhbm_core::geometry::PairInput;
 //! use gearhbm_core::hbm::SolverOptions;
 //! use gearhbm_core::model::{GearInput, GearModel};
@@ -45,12 +48,21 @@
 //! let sol = solver.solve(2000.0)?;                               // pinion rpm
 //! assert!(sol.converged == Some(true));
 //! println!("mean DTE {:.3e} m, |δ₁| {:.3e} m", sol.dte.mean, sol.dte.amplitude(1));
+//! # Ok(())
 //! # }
-//! # Ok::<(), gearhbm_core::error::Error>(())
 //! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 
-#[cfg(feature = "alloc")]
+// The unit tests run on the host under std's harness, also without the `std` feature
+// (`cargo test --no-default-features --features alloc` checks the `no_std` code paths:
+// the direct products and grids that replace the FFTs): they may print and time with
+// `std`, the library itself may not.
+#[cfg(all(test, not(feature = "std")))]
+#[macro_use]
+extern crate std;
+
+// (the tests of the allocation-free part use `alloc::vec` for their inputs)
+#[cfg(any(feature = "alloc", test))]
 extern crate alloc;
 
 #[cfg(feature = "alloc")]

@@ -343,6 +343,7 @@ mod tests {
 
     /// The corrections started while the continuation runs are those of the branch's
     /// points corrected afterwards, bit for bit, with one thread or two.
+    #[cfg(feature = "std")]
     #[test]
     fn corrections_during_the_continuation_are_those_after_it() {
         let m = crate::contact::tests::nasa();

@@ -174,6 +174,7 @@ mod tests;
 #[cfg(test)]
 mod law_tests {
     use super::*;
+    use alloc::string::ToString;
 
     #[test]
     fn states_and_force_law() {

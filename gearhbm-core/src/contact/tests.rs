@@ -2,6 +2,7 @@ use super::harmonic_balance::{BacklashHbm, ForceHarmonics};
 use super::*;
 use crate::model::GearModel;
 use crate::model::tests::nasa_input;
+use alloc::vec::Vec;
 use nalgebra::DVector;
 
 pub(crate) fn nasa() -> GearModel {

@@ -71,7 +71,7 @@ impl LoadSeries {
             c_deps: Vec::new(),
             sk_eps: Vec::new(),
             sc_deps: Vec::new(),
-            samples: SampleCache::default(),
+            samples: SampleCache::empty(),
         };
         // every series is an exact transform of its own (O(knots · harmonics), the
         // whole cost of a large order's set-up): taken side by side, each the same on

@@ -226,15 +226,29 @@ type SampleKey = (usize, usize, usize);
 /// the same for every speed, so a sweep computes each once. A copy starts empty, and the
 /// cache is no part of the value it belongs to (equal whatever it holds).
 #[cfg(feature = "std")]
-#[derive(Default)]
 pub(super) struct SampleCache {
     entries: std::sync::RwLock<Vec<(SampleKey, Arc<CoefficientSamples>)>>,
 }
 
 /// Without `std` there is no FFT route and nothing to keep.
 #[cfg(not(feature = "std"))]
-#[derive(Default)]
 pub(super) struct SampleCache;
+
+impl SampleCache {
+    /// A cache that holds nothing yet.
+    pub(super) const fn empty() -> Self {
+        #[cfg(feature = "std")]
+        {
+            SampleCache {
+                entries: std::sync::RwLock::new(Vec::new()),
+            }
+        }
+        #[cfg(not(feature = "std"))]
+        {
+            SampleCache
+        }
+    }
+}
 
 #[cfg(feature = "std")]
 impl SampleCache {
@@ -263,7 +277,7 @@ impl SampleCache {
 
 impl Clone for SampleCache {
     fn clone(&self) -> Self {
-        SampleCache::default()
+        SampleCache::empty()
     }
 }
 
@@ -379,7 +393,8 @@ fn modulate_direct(f: &Series, g: &Series, sp: &Spectrum, nu: usize, h: usize) -
         .collect()
 }
 
-#[cfg(test)]
+// both tests compare the FFT route (std) with the direct sums
+#[cfg(all(test, feature = "std"))]
 mod tests {
     use super::*;
 
@@ -413,7 +428,7 @@ mod tests {
                     key: Some(i),
                 })
                 .collect();
-            let cache = SampleCache::default();
+            let cache = SampleCache::empty();
             let a = modulate_fft(&products, &sp, h, l, None);
             let cached = modulate_fft(&products, &sp, h, l, Some(&cache));
             let again = modulate_fft(&products, &sp, h, l, Some(&cache));

@@ -431,6 +431,8 @@ pub fn place_block<const D: usize, const R: usize, const C: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[cfg(feature = "alloc")]
+    use alloc::vec::Vec;
 
     #[test]
     fn solves_a_regular_system_and_estimates_its_condition() {
@@ -487,10 +489,13 @@ mod tests {
             assert_eq!(portable.run(), Ok(rcond_padded));
             assert_eq!(z, y);
             // and so does the run-time size, from the columns
-            let columns: alloc::vec::Vec<f64> = (0..D * D).map(|q| a[q % D][q / D]).collect();
-            let mut z = b;
-            assert_eq!(lu_solve_columns(&columns, &mut z), Ok(rcond_padded));
-            assert_eq!(z, y);
+            #[cfg(feature = "alloc")]
+            {
+                let columns: alloc::vec::Vec<f64> = (0..D * D).map(|q| a[q % D][q / D]).collect();
+                let mut z = b;
+                assert_eq!(lu_solve_columns(&columns, &mut z), Ok(rcond_padded));
+                assert_eq!(z, y);
+            }
         }
     }
 
@@ -512,6 +517,7 @@ mod tests {
     /// Step-by-step elimination row by row, written plainly: `m` holds `n` rows
     /// `[A | b | r]` of width `n + 2`, each step updates every row below it with the
     /// multiplier `a_ik · (1/a_kk)`.
+    #[cfg(feature = "alloc")]
     fn eliminate_by_steps(m: &mut [f64], x: &mut [f64], y: &mut [f64]) -> bool {
         let n = x.len();
         let w = n + 2;
@@ -554,6 +560,7 @@ mod tests {
     /// the solutions of plain step-by-step elimination to the bit, at every size modulo
     /// the block and panel width, with pivoting at almost every step (no diagonal
     /// dominance) or at none.
+    #[cfg(feature = "alloc")]
     #[test]
     fn both_eliminations_give_the_step_by_step_solution_to_the_bit() {
         let bits = |v: &[f64]| v.iter().map(|u| u.to_bits()).collect::<Vec<_>>();

@@ -1,6 +1,7 @@
 use super::relief::{ReliefShape, ReliefStart, TipRelief};
 use super::*;
 use crate::quadrature::gauss_legendre;
+use alloc::string::ToString;
 
 /// The NASA-like pair of `examples/cases/nasa-like.toml`: 28/28, m = 3.175 mm, 20°,
 /// b = 6.35 mm, steel; bore radius 17.5 mm (an assumption, inside Sainsot's range).

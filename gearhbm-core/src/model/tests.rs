@@ -1,5 +1,6 @@
 use super::*;
 use crate::geometry::PairInput;
+use alloc::string::ToString;
 
 pub(crate) fn nasa_input() -> GearInput {
     GearInput {

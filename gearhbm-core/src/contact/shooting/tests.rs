@@ -8,6 +8,7 @@ use crate::model::tests::nasa_input;
 use crate::reference::SdofSystem;
 use crate::time::switched::Engine;
 use crate::time::{Output, sample};
+use alloc::string::ToString;
 use alloc::vec;
 use alloc::vec::Vec;
 use nalgebra::DMatrix;
