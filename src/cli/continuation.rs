@@ -245,14 +245,7 @@ fn plot_files(
         .map(|s| s.to_string_lossy().into_owned())
         .ok_or_else(|| CliError::flag("--plot", format!("{}: not a file name", path.display())))?;
     let fig = plot::branch::figure_of(&stem, &plot::case_name(&a.case), case, branch, &lin)?;
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    let image = if png {
-        plot::png::render(&fig.svg)?
-    } else {
-        fig.svg.clone().into_bytes()
-    };
+    let image = plot::image_at(path, &fig.svg)?;
     Ok(vec![
         (path.to_path_buf(), image),
         (csv, fig.csv.into_bytes()),

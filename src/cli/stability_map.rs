@@ -164,14 +164,7 @@ fn plot_files(
     }
     let fig =
         crate::plot::stability_map::figure_map(&stem, &crate::plot::case_name(case_path), map)?;
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    let image = if png {
-        crate::plot::png::render(&fig.svg)?
-    } else {
-        fig.svg.into_bytes()
-    };
+    let image = crate::plot::image_at(path, &fig.svg)?;
     Ok(vec![
         (path.to_path_buf(), image),
         (csv_path, csv.as_bytes().to_vec()),

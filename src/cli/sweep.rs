@@ -276,14 +276,7 @@ fn plot_files(
         &resonances,
         scale,
     )?;
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    let image = if png {
-        plot::png::render(&fig.svg)?
-    } else {
-        fig.svg.clone().into_bytes()
-    };
+    let image = plot::image_at(path, &fig.svg)?;
     Ok(vec![
         (path.to_path_buf(), image),
         (csv, fig.csv.into_bytes()),

@@ -201,9 +201,7 @@ fn plot_files(
     let design = case_design_torque(case_path)?;
     let fig = crate::plot::fig11::figure11(&stem, &title, &[ratio_curves("", rows)?], design)?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let png = crate::plot::is_png(path);
     let files = crate::plot::files(&fig, dir, png)?;
     Ok(files
         .into_iter()

@@ -142,6 +142,22 @@ pub fn files(fig: &Figure, dir: &Path, with_png: bool) -> Result<Vec<(PathBuf, V
     Ok(out)
 }
 
+/// The bytes of a `--plot` file at `path`: `svg` rendered to PNG where the file name ends
+/// in `.png` (any case), else the SVG itself.
+pub fn image_at(path: &Path, svg: &str) -> Result<Vec<u8>, String> {
+    if is_png(path) {
+        png::render(svg)
+    } else {
+        Ok(svg.as_bytes().to_vec())
+    }
+}
+
+/// Whether `path` names a PNG file (its extension, any case).
+pub fn is_png(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"))
+}
+
 /// A short name for a case: its file stem.
 pub fn case_name(path: &Path) -> String {
     path.file_stem()
