@@ -183,3 +183,24 @@ pub fn method_label(o: &gearhbm_core::hbm::SolverOptions) -> String {
         Method::Time => "time reference".into(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plot_file_is_png_by_its_extension_in_any_case() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="4" height="4"><rect width="4" height="4"/></svg>"#;
+        for name in ["a.png", "a.PNG", "dir.svg/a.Png"] {
+            let bytes = image_at(Path::new(name), svg).unwrap();
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+        }
+        for name in ["a.svg", "a.png.svg", "a"] {
+            assert_eq!(
+                image_at(Path::new(name), svg).unwrap(),
+                svg.as_bytes(),
+                "{name}"
+            );
+        }
+    }
+}
