@@ -68,13 +68,14 @@ impl<'a> Engine<'a> {
         }
     }
 
-    /// The periodic response at `rpm` and, for the backlash model, its contact metrics
-    /// (the linear ones are derived by the caller from the solution). With `stability`
-    /// the Floquet multipliers are added where the method did not compute them.
+    /// The periodic response at `rpm` and, for the backlash model and the linear model's
+    /// shooting reference, its contact metrics from the orbit (those of the linear
+    /// harmonic balance are derived by the caller from the solution's series). With
+    /// `stability` the Floquet multipliers are added where the method did not compute
+    /// them.
     pub fn solve(&self, rpm: f64, stability: bool) -> Result<(Solution, Option<ContactSummary>)> {
         match self {
-            Engine::Linear(s) if stability => Ok((s.solve_with_stability(rpm)?, None)),
-            Engine::Linear(s) => Ok((s.solve(rpm)?, None)),
+            Engine::Linear(s) => Ok(s.solve_with_contact(rpm, stability)?),
             Engine::Backlash(s) => {
                 let b = if stability {
                     s.solve_with_stability(rpm)?

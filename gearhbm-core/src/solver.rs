@@ -4,6 +4,7 @@ use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
 
+use crate::contact::summary::ContactSummary;
 use crate::error::{Error, Result};
 use crate::hbm::auto::{AutoOrder, natural_harmonic, orders, solve_auto_with};
 use crate::hbm::exact::ExactSeries;
@@ -13,7 +14,7 @@ use crate::model::GearModel;
 use crate::reference::SdofSystem;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
-use crate::time::{Output, ShootingOptions, periodic_steady_state};
+use crate::time::{Output, ShootingOptions, Watch, Watched, periodic_steady_state_watched};
 
 /// What is prepared once per case.
 enum Prepared<'a> {
@@ -121,6 +122,34 @@ impl<'a> Solver<'a> {
 
     /// The periodic response at pinion speed `rpm`, without the stability check.
     pub fn solve(&self, rpm: f64) -> Result<Solution> {
+        Ok(self.solve_watched(rpm)?.0)
+    }
+
+    /// [`Solver::solve`] (with the Floquet multipliers when `stability`), and for the
+    /// shooting reference (method `time`) the contact metrics of its periodic orbit:
+    /// `min_τ d(τ)` (`d = δ − ε`) and the share of the period with `d ≤ 0`, found on the
+    /// integrator's collocation polynomials ([`crate::time::Watch`]), so exact to the
+    /// integrator's accuracy whatever `order` of harmonics it reports. (From the `N`
+    /// reported harmonics, as [`ContactSummary::of`] would take them, the minimum is off by
+    /// the truncated tail: at `N = 8` by 38 % of the mean deflection on a generated pair at
+    /// 300 rpm.) `None`
+    /// for the other methods: their answer is the series itself, whose metrics
+    /// [`ContactSummary::of`] gives.
+    pub fn solve_with_contact(
+        &self,
+        rpm: f64,
+        stability: bool,
+    ) -> Result<(Solution, Option<ContactSummary>)> {
+        let (mut sol, watched) = self.solve_watched(rpm)?;
+        if stability && sol.stability.is_none() {
+            sol.stability = Some(self.stability(rpm)?);
+        }
+        let contact =
+            watched.map(|w| ContactSummary::of_linear_orbit(w.min.value, w.nonpositive_fraction));
+        Ok((sol, contact))
+    }
+
+    fn solve_watched(&self, rpm: f64) -> Result<(Solution, Option<Watched>)> {
         self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         let o = &self.options;
@@ -140,6 +169,7 @@ impl<'a> Solver<'a> {
             converged: None,
             stability: None,
         };
+        let mut watched = None;
         match (&self.prepared, o.order) {
             (Prepared::Auto(series), Order::Auto { .. }) => {
                 let a = self.auto(series, t_c)?;
@@ -158,16 +188,17 @@ impl<'a> Solver<'a> {
             }
             (Prepared::Time, Order::Given(n)) => {
                 sol.order = n;
-                let (dte, stab) = self.time_reference(t_c, n)?;
+                let (dte, stab, w) = self.time_reference(t_c, n)?;
                 sol.dte = dte;
                 sol.stability = Some(stab);
+                watched = Some(w);
             }
             (_, Order::Auto { .. }) | (Prepared::Auto(..), Order::Given(_)) => {
                 unreachable!("Solver::new prepares the automatic order exactly for Order::Auto")
             }
         }
         sol.check_finite()?;
-        Ok(sol)
+        Ok((sol, watched))
     }
 
     /// [`Solver::solve`] plus the Floquet multipliers (by shooting) when the method did
@@ -289,13 +320,26 @@ impl<'a> Solver<'a> {
     }
 
     /// Shooting: `δ` harmonics (ϑ-harmonic `q` = mesh harmonic `q/ν`) and stability.
-    fn time_reference(&self, t_c: f64, n: usize) -> Result<(Series, Stability)> {
+    fn time_reference(&self, t_c: f64, n: usize) -> Result<(Series, Stability, Watched)> {
         let nu = self.options.subharmonic;
         let sys = SdofSystem::new(self.model, t_c);
         let mut opts = self.shooting.clone();
         opts.harmonics = n / nu;
-        let sol = periodic_steady_state(&sys, &opts, &[Output::State(0)])
-            .map_err(|e| self.named_time_error(e.into()))?;
+        // the mesh deflection d = δ − ε over the orbit (one mesh period: the linear
+        // model's periodic response has the mesh period whatever ν)
+        let offset = |tau: f64| {
+            self.model
+                .static_error
+                .as_ref()
+                .map_or((0.0, 0.0), |(e, de)| (e.eval(tau), de.eval(tau)))
+        };
+        let watch = Watch {
+            output: 0,
+            offset: &offset,
+        };
+        let (sol, watched) =
+            periodic_steady_state_watched(&sys, &opts, &[Output::State(0)], &watch)
+                .map_err(|e| self.named_time_error(e.into()))?;
         let h = &sol.harmonics[0];
         let mut dte = Series::zeros(n);
         dte.mean = h.mean();
@@ -308,7 +352,7 @@ impl<'a> Solver<'a> {
             stable: sol.stable(),
             multipliers: sol.multipliers().to_vec(),
         };
-        Ok((dte, stab))
+        Ok((dte, stab, watched))
     }
 }
 

@@ -59,6 +59,26 @@ pub struct ContactSummary {
 }
 
 impl ContactSummary {
+    /// The metrics of a linear model's periodic orbit from its minimum deflection
+    /// `min_τ d(τ)` (m) and the share of the period with `d ≤ 0` (where the linear model
+    /// has the teeth pulling on each other), as the shooting reference finds them on its
+    /// orbit ([`crate::solver::Solver::solve_with_contact`]).
+    pub fn of_linear_orbit(min_deflection: f64, separated_fraction: f64) -> Self {
+        ContactSummary {
+            model: ContactModel::Linear,
+            min_deflection,
+            contact_loss: min_deflection < 0.0,
+            drive_fraction: 1.0 - separated_fraction,
+            separated_fraction,
+            back_fraction: 0.0,
+            impact: if min_deflection <= 0.0 {
+                Impact::SingleSided
+            } else {
+                Impact::None
+            },
+        }
+    }
+
     /// The metrics of the solution `dte` (harmonics of the period `ν t_c`, `ν =
     /// subharmonic`) of `model` under the contact law `contact`. Refuses a series with
     /// non-finite coefficients.

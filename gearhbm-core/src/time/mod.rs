@@ -27,6 +27,7 @@ mod shooting;
 pub mod switched;
 mod system;
 mod transient;
+mod watch;
 
 #[cfg(test)]
 mod tests;
@@ -37,7 +38,9 @@ pub use gauss::{GaussLegendre, MAX_STAGES};
 pub use options::ShootingOptions;
 pub use second_order::monodromy_second_order;
 pub use shooting::{
-    Harmonics, Monodromy, PeriodicSolution, monodromy, periodic_steady_state, sample,
+    Harmonics, Monodromy, PeriodicSolution, monodromy, periodic_steady_state,
+    periodic_steady_state_watched, sample,
 };
 pub use system::{Output, PeriodicLinearSystem};
 pub use transient::{TransientSolution, transient_fft};
+pub use watch::{Watch, Watched};

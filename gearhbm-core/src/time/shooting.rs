@@ -4,6 +4,7 @@
 use super::floquet::Floquet;
 use super::grid::{self, Grid, Step};
 use super::integrate::{Stepper, apply, mat_mul_left};
+use super::watch::{Recorder, Watch, Watched};
 use super::{Output, PeriodicLinearSystem, ShootingOptions, TimeError};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -112,6 +113,8 @@ struct StepCache {
     outs: Vec<f64>,
     /// Per step, per stage: quadrature weight `b_j d_j` and `e^{−2πiτ_j}`.
     quad: Vec<(f64, Complex<f64>)>,
+    /// The Gauss–Legendre method of the pass (for a [`Watch`]'s polynomials).
+    method: super::GaussLegendre,
 }
 
 pub(crate) fn check_x0(n: usize, x0: &[f64]) -> Result<(), TimeError> {
@@ -152,6 +155,7 @@ fn first_pass<S: PeriodicLinearSystem + ?Sized>(
         maps: Vec::with_capacity(nsteps * (n * n + n)),
         outs: vec![0.0; nsteps * w.len() * s * (n + 1)],
         quad: Vec::with_capacity(nsteps * s),
+        method: st.method().clone(),
     });
     let per_step_out = weights.map_or(0, |w| w.len() * s * (n + 1));
     for (k, step) in grid.steps.iter().enumerate() {
@@ -240,9 +244,44 @@ pub fn periodic_steady_state<S: PeriodicLinearSystem + ?Sized>(
     opts: &ShootingOptions,
     outputs: &[Output],
 ) -> Result<PeriodicSolution, TimeError> {
+    Ok(steady_state(sys, opts, outputs, None)?.0)
+}
+
+/// [`periodic_steady_state`] with the minimum of `d(τ) = v(τ) − e(τ)` over the orbit, `v`
+/// one of the `outputs`, and the share of the period where `d ≤ 0` ([`Watch`]): found on
+/// the second pass's collocation polynomials and evaluated by a full-order partial step,
+/// so to the integrator's accuracy whatever number of harmonics is reported.
+pub fn periodic_steady_state_watched<S: PeriodicLinearSystem + ?Sized>(
+    sys: &S,
+    opts: &ShootingOptions,
+    outputs: &[Output],
+    watch: &Watch<'_>,
+) -> Result<(PeriodicSolution, Watched), TimeError> {
+    let (sol, watched) = steady_state(sys, opts, outputs, Some(watch))?;
+    match watched {
+        Some(w) => Ok((sol, w)),
+        None => unreachable!("steady_state watches whenever a watch is given"),
+    }
+}
+
+fn steady_state<S: PeriodicLinearSystem + ?Sized>(
+    sys: &S,
+    opts: &ShootingOptions,
+    outputs: &[Output],
+    watch: Option<&Watch<'_>>,
+) -> Result<(PeriodicSolution, Option<Watched>), TimeError> {
     let n = sys.dim();
     let grid = grid::build(sys, opts, &[])?;
     let weights = output_weights(outputs, n)?;
+    if let Some(w) = watch
+        && w.output >= weights.len()
+    {
+        return Err(TimeError::Dimension {
+            what: "watched output (an index into the outputs)",
+            expected: weights.len(),
+            got: w.output,
+        });
+    }
     let (mono, cache) = first_pass(sys, opts, &grid, Some(&weights))?;
     let floquet = Floquet::of(&mono.phi)?;
     let x0 = fixed_point(&mono, &floquet)?;
@@ -259,6 +298,8 @@ pub fn periodic_steady_state<S: PeriodicLinearSystem + ?Sized>(
     let mut tmp = vec![0.0; n];
     let per_step_out = nout * s * (n + 1);
     let w = n + 1;
+    let mut recorder = watch.map(|w| Recorder::new(&weights[w.output], s, grid.steps.len()));
+    let mut stage_values = [0.0; super::MAX_STAGES];
     for k in 0..grid.steps.len() {
         for o in 0..nout {
             let outs =
@@ -270,6 +311,7 @@ pub fn periodic_steady_state<S: PeriodicLinearSystem + ?Sized>(
                 for q in 0..n {
                     v += coef[q] * x[q];
                 }
+                stage_values[j] = v;
                 let (bw, z) = cache.quad[k * s + j];
                 let mut term = Complex::new(bw * v, 0.0);
                 a[0] += term;
@@ -277,6 +319,11 @@ pub fn periodic_steady_state<S: PeriodicLinearSystem + ?Sized>(
                     term *= z;
                     *an += term;
                 }
+            }
+            if let (Some(r), Some(wt)) = (recorder.as_mut(), watch)
+                && wt.output == o
+            {
+                r.push(&x, &stage_values[..s]);
             }
         }
         let m = &cache.maps[k * (n * n + n)..(k + 1) * (n * n + n)];
@@ -294,13 +341,20 @@ pub fn periodic_steady_state<S: PeriodicLinearSystem + ?Sized>(
         .zip(x0.iter())
         .fold(0.0f64, |m, (a, b)| m.max(libm::fabs(a - b)))
         / norm;
-    Ok(PeriodicSolution {
-        x0,
-        monodromy: mono,
-        floquet,
-        harmonics,
-        closure,
-    })
+    let watched = match (recorder, watch) {
+        (Some(r), Some(wt)) => Some(r.finish(sys, &cache.method, &grid, wt)?),
+        _ => None,
+    };
+    Ok((
+        PeriodicSolution {
+            x0,
+            monodromy: mono,
+            floquet,
+            harmonics,
+            closure,
+        },
+        watched,
+    ))
 }
 
 pub(crate) fn output_weights(outputs: &[Output], n: usize) -> Result<Vec<Vec<f64>>, TimeError> {

@@ -605,3 +605,53 @@ fn second_order_stepper_equals_the_general_one() {
     let sys = Sys::new(2, vec![], &coupled);
     assert!(monodromy_second_order(&sys, &ShootingOptions::default()).is_err());
 }
+
+/// The watch on a known orbit: `x'' + 2ζω x' + ω² x = cos 2πτ` has `x = |X| cos(2πτ + φ)`,
+/// so `d = x − c` has its minimum `−|X| − c` and is `≤ 0` over the share
+/// `1 − arccos(c/|X|)/π` of the period. The offsets: a level crossed twice per period, one
+/// never reached, one just under the maximum, and one a millionth above the minimum (its
+/// window of 4.5e-4 of the period falls between the watch's samples: the dip is found from
+/// the minimiser).
+#[test]
+fn watched_minimum_and_share_below_zero_of_a_closed_form_orbit() {
+    let (w, zeta) = (5.0, 0.1);
+    let f = move |t: f64, a: &mut DMatrix<f64>, f: &mut DVector<f64>| {
+        oscillator(a, w * w, 2.0 * zeta * w);
+        f[0] = 0.0;
+        f[1] = libm::cos(2.0 * PI * t);
+    };
+    let sys = Sys::new(2, vec![], &f);
+    let om = 2.0 * PI;
+    let amp = 1.0 / Complex::new(w * w - om * om, 2.0 * zeta * w * om).norm();
+    let opts = ShootingOptions::default();
+    for (c, tol) in [
+        (0.5 * amp, 1e-12),
+        (-2.0 * amp, 1e-12),
+        (0.999 * amp, 1e-10),
+        (-(1.0 - 1e-6) * amp, 1e-7),
+    ] {
+        let offset = move |_: f64| (c, 0.0);
+        let watch = Watch {
+            output: 0,
+            offset: &offset,
+        };
+        let (_, got) =
+            periodic_steady_state_watched(&sys, &opts, &[Output::State(0)], &watch).unwrap();
+        // the value by a full-order step of an integrator exact to 1e-12 of |X|
+        assert!(
+            (got.min.value - (-amp - c)).abs() < 1e-12 * amp,
+            "c = {c:e}: min {:e} vs {:e}",
+            got.min.value,
+            -amp - c
+        );
+        let share = (1.0 - libm::acos((c / amp).clamp(-1.0, 1.0)) / PI).clamp(0.0, 1.0);
+        let share = if c < -amp { 0.0 } else { share };
+        // roots of the collocation polynomial to round-off; near the tangent at the
+        // minimum a value error of 1e-13 |X| moves a root by about sqrt(1e-13)/2π
+        assert!(
+            (got.nonpositive_fraction - share).abs() < tol,
+            "c = {c:e}: share {:e} vs {share:e}",
+            got.nonpositive_fraction
+        );
+    }
+}

@@ -31,7 +31,7 @@
 //! saltation matrices in time order.
 
 mod engine;
-mod events;
+pub(crate) mod events;
 mod flow;
 mod orbit;
 
