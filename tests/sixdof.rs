@@ -301,3 +301,23 @@ fn bearing_statics_friction_identity_and_phase_branch() {
     assert!(arg < -std::f64::consts::FRAC_PI_2 && arg > -std::f64::consts::PI);
     assert!((arg + paper).abs() > 1.0);
 }
+
+/// The 6DOF orbit's contact metrics are the orbit's, the same at every order (from the 4
+/// harmonics of `δ_c` the minimum came out 9.108e-6 m against the orbit's 9.159e-6 m at
+/// 500 rpm); 1e-11 of the mean is the integrator's accuracy on two different grids.
+#[test]
+fn sixdof_contact_metrics_do_not_depend_on_the_order() {
+    let c = nasa();
+    let b = c.bearings().unwrap();
+    let opts = ShootingOptions::default();
+    let at = |n: usize| solve_sixdof(c.model(), b, 500.0, n, &opts).unwrap();
+    let (r4, r16) = (at(4), at(16));
+    let mean = r16.dte_composite.mean;
+    assert!(
+        (r4.contact.min_deflection - r16.contact.min_deflection).abs() < 1e-11 * mean,
+        "{:e} vs {:e}",
+        r4.contact.min_deflection,
+        r16.contact.min_deflection
+    );
+    assert!(!r4.contact.contact_loss && r4.contact.separated_fraction == 0.0);
+}

@@ -235,12 +235,7 @@ impl<'a> Responder<'a> {
     pub fn respond_sixdof(&self, r: SixDofResponse) -> Result<Response> {
         let solution = r.solution();
         self.series.serves(solution.order, solution.order)?;
-        let contact = ContactSummary::of(
-            self.model,
-            &ContactModel::Linear,
-            &solution.dte,
-            solution.subharmonic,
-        )?;
+        let contact = r.contact;
         let (loads, friction) =
             self.series
                 .forces_to(&solution, 2 * solution.order, 3 * solution.order);

@@ -24,13 +24,14 @@ use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};
 
 use crate::bearings::{BearingMotion, Bearings};
+use crate::contact::ContactSummary;
 use crate::error::{Error, Result};
 use crate::hbm::Method;
 use crate::model::GearModel;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
 use crate::time::{
-    Harmonics, Output, PeriodicLinearSystem, ShootingOptions, periodic_steady_state,
+    Harmonics, Output, PeriodicLinearSystem, ShootingOptions, Watch, periodic_steady_state_watched,
 };
 
 /// State indices of the 6DOF system: displacements, then their τ-derivatives at `+5`.
@@ -189,6 +190,10 @@ pub struct SixDofResponse {
     pub motion: BearingMotion,
     /// Floquet multipliers of the 10-state monodromy matrix.
     pub stability: Stability,
+    /// Contact metrics of the orbit's mesh deflection `d = δ_c − ε` (linear model), taken
+    /// on the orbit rather than on its `N` harmonics
+    /// ([`crate::time::periodic_steady_state_watched`]).
+    pub contact: ContactSummary,
 }
 
 impl SixDofResponse {
@@ -252,7 +257,18 @@ pub fn solve_sixdof(
         Output::State(YP),
         Output::State(YG),
     ];
-    let sol = periodic_steady_state(&sys, &o, &outs)?;
+    let offset = |tau: f64| {
+        model
+            .static_error
+            .as_ref()
+            .map_or((0.0, 0.0), |(e, de)| (e.eval(tau), de.eval(tau)))
+    };
+    // output 0 is δ_c, the deflection the mesh force acts on
+    let watch = Watch {
+        output: 0,
+        offset: &offset,
+    };
+    let (sol, watched) = periodic_steady_state_watched(&sys, &o, &outs, &watch)?;
     let h = &sol.harmonics;
     Ok(SixDofResponse {
         speed_rpm: rpm,
@@ -271,5 +287,6 @@ pub fn solve_sixdof(
             stable: sol.stable(),
             multipliers: sol.multipliers().to_vec(),
         },
+        contact: ContactSummary::of_linear_orbit(watched.min.value, watched.nonpositive_fraction),
     })
 }
