@@ -1,7 +1,8 @@
 //! The committed figures in docs/figures/ are current: regenerating them (with
 //! docs/figures/regenerate.sh's settings) gives the committed CSVs exactly. Figs. 1 and 5b
-//! are checked in every build (no solves); Fig. 11, the stability map and the backlash
-//! figures (docs/figures/backlash/), which solve hundreds of cases, in release builds only. A failure means: run
+//! are checked in every build (no solves); every figure of `figures`, the stability map
+//! and the backlash figures (docs/figures/backlash/), which solve hundreds of cases, in
+//! release builds only. A failure means: run
 //! `sh docs/figures/regenerate.sh` and commit the result.
 
 use std::path::Path;
@@ -39,23 +40,39 @@ fn figures_1_and_5b_are_current() {
     assert_current("fig5b_natural_frequencies.csv", &f5.csv);
 }
 
+/// Every figure of `figures` as regenerate.sh runs it (Figs. 1, 3–11 and the accuracy
+/// figure of nasa-like, Fig. 11 from the two geometry cases): the CSV of each is the
+/// committed one.
 #[test]
 #[cfg_attr(
     debug_assertions,
-    ignore = "30 mesh geometries and solves: run with --release"
+    ignore = "every figure: sweeps, 6DOF shootings and 30 mesh geometries: run with --release"
 )]
-fn figure_11_is_current() {
-    let cases = [
-        "examples/cases/fig11-involute.toml".into(),
-        "examples/cases/fig11-long-relief.toml".into(),
-    ];
-    let f = gearhbm::cli::torque_sweep::figure11_pair(
-        &cases,
-        gearhbm::cli::figures::FIG11_TORQUES,
-        &Default::default(),
-    )
+fn every_figure_of_the_figures_command_is_current() {
+    use clap::Parser;
+    #[derive(Parser)]
+    struct Args {
+        #[command(flatten)]
+        figures: gearhbm::cli::figures::FiguresArgs,
+    }
+    let a = Args::try_parse_from([
+        "figures",
+        NASA,
+        "--out",
+        "unused",
+        "--quiet",
+        "--fig11",
+        "examples/cases/fig11-involute.toml",
+        "examples/cases/fig11-long-relief.toml",
+    ])
     .unwrap();
-    assert_current("fig11_yp_over_xp_torque.csv", &f.csv);
+    let (figures, skipped) = gearhbm::cli::figures::compute(&a.figures).unwrap();
+    assert!(skipped.is_empty(), "{skipped:?}");
+    // Figs. 1, 3, 4, 5b, 6–10, 11 and the accuracy figure
+    assert_eq!(figures.len(), 11, "{} figures", figures.len());
+    for f in &figures {
+        assert_current(&format!("{}.csv", f.stem), &f.csv);
+    }
 }
 
 #[test]
