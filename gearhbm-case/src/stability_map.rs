@@ -265,7 +265,7 @@ impl Case {
         {
             return Err(self.model_error(Error::invalid(
                 &key,
-                "not a stability-map parameter here: these values leave m_e, K(τ) and C(τ) unchanged, so every row of the map would be the same (a torque changes the stiffness only with kind = \"geometry\")",
+                "not a stability-map parameter here: these values leave m_e, K(τ) and C(τ) unchanged, so every row of the map would be the same (a torque changes the stiffness only with kind = \"geometry\" and a tip relief that the load closes: a perfect involute's stiffness is the same at every torque)",
             )));
         }
         let ns = speeds.len();

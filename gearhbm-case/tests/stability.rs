@@ -136,6 +136,22 @@ fn keys_that_cannot_change_the_multipliers_are_refused() {
         e.contains("load.torque_pinion") && e.contains("unchanged"),
         "{e}"
     );
+    // from the gear geometry: a perfect involute's stiffness is the same at every torque,
+    // a tip relief's is not (the load closes it over a longer part of the cycle)
+    let e = Case::load(case_path("geometry.toml"))
+        .unwrap()
+        .stability_map(&speeds, "torque_pinion", &[30.0, 60.0])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("unchanged") && e.contains("perfect involute"),
+        "{e}"
+    );
+    let relief = Case::load(case_path("geometry-relief.toml")).unwrap();
+    let m = relief
+        .stability_map(&speeds, "torque_pinion", &[30.0, 60.0])
+        .unwrap();
+    assert!(m.at(0, 0) != m.at(1, 0));
     // μ changes K and C
     let m = case
         .stability_map(&speeds, "friction_coefficient", &[0.0, 0.1])
