@@ -387,3 +387,16 @@ fn modes_and_6dof_rules() {
         "bearings",
     );
 }
+
+#[test]
+fn figures_without_a_speed_names_the_key_and_offers_no_flag_it_lacks() {
+    let dir = std::env::temp_dir().join(format!("gearhbm-figures-nospeed-{}", std::process::id()));
+    let out = dir.to_string_lossy().into_owned();
+    refused(
+        "figures-nospeed",
+        &edit("speed_rpm = 500.0", ""),
+        &["figures", "--out", &out],
+        "load.speed_rpm: figures needs [load] speed_rpm in the case file",
+    );
+    assert!(!dir.exists(), "figures created its output directory");
+}

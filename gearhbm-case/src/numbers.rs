@@ -1,20 +1,28 @@
 //! Numbers as TOML writes them: an integer or a float where a real number belongs.
 
 use gearhbm_core::error::Error;
-use serde::Deserialize;
 
-/// Accepts a TOML integer or float as `f64` (serde field helper).
+/// Accepts a TOML integer or float as `f64` (serde field helper); anything else is
+/// refused as "invalid type: string "62.14", expected a number (an integer or a float)",
+/// with the parser's line and column.
 pub(crate) fn number<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-    #[derive(Deserialize)]
-    #[serde(untagged)]
-    enum N {
-        F(f64),
-        I(i64),
+    struct Number;
+    impl serde::de::Visitor<'_> for Number {
+        type Value = f64;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a number (an integer or a float)")
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<f64, E> {
+            Ok(v)
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<f64, E> {
+            Ok(v as f64)
+        }
     }
-    Ok(match N::deserialize(d)? {
-        N::F(x) => x,
-        N::I(i) => i as f64,
-    })
+    d.deserialize_any(Number)
 }
 
 /// [`number`] for an optional field.

@@ -28,13 +28,38 @@ pub struct SolverSection {
 }
 
 /// `order = 5` or `order = "auto"`.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(untagged)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum OrderValue {
     /// A number.
     Number(i64),
     /// A word (only `"auto"` is valid).
     Word(String),
+}
+
+/// An integer or a string; anything else (a float such as `5.5`) is refused as "invalid
+/// type: floating point `5.5`, expected an integer order or "auto"".
+impl<'de> Deserialize<'de> for OrderValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Order;
+        impl serde::de::Visitor<'_> for Order {
+            type Value = OrderValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("an integer order or \"auto\"")
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<OrderValue, E> {
+                Ok(OrderValue::Number(v))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<OrderValue, E> {
+                i64::try_from(v)
+                    .map(OrderValue::Number)
+                    .map_err(|_| E::custom(format!("order {v} is too large")))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<OrderValue, E> {
+                Ok(OrderValue::Word(v.to_owned()))
+            }
+        }
+        d.deserialize_any(Order)
+    }
 }
 
 /// Overrides of `[solver]` keys (what the command line's `--order`, `--method`, … give):

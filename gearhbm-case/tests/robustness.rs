@@ -229,3 +229,29 @@ fn unused_keys_are_checked_too() {
     .solve(2000.0)
     .expect("solve");
 }
+
+// --- a value of the wrong type is named by the type expected, not by serde's internals ---
+
+#[test]
+fn a_value_of_the_wrong_type_says_what_was_expected() {
+    for (from, to, expected) in [
+        (
+            "torque_pinion = 62.14",
+            "torque_pinion = \"62.14\"",
+            "invalid type: string \"62.14\", expected a number (an integer or a float)",
+        ),
+        (
+            "order = \"auto\" ",
+            "order = 5.5 ",
+            "invalid type: floating point `5.5`, expected an integer order or \"auto\"",
+        ),
+    ] {
+        let msg = parse(&edit(from, to)).expect_err("accepted").to_string();
+        assert!(msg.contains(expected), "{msg}");
+        assert!(!msg.contains("untagged"), "{msg}");
+    }
+    // integers where reals belong, and an integer order, are still numbers
+    let c = parse(&edit("torque_pinion = 62.14", "torque_pinion = 62")).unwrap();
+    assert_eq!(c.input().torque_pinion, 62.0);
+    parse(&edit("order = \"auto\" ", "order = 8 ")).unwrap();
+}

@@ -180,6 +180,13 @@ pub fn compute(a: &FiguresArgs) -> Result<(Vec<Figure>, Vec<Skipped>)> {
     let case = with_backlash(a.solver.apply(&Case::load(&a.case)?)?, a.backlash)?;
     let name = plot::case_name(&a.case);
     let default = *case.options();
+    if case.speed_rpm().is_none() {
+        // (the library's message offers a speed argument, which figures has not)
+        return Err(CliError::Refused(format!(
+            "{}: load.speed_rpm: figures needs [load] speed_rpm in the case file (the speed of Fig. 3 and the accuracy figure)",
+            a.case.display()
+        )));
+    }
     let rpm = case.speed(None)?;
     let model = case.model();
     let accuracy_speeds = [rpm, 4.0 * rpm];
