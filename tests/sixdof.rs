@@ -304,9 +304,12 @@ fn bearing_statics_friction_identity_and_phase_branch() {
 
 /// The 6DOF orbit's contact metrics are the orbit's, the same at every order (from the 4
 /// harmonics of `δ_c` the minimum came out 9.108e-6 m against the orbit's 9.159e-6 m at
-/// 500 rpm); 1e-11 of the mean is the integrator's accuracy on two different grids.
+/// 500 rpm), and the minimum of 2,000 samples of the orbit's `δ_c = δ_t + x_p − x_g`
+/// ([`sample`]) lies above it by no more than the sampling bound `max|d″| (Δτ/2)²/2`.
 #[test]
 fn sixdof_contact_metrics_do_not_depend_on_the_order() {
+    use gearhbm::core::sixdof::{SixDofSystem, state};
+    use gearhbm::core::time::{Output, periodic_steady_state, sample};
     let c = nasa();
     let b = c.bearings().unwrap();
     let opts = ShootingOptions::default();
@@ -320,4 +323,23 @@ fn sixdof_contact_metrics_do_not_depend_on_the_order() {
         r16.contact.min_deflection
     );
     assert!(!r4.contact.contact_loss && r4.contact.separated_fraction == 0.0);
+    let sys = SixDofSystem::new(c.model(), b, c.model().mesh_period_rpm(500.0));
+    let orbit = periodic_steady_state(&sys, &opts, &[Output::State(state::DELTA_T)]).unwrap();
+    let m = 2_000;
+    let taus: Vec<f64> = (0..m).map(|j| j as f64 / m as f64).collect();
+    let d: Vec<f64> = sample(&sys, &opts, &orbit.x0, &taus)
+        .unwrap()
+        .iter()
+        .map(|x| x[state::DELTA_T] + x[state::XP] - x[state::XG])
+        .collect();
+    let dt = 1.0 / m as f64;
+    let curvature = (0..m)
+        .map(|j| (d[(j + m - 1) % m] - 2.0 * d[j] + d[(j + 1) % m]).abs() / (dt * dt))
+        .fold(0.0, f64::max);
+    let gap = d.iter().copied().fold(f64::INFINITY, f64::min) - r4.contact.min_deflection;
+    let bound = 0.5 * curvature * (0.5 * dt) * (0.5 * dt);
+    assert!(
+        (-1e-12 * mean..=bound + 1e-12 * mean).contains(&gap),
+        "gap {gap:e}, bound {bound:e}"
+    );
 }

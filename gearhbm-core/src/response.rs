@@ -162,7 +162,10 @@ impl<'a> Responder<'a> {
     /// `None`). Under the backlash law the loads are the contact forces of each state
     /// ([`ContactLoads`]). Under the linear law a solution of an order above the
     /// prepared `max_order`, or from a responder of [`Responder::new_to`], is refused: its
-    /// loads would miss terms of the coefficient series that were not computed.
+    /// loads would miss terms of the coefficient series that were not computed. For a
+    /// solution of method `time` pass the orbit's metrics
+    /// ([`crate::solver::Solver::solve_with_contact`]): `None` takes them from its `N`
+    /// harmonics, which carry the truncated tail.
     pub fn respond(&self, solution: Solution, contact: Option<ContactSummary>) -> Result<Response> {
         self.respond_to(solution, contact, usize::MAX)
     }

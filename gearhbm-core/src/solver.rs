@@ -14,7 +14,9 @@ use crate::model::GearModel;
 use crate::reference::SdofSystem;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
-use crate::time::{Output, ShootingOptions, Watch, Watched, periodic_steady_state_watched};
+use crate::time::{
+    Output, ShootingOptions, Watch, Watched, periodic_steady_state, periodic_steady_state_watched,
+};
 
 /// What is prepared once per case.
 enum Prepared<'a> {
@@ -122,7 +124,7 @@ impl<'a> Solver<'a> {
 
     /// The periodic response at pinion speed `rpm`, without the stability check.
     pub fn solve(&self, rpm: f64) -> Result<Solution> {
-        Ok(self.solve_watched(rpm)?.0)
+        Ok(self.solve_watched(rpm, false)?.0)
     }
 
     /// [`Solver::solve`] (with the Floquet multipliers when `stability`), and for the
@@ -140,16 +142,18 @@ impl<'a> Solver<'a> {
         rpm: f64,
         stability: bool,
     ) -> Result<(Solution, Option<ContactSummary>)> {
-        let (mut sol, watched) = self.solve_watched(rpm)?;
+        let (mut sol, watched) = self.solve_watched(rpm, true)?;
         if stability && sol.stability.is_none() {
             sol.stability = Some(self.stability(rpm)?);
+            sol.check_finite()?;
         }
         let contact =
             watched.map(|w| ContactSummary::of_linear_orbit(w.min.value, w.nonpositive_fraction));
         Ok((sol, contact))
     }
 
-    fn solve_watched(&self, rpm: f64) -> Result<(Solution, Option<Watched>)> {
+    /// The solution and, for method `time` with `watch`, the orbit's contact metrics.
+    fn solve_watched(&self, rpm: f64, watch: bool) -> Result<(Solution, Option<Watched>)> {
         self.model.check_speed("speed_rpm", rpm)?;
         let t_c = self.model.mesh_period_rpm(rpm);
         let o = &self.options;
@@ -188,10 +192,10 @@ impl<'a> Solver<'a> {
             }
             (Prepared::Time, Order::Given(n)) => {
                 sol.order = n;
-                let (dte, stab, w) = self.time_reference(t_c, n)?;
+                let (dte, stab, w) = self.time_reference(t_c, n, watch)?;
                 sol.dte = dte;
                 sol.stability = Some(stab);
-                watched = Some(w);
+                watched = w;
             }
             (_, Order::Auto { .. }) | (Prepared::Auto(..), Order::Given(_)) => {
                 unreachable!("Solver::new prepares the automatic order exactly for Order::Auto")
@@ -320,7 +324,12 @@ impl<'a> Solver<'a> {
     }
 
     /// Shooting: `δ` harmonics (ϑ-harmonic `q` = mesh harmonic `q/ν`) and stability.
-    fn time_reference(&self, t_c: f64, n: usize) -> Result<(Series, Stability, Watched)> {
+    fn time_reference(
+        &self,
+        t_c: f64,
+        n: usize,
+        watch: bool,
+    ) -> Result<(Series, Stability, Option<Watched>)> {
         let nu = self.options.subharmonic;
         let sys = SdofSystem::new(self.model, t_c);
         let mut opts = self.shooting.clone();
@@ -333,13 +342,20 @@ impl<'a> Solver<'a> {
                 .as_ref()
                 .map_or((0.0, 0.0), |(e, de)| (e.eval(tau), de.eval(tau)))
         };
-        let watch = Watch {
-            output: 0,
-            offset: &offset,
-        };
-        let (sol, watched) =
-            periodic_steady_state_watched(&sys, &opts, &[Output::State(0)], &watch)
+        let outputs = [Output::State(0)];
+        let (sol, watched) = if watch {
+            let w = Watch {
+                output: 0,
+                offset: &offset,
+            };
+            let (sol, watched) = periodic_steady_state_watched(&sys, &opts, &outputs, &w)
                 .map_err(|e| self.named_time_error(e.into()))?;
+            (sol, Some(watched))
+        } else {
+            let sol = periodic_steady_state(&sys, &opts, &outputs)
+                .map_err(|e| self.named_time_error(e.into()))?;
+            (sol, None)
+        };
         let h = &sol.harmonics[0];
         let mut dte = Series::zeros(n);
         dte.mean = h.mean();

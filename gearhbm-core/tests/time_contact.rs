@@ -65,9 +65,10 @@ fn time_method_contact_metrics_are_those_of_the_orbit() {
             let d: Vec<f64> = xs.iter().zip(&taus).map(|(x, &t)| x[0] - eps(t)).collect();
             let sampled_min = d.iter().copied().fold(f64::INFINITY, f64::min);
             // the samples can only lie above the minimum, by at most max|d″| (Δτ/2)²/2,
-            // with max|d″| from the samples' second differences (larger across the
-            // kinks of ε, which only loosens the bound); 1e-12 of the mean below it is the
-            // integrator's accuracy
+            // with max|d″| from the samples' second differences; 1e-12 of the mean below
+            // it is the integrator's accuracy. (At a kink of ε the bound would not hold in
+            // general, but ε's nodes 0, 0.25, 0.5, 0.75 are samples here, so a minimum at
+            // a kink is sampled exactly.)
             let dt = 1.0 / SAMPLES as f64;
             let curvature = (0..SAMPLES)
                 .map(|j| {

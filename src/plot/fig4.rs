@@ -69,12 +69,27 @@ pub fn compute(
             })
             .collect::<Result<Vec<_>, String>>()
     };
-    let default_sols = sweep(*default, steps, None)?;
+    // the default's solutions with their contact metrics: the orbit's for the time
+    // method (Solver::solve_with_contact), else those of the series
+    let solver = Solver::new(model, *default).map_err(|e| e.to_string())?;
+    let (default_sols, contact_loss): (Vec<Solution>, Vec<bool>) =
+        speed_grid(range.0, range.1, steps)
+            .par_iter()
+            .map(|&rpm| {
+                let (sol, contact) = solver
+                    .solve_with_contact(rpm, false)
+                    .map_err(|e| format!("at {rpm} rpm: {e}"))?;
+                let lost = match contact {
+                    Some(c) => c.contact_loss,
+                    None => backlash::contact_loss(model, &sol)?,
+                };
+                Ok((sol, lost))
+            })
+            .collect::<Result<Vec<_>, String>>()?
+            .into_iter()
+            .unzip();
     Ok(Fig4Data {
-        contact_loss: default_sols
-            .iter()
-            .map(|s| backlash::contact_loss(model, s))
-            .collect::<Result<_, _>>()?,
+        contact_loss,
         default: default_sols,
         default_label: method_label(default),
         five: sweep(

@@ -606,12 +606,24 @@ fn second_order_stepper_equals_the_general_one() {
     assert!(monodromy_second_order(&sys, &ShootingOptions::default()).is_err());
 }
 
+/// What the watch finds for `d = x_0 − c` over the periodic orbit of `sys`.
+fn watched_at_level(sys: &Sys<'_>, opts: &ShootingOptions, c: f64) -> Watched {
+    let offset = move |_: f64| (c, 0.0);
+    let watch = Watch {
+        output: 0,
+        offset: &offset,
+    };
+    periodic_steady_state_watched(sys, opts, &[Output::State(0)], &watch)
+        .unwrap()
+        .1
+}
+
 /// The watch on a known orbit: `x'' + 2ζω x' + ω² x = cos 2πτ` has `x = |X| cos(2πτ + φ)`,
 /// so `d = x − c` has its minimum `−|X| − c` and is `≤ 0` over the share
 /// `1 − arccos(c/|X|)/π` of the period. The offsets: a level crossed twice per period, one
-/// never reached, one just under the maximum, and one a millionth above the minimum (its
-/// window of 4.5e-4 of the period falls between the watch's samples: the dip is found from
-/// the minimiser).
+/// never reached, one just under the maximum, and one a millionth above the minimum and
+/// one a millionth below the maximum (their windows of 4.5e-4 of the period fall between
+/// the watch's values: the dip and the bump are found from the slope's sign changes).
 #[test]
 fn watched_minimum_and_share_below_zero_of_a_closed_form_orbit() {
     let (w, zeta) = (5.0, 0.1);
@@ -629,14 +641,9 @@ fn watched_minimum_and_share_below_zero_of_a_closed_form_orbit() {
         (-2.0 * amp, 1e-12),
         (0.999 * amp, 1e-10),
         (-(1.0 - 1e-6) * amp, 1e-7),
+        ((1.0 - 1e-6) * amp, 1e-7),
     ] {
-        let offset = move |_: f64| (c, 0.0);
-        let watch = Watch {
-            output: 0,
-            offset: &offset,
-        };
-        let (_, got) =
-            periodic_steady_state_watched(&sys, &opts, &[Output::State(0)], &watch).unwrap();
+        let got = watched_at_level(&sys, &opts, c);
         // the value by a full-order step of an integrator exact to 1e-12 of |X|
         assert!(
             (got.min.value - (-amp - c)).abs() < 1e-12 * amp,
@@ -651,6 +658,83 @@ fn watched_minimum_and_share_below_zero_of_a_closed_form_orbit() {
         assert!(
             (got.nonpositive_fraction - share).abs() < tol,
             "c = {c:e}: share {:e} vs {share:e}",
+            got.nonpositive_fraction
+        );
+    }
+}
+
+/// Two minima of nearly equal depth (a response mostly at the second harmonic, with a
+/// first harmonic of 3e-5 or 1e-4 of it, twelve phases): the lower one is found,
+/// whichever of them holds the lowest of the watch's own values (found by the review of
+/// the first version, which refined only around that value: up to 1.6e-4 of the
+/// amplitude too high). Against 4,000 samples of the orbit ([`sample`]): they can lie
+/// above the minimum by at most `max|d″| (Δτ/2)²/2`, and below it only by the
+/// integrator's round-off.
+#[test]
+fn watched_minimum_is_the_lower_of_two_nearly_equal_ones() {
+    let opts = ShootingOptions::default();
+    let m = 4_000;
+    let taus: Vec<f64> = (0..m).map(|j| j as f64 / m as f64).collect();
+    let offset = |_: f64| (0.0, 0.0);
+    for r in [3e-5, 1e-4] {
+        for phase in (0..12).map(|i| i as f64 * PI / 6.0) {
+            let f = move |t: f64, a: &mut DMatrix<f64>, f: &mut DVector<f64>| {
+                oscillator(a, 2500.0, 10.0);
+                f[0] = 0.0;
+                f[1] = libm::cos(4.0 * PI * t + phase) + r * libm::cos(2.0 * PI * t + 0.3);
+            };
+            let sys = Sys::new(2, vec![], &f);
+            let watch = Watch {
+                output: 0,
+                offset: &offset,
+            };
+            let (sol, got) =
+                periodic_steady_state_watched(&sys, &opts, &[Output::State(0)], &watch).unwrap();
+            let xs = sample(&sys, &opts, &sol.x0, &taus).unwrap();
+            let d: Vec<f64> = xs.iter().map(|x| x[0]).collect();
+            let amp = d.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let dt = 1.0 / m as f64;
+            let curvature = (0..m)
+                .map(|j| (d[(j + m - 1) % m] - 2.0 * d[j] + d[(j + 1) % m]).abs() / (dt * dt))
+                .fold(0.0, f64::max);
+            let sampled = d.iter().copied().fold(f64::INFINITY, f64::min);
+            let gap = sampled - got.min.value;
+            let bound = 0.5 * curvature * (0.5 * dt) * (0.5 * dt);
+            assert!(
+                (-1e-12 * amp..=bound + 1e-12 * amp).contains(&gap),
+                "r {r:e}, phase {phase}: sampled {sampled:e}, watched {:e} at {}, bound {bound:e}",
+                got.min.value,
+                got.min.tau
+            );
+        }
+    }
+}
+
+/// A level through the orbit's value at `τ = 0`, the start of the first step and the end
+/// of the last (where the watch's own value and its polynomial's differ by round-off):
+/// the share below it is the closed form's, for fifty phases of the forcing.
+#[test]
+fn watched_share_with_a_level_through_a_step_end() {
+    let (w, zeta) = (5.0, 0.1);
+    let om = 2.0 * PI;
+    let amp = 1.0 / Complex::new(w * w - om * om, 2.0 * zeta * w * om).norm();
+    let opts = ShootingOptions::default();
+    for i in 0..50 {
+        let phase = i as f64 * 0.1257;
+        let f = move |t: f64, a: &mut DMatrix<f64>, f: &mut DVector<f64>| {
+            oscillator(a, w * w, 2.0 * zeta * w);
+            f[0] = 0.0;
+            f[1] = libm::cos(2.0 * PI * t + phase);
+        };
+        let sys = Sys::new(2, vec![], &f);
+        let plain = periodic_steady_state(&sys, &opts, &[Output::State(0)]).unwrap();
+        let c = plain.x0[0];
+        let got = watched_at_level(&sys, &opts, c);
+        let share = 1.0 - libm::acos((c / amp).clamp(-1.0, 1.0)) / PI;
+        // the roots to round-off; c/amp is the orbit's own value, known to 1e-12
+        assert!(
+            (got.nonpositive_fraction - share).abs() < 1e-9,
+            "phase {phase}: share {:e} vs {share:e}",
             got.nonpositive_fraction
         );
     }

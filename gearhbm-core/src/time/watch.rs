@@ -30,7 +30,10 @@ use super::system::PeriodicLinearSystem;
 pub struct Watch<'a> {
     /// Index of `v` in the outputs of the solve.
     pub output: usize,
-    /// `(e(τ), e′(τ))`, smooth between the system's breakpoints.
+    /// `(e(τ), e′(τ))`: smooth between the system's breakpoints and, like the orbit,
+    /// resolved by the integrator's steps (a piecewise-linear `e` with its nodes among the
+    /// breakpoints is; content much faster than the steps is not seen between the values
+    /// taken per step).
     pub offset: &'a dyn Fn(f64) -> (f64, f64),
 }
 
@@ -50,6 +53,25 @@ pub(super) struct Recorder {
     s: usize,
     starts: Vec<f64>,
     stage_values: Vec<f64>,
+}
+
+/// A step's `d` and `dd/dθ` at one value point (`θ` the step fraction).
+#[derive(Clone, Copy)]
+struct Point {
+    theta: f64,
+    d: f64,
+    slope: f64,
+}
+
+/// Where an interior extremum of `d` may lie: a sub-interval of a step between two value
+/// points whose slopes have opposite signs, with the bound of how far past its ends' values
+/// it can reach (as `Deflection`'s scan: twice the width times the larger end slope).
+#[derive(Clone, Copy)]
+struct Candidate {
+    step: usize,
+    a: f64,
+    b: f64,
+    bound: f64,
 }
 
 impl Recorder {
@@ -83,23 +105,15 @@ impl Recorder {
     }
 
     /// The step's collocation polynomial of `v`: its stage values are `v(X_j) = wᵀx_0 +
-    /// Σ_l a_jl wᵀK̃_l`, so the weighted increments are `A⁻¹ (v(X_j) − wᵀx_0)` (`A` the
-    /// Gauss–Legendre matrix, factored once in `lu`).
-    fn poly(
-        &self,
-        k: usize,
-        step: &Step,
-        lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
-    ) -> StepPoly {
+    /// Σ_l a_jl wᵀK̃_l`, so the weighted increments are `A⁻¹ (v(X_j) − wᵀx_0)` (`ainv`
+    /// row-major, `A` the Gauss–Legendre matrix).
+    fn poly(&self, k: usize, step: &Step, ainv: &[f64]) -> StepPoly {
         let s = self.s;
         let wx = self.wx(k);
-        let rhs = nalgebra::DVector::from_iterator(
-            s,
-            self.stage_values[k * s..(k + 1) * s].iter().map(|v| v - wx),
-        );
+        let v = &self.stage_values[k * s..(k + 1) * s];
         let mut wk = [0.0; MAX_STAGES];
-        if let Some(sol) = lu.solve(&rhs) {
-            wk[..s].copy_from_slice(sol.as_slice());
+        for (l, w) in wk.iter_mut().enumerate().take(s) {
+            *w = (0..s).map(|j| ainv[l * s + j] * (v[j] - wx)).sum();
         }
         StepPoly {
             wx,
@@ -113,6 +127,13 @@ impl Recorder {
 
     /// The minimum of `d` and the share of the period with `d ≤ 0` over the recorded
     /// steps of `grid`.
+    ///
+    /// On each step `d` and its slope are taken at the start, the stages and the end of
+    /// the collocation polynomial (the slope at stage `j` is `wᵀK̃_j`, the value the
+    /// stage value). Between two such points a sign change of `d` is a root; a sign change
+    /// of the slope is an interior extremum, refined (the root of the slope) where it
+    /// could reach below the lowest value found or across zero. The lowest minimum's
+    /// value is then taken by a full-order partial step.
     pub(super) fn finish<S: PeriodicLinearSystem + ?Sized>(
         &self,
         sys: &S,
@@ -121,83 +142,122 @@ impl Recorder {
         watch: &Watch<'_>,
     ) -> Result<Watched, TimeError> {
         let s = self.s;
-        let lu = nalgebra::DMatrix::from_fn(s, s, |j, l| gl.a(j, l)).lu();
-        let steps = grid.steps.len();
-        // the step fractions of the values: start, stages, end
+        let ainv = gauss_inverse(gl)?;
+        // Lagrange weights of the slope at the ends, dense weights of the value at θ = 1
+        let (mut l0, mut l1) = ([0.0; MAX_STAGES], [0.0; MAX_STAGES]);
+        gl.lagrange(0.0, &mut l0[..s]);
+        gl.lagrange(1.0, &mut l1[..s]);
+        let b = gl.weights();
         let mut theta = [0.0; MAX_STAGES + 2];
         theta[1..=s].copy_from_slice(gl.nodes());
         theta[s + 1] = 1.0;
         let theta = &theta[..s + 2];
-        let (mut low, mut low_at) = (f64::INFINITY, (0, 0));
+        // the offset's slope just inside the ends: at a breakpoint `e′` may jump
+        const INSIDE: f64 = 1e-9;
+
+        let steps = grid.steps.len();
+        let mut polys = Vec::with_capacity(steps);
+        let mut candidates: Vec<Candidate> = Vec::new();
+        let mut crossings: Vec<(usize, f64, f64, bool)> = Vec::new();
+        // the lowest step start (a full-order value) and the lowest value point
+        let mut low_start = f64::INFINITY;
+        let mut best = (0usize, 0.0f64, f64::INFINITY);
         let mut below = 0.0;
-        let mut d = [0.0; MAX_STAGES + 2];
+        let mut pts = [Point {
+            theta: 0.0,
+            d: 0.0,
+            slope: 0.0,
+        }; MAX_STAGES + 2];
         for (k, step) in grid.steps.iter().enumerate() {
+            let poly = self.poly(k, step, &ainv);
             let du = step.u1 - step.u0;
-            let tau = |t: f64| step.map.tau(step.u0 + t * du);
-            let end = self.wx((k + 1) % steps);
+            let dtau = |t: f64| step.map.dtau(step.u0 + t * du) * du;
             for (i, &t) in theta.iter().enumerate() {
-                let v = match i {
-                    0 => self.wx(k),
-                    i if i <= s => self.stage_values[k * s + i - 1],
-                    _ => end,
+                let (v, dv) = match i {
+                    0 => (poly.wx, (0..s).map(|l| poly.wk[l] * l0[l]).sum::<f64>()),
+                    i if i <= s => (self.stage_values[k * s + i - 1], poly.wk[i - 1]),
+                    _ => (
+                        poly.wx + (0..s).map(|l| poly.wk[l] * b[l]).sum::<f64>(),
+                        (0..s).map(|l| poly.wk[l] * l1[l]).sum::<f64>(),
+                    ),
                 };
-                d[i] = v - (watch.offset)(tau(t)).0;
-                if d[i] < low {
-                    (low, low_at) = (d[i], (k, i));
+                // one evaluation just inside the ends, where `e′` may jump at a breakpoint
+                // (the value moves by `e′` times 1e-9 of the step: nothing)
+                let (e, de) = (watch.offset)(poly.tau(t.clamp(INSIDE, 1.0 - INSIDE)));
+                let (d, slope) = (v - e, dv - de * dtau(t));
+                if !(d.is_finite() && slope.is_finite()) {
+                    return Err(TimeError::NonFinite { tau: poly.tau(t) });
+                }
+                pts[i] = Point { theta: t, d, slope };
+                if d < best.2 {
+                    best = (k, t, d);
                 }
             }
-            let mut poly = None;
-            for i in 0..=s {
-                let (ta, tb) = (tau(theta[i]), tau(theta[i + 1]));
-                match (d[i] <= 0.0, d[i + 1] <= 0.0) {
-                    (true, true) => below += tb - ta,
-                    (false, false) => {}
-                    (a_below, _) => {
-                        let p: &StepPoly = poly.get_or_insert_with(|| self.poly(k, step, &lu));
-                        let value = |t: f64| p.value(gl, watch.offset, t);
-                        let r = p.tau(poly_root(&value, theta[i], theta[i + 1], 0.0));
-                        below += if a_below { r - ta } else { tb - r };
+            low_start = low_start.min(pts[0].d);
+            for w in pts[..s + 2].windows(2) {
+                let (p, q) = (w[0], w[1]);
+                let (ta, tb) = (poly.tau(p.theta), poly.tau(q.theta));
+                let dip = 2.0 * (q.theta - p.theta) * p.slope.abs().max(q.slope.abs());
+                let turning_down = p.slope > 0.0 && q.slope < 0.0;
+                let turning_up = p.slope < 0.0 && q.slope > 0.0;
+                if turning_up {
+                    candidates.push(Candidate {
+                        step: k,
+                        a: p.theta,
+                        b: q.theta,
+                        bound: p.d.min(q.d) - dip,
+                    });
+                }
+                match (p.d <= 0.0, q.d <= 0.0) {
+                    (true, true) => {
+                        below += tb - ta;
+                        // a bump above zero inside: its two roots bound a positive window
+                        if turning_down && p.d.max(q.d) + dip > 0.0 {
+                            crossings.push((k, p.theta, q.theta, false));
+                        }
                     }
+                    (false, false) => {
+                        // a dip to zero or below inside
+                        if turning_up && p.d.min(q.d) - dip <= 0.0 {
+                            crossings.push((k, p.theta, q.theta, true));
+                        }
+                    }
+                    _ => below += below_between(&poly, gl, watch, p.theta, q.theta),
                 }
             }
+            polys.push(poly);
         }
-        // the minimiser near the lowest value, on its step, and where that value is the
-        // step's start or end, on the neighbour's across it too
-        let (k0, i0) = low_at;
-        let mut candidates = vec![(k0, i0)];
-        if i0 == 0 {
-            candidates.push(((k0 + steps - 1) % steps, s + 1));
-        } else if i0 == s + 1 {
-            candidates.push(((k0 + 1) % steps, 0));
-        }
-        let mut best: Option<(usize, f64, f64, usize)> = None;
-        for (k, i) in candidates {
-            let step = &grid.steps[k];
-            let poly = self.poly(k, step, &lu);
+        // the windows inside sub-intervals whose ends are on one side of zero
+        for (k, a, b, dip) in crossings {
+            let poly = &polys[k];
             let value = |t: f64| poly.value(gl, watch.offset, t);
             let slope = |t: f64| poly.slope(gl, watch.offset, t);
-            let (a, b) = (theta[i.saturating_sub(1)], theta[(i + 1).min(s + 1)]);
-            // poly_min's minimiser, with the slope's root by the Illinois method instead
-            // of bisection (a few evaluations instead of sixty)
-            let (sa, sb) = (slope(a), slope(b));
-            let t = if sa < 0.0 && sb > 0.0 {
-                poly_root(&slope, a, b, 0.0)
-            } else if value(a) <= value(b) {
-                a
-            } else {
-                b
-            };
-            let v = value(t);
-            if best.is_none_or(|(_, _, bv, _)| v < bv) {
-                // the sub-interval of the values that holds the minimiser
-                let sub = theta.windows(2).position(|w| t <= w[1]).unwrap_or(s);
-                best = Some((k, t, v, sub));
+            let m = turning_point(&slope, a, b);
+            let vm = value(m);
+            if (dip && vm <= 0.0) || (!dip && vm > 0.0) {
+                let (ra, rb) = (poly_root(&value, a, m, 0.0), poly_root(&value, m, b, 0.0));
+                let width = poly.tau(rb) - poly.tau(ra);
+                below += if dip { width } else { -width };
             }
         }
-        let Some((k, t, v_poly, sub)) = best else {
-            return Err(TimeError::NonFinite { tau: 0.0 });
-        };
-        // the value by a full-order step from the step's start to the minimiser
+        // every interior minimum that could lie below the lowest value found, lowest
+        // bound first
+        candidates.sort_by(|x, y| x.bound.total_cmp(&y.bound));
+        for c in candidates {
+            if c.bound >= best.2 {
+                break;
+            }
+            let poly = &polys[c.step];
+            let value = |t: f64| poly.value(gl, watch.offset, t);
+            let slope = |t: f64| poly.slope(gl, watch.offset, t);
+            let m = turning_point(&slope, c.a, c.b);
+            let vm = value(m);
+            if vm < best.2 {
+                best = (c.step, m, vm);
+            }
+        }
+        // the value there by a full-order step from the step's start
+        let (k, t, _) = best;
         let step = &grid.steps[k];
         let part = Step {
             u1: step.u0 + t * (step.u1 - step.u0),
@@ -214,24 +274,56 @@ impl Recorder {
         }
         let tau = part.tau1();
         let wx: f64 = self.weights.iter().zip(&x).map(|(a, b)| a * b).sum();
-        let value = wx - (watch.offset)(tau).0;
-        // a dip below zero between two values that are both above it: the two roots
-        // around the minimiser on the polynomial
-        if v_poly < 0.0 {
-            let poly = self.poly(k, step, &lu);
-            let f = |t: f64| poly.value(gl, watch.offset, t);
-            let (a, b) = (theta[sub], theta[sub + 1]);
-            if f(a) > 0.0 && f(b) > 0.0 {
-                let (ra, rb) = (poly_root(&f, a, t, 0.0), poly_root(&f, t, b, 0.0));
-                below += poly.tau(rb) - poly.tau(ra);
-            }
+        let mut min = Extremum {
+            tau: if tau >= 1.0 { tau - 1.0 } else { tau },
+            value: wx - (watch.offset)(tau).0,
+        };
+        if !min.value.is_finite() {
+            return Err(TimeError::NonFinite { tau });
+        }
+        // never above a step's start, a value of the same (full) order
+        if low_start < min.value {
+            let k = (0..steps)
+                .find(|&k| self.wx(k) - (watch.offset)(grid.steps[k].tau0()).0 == low_start)
+                .unwrap_or(0);
+            min = Extremum {
+                tau: grid.steps[k].tau0(),
+                value: low_start,
+            };
         }
         Ok(Watched {
-            min: Extremum {
-                tau: if tau >= 1.0 { tau - 1.0 } else { tau },
-                value,
-            },
+            min,
             nonpositive_fraction: below.clamp(0.0, 1.0),
         })
     }
+}
+
+/// `A⁻¹` of the Gauss–Legendre matrix, row-major (`A` is invertible for every `s`).
+fn gauss_inverse(gl: &GaussLegendre) -> Result<Vec<f64>, TimeError> {
+    let s = gl.stages();
+    let a = nalgebra::DMatrix::from_fn(s, s, |j, l| gl.a(j, l));
+    let inv = a
+        .try_inverse()
+        .ok_or(TimeError::SingularStage { tau: 0.0 })?;
+    Ok((0..s * s).map(|q| inv[(q / s, q % s)]).collect())
+}
+
+/// The `τ`-length of `[a, b]` with `d ≤ 0`, where the value points' signs differ: from the
+/// root of the polynomial. Its own values at the ends agree with the points to
+/// round-off; where their signs do not differ (a root within round-off of an end), the
+/// whole sub-interval or none of it, as the polynomial says.
+fn below_between(poly: &StepPoly, gl: &GaussLegendre, watch: &Watch<'_>, a: f64, b: f64) -> f64 {
+    let value = |t: f64| poly.value(gl, watch.offset, t);
+    let (fa, fb) = (value(a), value(b));
+    match (fa <= 0.0, fb <= 0.0) {
+        (true, false) => poly.tau(poly_root(&value, a, b, 0.0)) - poly.tau(a),
+        (false, true) => poly.tau(b) - poly.tau(poly_root(&value, a, b, 0.0)),
+        (true, true) => poly.tau(b) - poly.tau(a),
+        (false, false) => 0.0,
+    }
+}
+
+/// The root of the slope on `[a, b]` (opposite signs at the ends), by the Illinois method.
+fn turning_point(slope: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    poly_root(slope, a, b, 0.0)
 }
