@@ -257,12 +257,7 @@ pub fn solve_sixdof(
         Output::State(YP),
         Output::State(YG),
     ];
-    let offset = |tau: f64| {
-        model
-            .static_error
-            .as_ref()
-            .map_or((0.0, 0.0), |(e, de)| (e.eval(tau), de.eval(tau)))
-    };
+    let offset = |tau: f64| model.static_error_at(tau);
     // output 0 is δ_c, the deflection the mesh force acts on
     let watch = Watch {
         output: 0,

@@ -134,9 +134,8 @@ impl<'a> Solver<'a> {
     /// integrator's accuracy whatever `order` of harmonics it reports. (From the `N`
     /// reported harmonics, as [`ContactSummary::of`] would take them, the minimum is off by
     /// the truncated tail: at `N = 8` by 38 % of the mean deflection on a generated pair at
-    /// 300 rpm.) `None`
-    /// for the other methods: their answer is the series itself, whose metrics
-    /// [`ContactSummary::of`] gives.
+    /// 300 rpm.) `None` for the other methods: their answer is the series itself, whose
+    /// metrics [`ContactSummary::of`] gives.
     pub fn solve_with_contact(
         &self,
         rpm: f64,
@@ -336,12 +335,7 @@ impl<'a> Solver<'a> {
         opts.harmonics = n / nu;
         // the mesh deflection d = δ − ε over the orbit (one mesh period: the linear
         // model's periodic response has the mesh period whatever ν)
-        let offset = |tau: f64| {
-            self.model
-                .static_error
-                .as_ref()
-                .map_or((0.0, 0.0), |(e, de)| (e.eval(tau), de.eval(tau)))
-        };
+        let offset = |tau: f64| self.model.static_error_at(tau);
         let outputs = [Output::State(0)];
         let (sol, watched) = if watch {
             let w = Watch {

@@ -85,8 +85,11 @@ fn time_method_contact_metrics_are_those_of_the_orbit() {
             );
             // the share of samples with d ≤ 0: off by at most one sample per crossing
             let share = d.iter().filter(|&&v| v <= 0.0).count() as f64 / SAMPLES as f64;
+            let crossings = (0..SAMPLES)
+                .filter(|&j| (d[j] <= 0.0) != (d[(j + 1) % SAMPLES] <= 0.0))
+                .count();
             assert!(
-                (share - c8.separated_fraction).abs() <= 4.0 / SAMPLES as f64,
+                (share - c8.separated_fraction).abs() <= crossings as f64 / SAMPLES as f64,
                 "{rpm} rpm: sampled share {share}, watched {}",
                 c8.separated_fraction
             );

@@ -226,6 +226,14 @@ impl GearModel {
         self.k_m
     }
 
+    /// `(ε(τ), dε/dτ)` of the static transmission error, m and m per mesh period (zero
+    /// without one): the offset of the mesh deflection `d = δ − ε`.
+    pub fn static_error_at(&self, tau: f64) -> (f64, f64) {
+        self.static_error
+            .as_ref()
+            .map_or((0.0, 0.0), |(e, de)| (e.eval(tau), de.eval(tau)))
+    }
+
     /// All knots of the coefficients (contact limits, sign switches, table nodes), the
     /// breakpoints where the time integrator must stop.
     pub fn knots(&self) -> Vec<f64> {

@@ -158,9 +158,11 @@ impl Recorder {
         let steps = grid.steps.len();
         let mut polys = Vec::with_capacity(steps);
         let mut candidates: Vec<Candidate> = Vec::new();
-        let mut crossings: Vec<(usize, f64, f64, bool)> = Vec::new();
-        // the lowest step start (a full-order value) and the lowest value point
-        let mut low_start = f64::INFINITY;
+        // (step, a, b, whether the window is of d ≤ 0 inside a sub-interval above zero)
+        let mut windows: Vec<(usize, f64, f64, bool)> = Vec::new();
+        // the lowest step start (a full-order value: its step and value) and the lowest
+        // value point
+        let mut low_start = (0usize, f64::INFINITY);
         let mut best = (0usize, 0.0f64, f64::INFINITY);
         let mut below = 0.0;
         let mut pts = [Point {
@@ -193,7 +195,9 @@ impl Recorder {
                     best = (k, t, d);
                 }
             }
-            low_start = low_start.min(pts[0].d);
+            if pts[0].d < low_start.1 {
+                low_start = (k, pts[0].d);
+            }
             for w in pts[..s + 2].windows(2) {
                 let (p, q) = (w[0], w[1]);
                 let (ta, tb) = (poly.tau(p.theta), poly.tau(q.theta));
@@ -213,13 +217,13 @@ impl Recorder {
                         below += tb - ta;
                         // a bump above zero inside: its two roots bound a positive window
                         if turning_down && p.d.max(q.d) + dip > 0.0 {
-                            crossings.push((k, p.theta, q.theta, false));
+                            windows.push((k, p.theta, q.theta, false));
                         }
                     }
                     (false, false) => {
                         // a dip to zero or below inside
                         if turning_up && p.d.min(q.d) - dip <= 0.0 {
-                            crossings.push((k, p.theta, q.theta, true));
+                            windows.push((k, p.theta, q.theta, true));
                         }
                     }
                     _ => below += below_between(&poly, gl, watch, p.theta, q.theta),
@@ -228,16 +232,16 @@ impl Recorder {
             polys.push(poly);
         }
         // the windows inside sub-intervals whose ends are on one side of zero
-        for (k, a, b, dip) in crossings {
+        for (k, a, b, of_below) in windows {
             let poly = &polys[k];
             let value = |t: f64| poly.value(gl, watch.offset, t);
             let slope = |t: f64| poly.slope(gl, watch.offset, t);
-            let m = turning_point(&slope, a, b);
-            let vm = value(m);
-            if (dip && vm <= 0.0) || (!dip && vm > 0.0) {
+            // the extremum: the root of the slope
+            let m = poly_root(&slope, a, b, 0.0);
+            if (value(m) <= 0.0) == of_below {
                 let (ra, rb) = (poly_root(&value, a, m, 0.0), poly_root(&value, m, b, 0.0));
                 let width = poly.tau(rb) - poly.tau(ra);
-                below += if dip { width } else { -width };
+                below += if of_below { width } else { -width };
             }
         }
         // every interior minimum that could lie below the lowest value found, lowest
@@ -250,7 +254,7 @@ impl Recorder {
             let poly = &polys[c.step];
             let value = |t: f64| poly.value(gl, watch.offset, t);
             let slope = |t: f64| poly.slope(gl, watch.offset, t);
-            let m = turning_point(&slope, c.a, c.b);
+            let m = poly_root(&slope, c.a, c.b, 0.0);
             let vm = value(m);
             if vm < best.2 {
                 best = (c.step, m, vm);
@@ -282,13 +286,10 @@ impl Recorder {
             return Err(TimeError::NonFinite { tau });
         }
         // never above a step's start, a value of the same (full) order
-        if low_start < min.value {
-            let k = (0..steps)
-                .find(|&k| self.wx(k) - (watch.offset)(grid.steps[k].tau0()).0 == low_start)
-                .unwrap_or(0);
+        if low_start.1 < min.value {
             min = Extremum {
-                tau: grid.steps[k].tau0(),
-                value: low_start,
+                tau: grid.steps[low_start.0].tau0(),
+                value: low_start.1,
             };
         }
         Ok(Watched {
@@ -321,9 +322,4 @@ fn below_between(poly: &StepPoly, gl: &GaussLegendre, watch: &Watch<'_>, a: f64,
         (true, true) => poly.tau(b) - poly.tau(a),
         (false, false) => 0.0,
     }
-}
-
-/// The root of the slope on `[a, b]` (opposite signs at the ends), by the Illinois method.
-fn turning_point(slope: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    poly_root(slope, a, b, 0.0)
 }
