@@ -5,7 +5,7 @@
 use gearhbm_core::contact::shooting::{
     BacklashReference, ContactOrbit, MAX_SETTLE_CYCLES, OrbitGuess,
 };
-use gearhbm_core::contact::{Backlash, BacklashSolver, ContactModel, ContactSummary, Impact};
+use gearhbm_core::contact::{Backlash, BacklashSolver, ContactModel, ContactSummary};
 use gearhbm_core::error::{Error, Result};
 use gearhbm_core::hbm::{Method, Order, SolverOptions};
 use gearhbm_core::model::GearModel;
@@ -164,21 +164,5 @@ pub(crate) fn orbit_solution(
         converged: None,
         stability: Some(orbit.stability.clone()),
     };
-    let impact = if orbit.back_fraction > 0.0 {
-        Impact::DoubleSided
-    } else if orbit.separated_fraction > 0.0 {
-        Impact::SingleSided
-    } else {
-        Impact::None
-    };
-    let contact = ContactSummary {
-        model: ContactModel::Backlash(law),
-        min_deflection: orbit.min_deflection,
-        contact_loss: orbit.min_deflection < 0.0,
-        drive_fraction: orbit.drive_fraction,
-        separated_fraction: orbit.separated_fraction,
-        back_fraction: orbit.back_fraction,
-        impact,
-    };
-    (solution, contact)
+    (solution, orbit.contact(law))
 }

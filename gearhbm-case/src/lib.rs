@@ -26,6 +26,7 @@
 //! The case file's keys are described in `docs/case-file.md`, the model in
 //! `docs/model.md`. Errors ([`CaseError`]) name the file and the key that is wrong.
 
+mod attractors;
 mod branch;
 mod branch_end;
 mod build;
@@ -47,6 +48,7 @@ mod stiffness;
 mod tables;
 mod text;
 
+pub use attractors::AttractorOptions;
 pub use branch::{Branch, BranchPoint};
 pub use branch_end::{BranchEnd, DEFAULT_MAX_POINTS};
 pub use case::Case;
@@ -56,4 +58,5 @@ pub use run::{Outputs, SweepOptions, SweepRoute};
 pub use solver_section::{OrderValue, SolverOverrides, SolverSection, method_named, variant_named};
 pub use stability_map::{MAX_RESONANCE_ORDER, NEUTRAL, StabilityMap, Tongue};
 
+pub use gearhbm_core::contact::shooting::{Attractor, Census, CensusOptions, Outcome, StartGrid};
 pub use gearhbm_core::response::{ModelKind, Response};

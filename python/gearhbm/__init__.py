@@ -13,6 +13,8 @@ Units are SI (m, N, kg, s) with speeds in rpm and frequencies in Hz. See docs/py
 
 from ._gearhbm import (
     NUMERIC_KEYS,
+    Attractor,
+    Attractors,
     Branch,
     Case,
     CaseError,
@@ -30,6 +32,8 @@ from ._gearhbm import (
 
 __all__ = [
     "NUMERIC_KEYS",
+    "Attractor",
+    "Attractors",
     "Branch",
     "Case",
     "CaseError",

@@ -23,6 +23,8 @@ __all__ = [
     "Series",
     "Sweep",
     "Branch",
+    "Attractors",
+    "Attractor",
     "StabilityMap",
     "Tongue",
     "Modes",
@@ -297,6 +299,48 @@ class Branch:
     def __len__(self) -> int: ...
 
 @final
+class Attractor:
+    """A stable periodic orbit of the backlash model and the starts that settle on it."""
+
+    period: int
+    """The orbit's shortest period, mesh cycles."""
+    fundamental_hz: float
+    """`mesh_frequency_hz / period`, Hz: harmonic q of `dte` is q times it."""
+    starts: int
+    """Starts of the grid that settle on it."""
+    share: float
+    """`starts` over all starts."""
+    stable: bool
+    max_floquet_multiplier: float
+    """Largest Floquet multiplier modulus over one period."""
+    state: _FloatArray
+    """`(period, 2)`: the orbit's states `(δ, dδ/dt)` at τ = 0, 1, … mesh cycles, m and m/s."""
+    dte: Series
+    """The DTE, m, in harmonics of `fundamental_hz`."""
+    contact: Contact
+
+@final
+class Attractors:
+    """The stable periodic orbits at one speed and where the S starts of the grid went
+    (what `gearhbm attractors` prints)."""
+
+    speed_rpm: float
+    mesh_frequency_hz: float
+    starts: _FloatArray
+    """`(S, 2)`: the initial states `(δ(0), dδ/dt(0))`, m and m/s."""
+    attractor: _IntArray
+    """`(S,)`: index into `orbits` of each start's attractor, −1 where none."""
+    cycles: _IntArray
+    """`(S,)`: mesh cycles until the orbit was accepted, −1 where none."""
+    unsettled: int
+    """Starts that reached no stable orbit of period up to `max_period`."""
+    failed: int
+    """Starts whose integration stopped."""
+    orbits: list[Attractor]
+    """By period, then by the share of the period in contact (most first)."""
+    def __len__(self) -> int: ...
+
+@final
 class Tongue:
     """An instability tongue of a stability map: four-neighbour connected grid points
     with `max |μ| > 1 + 1e-9`, labelled by the parametric resonance `2 f_n / p`."""
@@ -467,6 +511,21 @@ class Case:
         `max_points` points (`Branch.end` is "point_limit" when it stops there). `progress`
         gets the fraction of the way after every point; an exception it raises (or
         Ctrl-C) stops the continuation. Releases the GIL while solving."""
+    def attractors(
+        self,
+        speed_rpm: float,
+        *,
+        grid: int = 15,
+        delta: tuple[float, float] | None = None,
+        velocity: tuple[float, float] | None = None,
+        max_period: int = 4,
+        max_cycles: int = 4000,
+        harmonics: int = 8,
+    ) -> Attractors:
+        """With `[contact] model = "backlash"`: every stable periodic orbit at `speed_rpm`
+        and the share of a grid × grid grid of initial states `(δ(0), dδ/dt(0))` (m, m/s;
+        `delta`, `velocity` as `(lo, hi)`) whose motion settles on it (`gearhbm
+        attractors`). Releases the GIL while it runs."""
     def stability_map(
         self,
         speeds: npt.ArrayLike,

@@ -9,6 +9,7 @@ use gearhbm_core::hbm::Order;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 
+use crate::attractors::{PyAttractors, attractors};
 use crate::branch::{PyBranch, continuation};
 use crate::error::{OrRaise, case_error, from_case};
 use crate::modes::{PyCriticalSpeeds, PyModes};
@@ -249,6 +250,33 @@ impl PyCase {
         })?;
         let case = self.case.with_solver(&o).py()?;
         continuation(py, &case, from_rpm, to_rpm, harmonics, max_points, progress)
+    }
+
+    /// With `[contact] model = "backlash"`: every stable periodic orbit at `speed_rpm`
+    /// and the share of a `grid × grid` grid of initial states `(δ(0), dδ/dt(0))` (m,
+    /// m/s; `delta`, `velocity` as `(lo, hi)`, default: from beyond the back flank to ten
+    /// static deflections, and the rates of a six-static-deflection oscillation at mesh
+    /// frequency) whose motion settles on it: `gearhbm attractors`. Each start is
+    /// followed in time by the shooting reference for at most `max_cycles` mesh cycles,
+    /// looking for orbits of period 1 to `max_period` (at most 8); `harmonics` DTE
+    /// harmonics of each orbit's fundamental. The starts run in parallel with the GIL
+    /// released.
+    #[pyo3(signature = (speed_rpm, *, grid = 15, delta = None, velocity = None, max_period = 4, max_cycles = 4000, harmonics = 8))]
+    #[allow(clippy::too_many_arguments)]
+    fn attractors(
+        &self,
+        py: Python<'_>,
+        speed_rpm: f64,
+        grid: i64,
+        delta: Option<(f64, f64)>,
+        velocity: Option<(f64, f64)>,
+        max_period: i64,
+        max_cycles: i64,
+        harmonics: i64,
+    ) -> PyResult<PyAttractors> {
+        attractors(
+            py, &self.case, speed_rpm, grid, delta, velocity, max_period, max_cycles, harmonics,
+        )
     }
 
     /// The largest Floquet multiplier of the SDOF equation (docs/model.md §7) on the

@@ -50,6 +50,11 @@ impl PyContact {
             },
         )
     }
+
+    /// `"none"`, `"single-sided"` or `"double-sided"`.
+    pub fn impact(&self) -> &'static str {
+        self.impact
+    }
 }
 
 #[pymethods]

@@ -3,6 +3,7 @@
 //! library owns the model; this crate converts values and releases the GIL while it
 //! solves.
 
+mod attractors;
 mod branch;
 mod case;
 mod contact;
@@ -38,6 +39,8 @@ fn _gearhbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<modes::PyModes>()?;
     m.add_class::<modes::PyCriticalSpeeds>()?;
     m.add_class::<branch::PyBranch>()?;
+    m.add_class::<attractors::PyAttractors>()?;
+    m.add_class::<attractors::PyAttractor>()?;
     m.add_class::<stability_map::PyStabilityMap>()?;
     m.add_class::<stability_map::PyTongue>()?;
     m.add_function(wrap_pyfunction!(resolve_key, m)?)?;

@@ -9,6 +9,7 @@
 #![allow(rustdoc::broken_intra_doc_links)]
 
 pub mod args;
+pub mod attractors;
 pub mod continuation;
 pub mod error;
 pub mod figures;
@@ -76,6 +77,10 @@ enum Command {
     /// to another, through its folds, each point with its stability.
     #[command(after_help = EXIT_CODES)]
     Continue(continuation::ContinueArgs),
+    /// With [contact] model = "backlash": the stable periodic orbits at one speed and the
+    /// share of a grid of initial states each attracts (basins of attraction).
+    #[command(after_help = EXIT_CODES)]
+    Attractors(attractors::AttractorsArgs),
     /// The paper's figures for a case (SVG, PNG with --png), each with its data as CSV.
     #[command(after_help = EXIT_CODES)]
     Figures(figures::FiguresArgs),
@@ -94,5 +99,6 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::StabilityMap(a) => stability_map::run(a),
         Command::Figures(a) => figures::run(a),
         Command::Continue(a) => continuation::run(a),
+        Command::Attractors(a) => attractors::run(a),
     }
 }

@@ -9,6 +9,7 @@
 
 pub mod accuracy;
 pub mod backlash;
+pub mod basins;
 pub mod branch;
 pub mod contour;
 pub mod critical;

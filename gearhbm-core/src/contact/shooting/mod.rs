@@ -24,6 +24,9 @@
 //! Where `d > 0` on the whole orbit there is no event and the result is the linear
 //! shooting reference of [`crate::reference::SdofSystem`] to round-off.
 
+mod attractors;
+#[cfg(all(test, feature = "std"))]
+mod census_tests;
 mod continuation;
 mod orbit;
 mod settle;
@@ -31,6 +34,7 @@ mod system;
 #[cfg(test)]
 mod tests;
 
+pub use attractors::{Attractor, Census, CensusOptions, MAX_CENSUS_PERIOD, Outcome, StartGrid};
 pub use continuation::{
     ShootingBranch, ShootingContinuationOptions, ShootingPoint, SpecialPoint, SpecialPointKind,
 };

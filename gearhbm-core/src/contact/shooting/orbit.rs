@@ -6,7 +6,7 @@ use core::f64::consts::TAU;
 use nalgebra::DVector;
 
 use super::{BacklashReference, BacklashSystem};
-use crate::contact::ContactState;
+use crate::contact::{Backlash, ContactModel, ContactState, ContactSummary, Impact};
 use crate::error::{Error, Result};
 use crate::series::Series;
 use crate::solution::Stability;
@@ -74,6 +74,31 @@ pub struct ContactOrbit {
     pub iterations: usize,
     /// `‖x(ν) − x(0)‖∞ / ‖x(0)‖∞` of the returned orbit.
     pub residual: f64,
+}
+
+impl ContactOrbit {
+    /// The orbit's contact metrics under `law` (the law it was computed with), exact:
+    /// its switching instants were located as events. The impact class is
+    /// `double-sided` where it reaches the back flank, `single-sided` where it only
+    /// separates.
+    pub fn contact(&self, law: Backlash) -> ContactSummary {
+        let impact = if self.back_fraction > 0.0 {
+            Impact::DoubleSided
+        } else if self.separated_fraction > 0.0 {
+            Impact::SingleSided
+        } else {
+            Impact::None
+        };
+        ContactSummary {
+            model: ContactModel::Backlash(law),
+            min_deflection: self.min_deflection,
+            contact_loss: self.min_deflection < 0.0,
+            drive_fraction: self.drive_fraction,
+            separated_fraction: self.separated_fraction,
+            back_fraction: self.back_fraction,
+            impact,
+        }
+    }
 }
 
 /// The flow of the backlash model over `ν` mesh periods from a given state

@@ -1,0 +1,89 @@
+"""`Case.attractors` is `gearhbm attractors`: the same census (both call the library's
+`Case::attractors`; 1e-12 relative leaves room only for the decimal printing, as in
+test_cli_equality.py), the starts' verdicts the same as the basins CSV, and the refusals
+as CaseError naming the argument. The census itself is checked against the flow in the
+Rust suite (gearhbm-core, contact::shooting::census_tests)."""
+
+import csv
+import io
+
+import numpy as np
+import pytest
+
+import gearhbm
+from test_cli_equality import close
+
+RPM = 19000.0
+GRID = 4
+
+
+@pytest.fixture(scope="module")
+def backlash_path(cases_dir):
+    return cases_dir / "nasa-like-backlash.toml"
+
+
+@pytest.fixture(scope="module")
+def census(backlash_path):
+    return gearhbm.Case.from_toml(backlash_path).attractors(RPM, grid=GRID)
+
+
+def test_attractors_equal_the_command_line(cli, backlash_path, census, tmp_path):
+    basins = tmp_path / "starts.csv"
+    j = cli.json("attractors", backlash_path, "--speed-rpm", RPM, "--grid", GRID,
+                 "--basins", basins)
+    assert len(census) == len(j["attractors"]) >= 1
+    assert census.unsettled == j["unsettled"] and census.failed == j["failed"]
+    close(census.mesh_frequency_hz, j["mesh_frequency_hz"], "mesh frequency")
+    for a, o in zip(census.orbits, j["attractors"]):
+        assert a.period == o["period"] and a.starts == o["starts"]
+        assert a.stable is True and o["stable"] is True
+        close(a.share, o["share"], "share")
+        close(a.max_floquet_multiplier, o["max_floquet_multiplier"], "multiplier")
+        close(a.state[:, 0], [s["delta"] for s in o["state"]], "state delta")
+        close(a.state[:, 1], [s["velocity"] for s in o["state"]], "state velocity")
+        close(a.dte.amplitude, o["dte"]["amplitude"], "dte amplitude")
+        assert a.contact.impact == o["contact"]["impact"]
+        close(a.contact.separated_fraction, o["contact"]["separated_fraction"], "separated")
+    rows = list(csv.DictReader(io.StringIO(basins.read_text())))
+    assert len(rows) == GRID * GRID == census.starts.shape[0]
+    close(census.starts[:, 0], [float(r["delta0_m"]) for r in rows], "start delta")
+    close(census.starts[:, 1], [float(r["velocity0_m_s"]) for r in rows], "start rate")
+    want = [int(r["attractor"]) if r["attractor"] else -1 for r in rows]
+    np.testing.assert_array_equal(census.attractor, want)
+    counts = np.bincount(census.attractor[census.attractor >= 0], minlength=len(census))
+    np.testing.assert_array_equal(counts, [a.starts for a in census.orbits])
+
+
+def test_attractor_shapes_and_units(census):
+    s = GRID * GRID
+    assert census.starts.shape == (s, 2) and census.attractor.shape == (s,)
+    assert census.cycles.dtype == np.int64
+    assert ((census.cycles > 0) == (census.attractor >= 0)).all()
+    for a in census.orbits:
+        assert a.state.shape == (a.period, 2)
+        assert a.fundamental_hz == pytest.approx(census.mesh_frequency_hz / a.period)
+        assert a.max_floquet_multiplier < 1.0
+    assert "Attractors(" in repr(census) and "Attractor(" in repr(census.orbits[0])
+
+
+def test_attractor_refusals(backlash_path, cases_dir):
+    case = gearhbm.Case.from_toml(backlash_path)
+    for kwargs, key in [
+        ({"grid": 1}, "grid"),
+        ({"max_period": 0}, "max_period"),
+        ({"max_period": 9}, "max_period"),
+        ({"max_cycles": 0}, "max_cycles"),
+        ({"harmonics": 0}, "harmonics"),
+        ({"delta": (2e-5, 1e-5)}, "delta"),
+        ({"velocity": (float("nan"), 1.0)}, "velocity"),
+    ]:
+        with pytest.raises(gearhbm.CaseError) as info:
+            case.attractors(RPM, **kwargs)
+        assert info.value.key == key, (kwargs, str(info.value))
+    with pytest.raises(gearhbm.CaseError) as info:
+        case.attractors(-5.0)
+    assert info.value.key == "speed_rpm"
+    linear = gearhbm.Case.from_toml(cases_dir / "nasa-like.toml")
+    with pytest.raises(gearhbm.CaseError) as info:
+        linear.attractors(RPM)
+    assert info.value.key == "contact.model"
