@@ -146,7 +146,10 @@ pub fn attractors(
     };
     let census = py.detach(|| case.attractors(speed_rpm, &opts)).py()?;
     let ContactModel::Backlash(law) = *case.contact() else {
-        return Err(argument("contact.model", "attractors needs the backlash model"));
+        return Err(argument(
+            "contact.model",
+            "attractors needs the backlash model",
+        ));
     };
     let mesh = mesh_hz(case.input().pair.pinion_teeth, speed_rpm);
     PyAttractors::new(py, &census, mesh, law)
