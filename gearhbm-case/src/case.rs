@@ -14,6 +14,7 @@ use gearhbm_core::stiffness::StiffnessInput;
 use crate::build::build;
 use crate::error::{CaseError, Result};
 use crate::file::CaseFile;
+use crate::key_position::key_position;
 use crate::keys;
 use crate::numbers::array;
 use crate::solver_section::{SolverOverrides, SolverSection};
@@ -36,6 +37,15 @@ pub struct Case {
     options: SolverOptions,
     contact: ContactModel,
     mesh_geometry: Option<(MeshStiffness, StaticMesh)>,
+}
+
+/// The key an error names, as a case-file key: a table name (`mesh.stiffness`) or a key
+/// in one (`mesh.stiffness.kk`).
+fn source_key(e: &gearhbm_core::error::Error) -> Option<&str> {
+    match e {
+        gearhbm_core::error::Error::Invalid { key, .. } => Some(key.as_str()),
+        _ => None,
+    }
 }
 
 impl Case {
@@ -63,7 +73,21 @@ impl Case {
         // typed from the text, for messages with the line and column of the bad key
         let file: CaseFile = toml::from_str(text).map_err(syntax)?;
         let table: toml::Table = toml::from_str(text).map_err(syntax)?;
-        Self::from_parts(file, table, origin, base)
+        Self::from_parts(file, table, origin, base).map_err(|e| match e {
+            CaseError::Model {
+                origin,
+                source: source @ gearhbm_core::error::Error::Invalid { .. },
+            } => match source_key(&source).and_then(|k| key_position(text, k)) {
+                Some((line, column)) => CaseError::InFile {
+                    origin,
+                    line,
+                    column,
+                    source,
+                },
+                None => CaseError::Model { origin, source },
+            },
+            other => other,
+        })
     }
 
     /// A case from a TOML table (the structure of the case file).

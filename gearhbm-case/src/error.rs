@@ -31,6 +31,19 @@ pub enum CaseError {
         /// The model's error (names the key).
         source: gearhbm_core::error::Error,
     },
+    /// A value of a case file breaks a rule: [`CaseError::Model`] with the line and
+    /// column (1-based, in characters) where the key it names is written.
+    #[error("{origin}: line {line}, column {column}: {source}")]
+    InFile {
+        /// The file.
+        origin: String,
+        /// Line of the key.
+        line: usize,
+        /// Column of the key.
+        column: usize,
+        /// The model's error (names the key).
+        source: gearhbm_core::error::Error,
+    },
     /// A solve or sweep failed at one speed.
     #[error("at {rpm} rpm: {source}")]
     Solve {
@@ -49,6 +62,10 @@ impl CaseError {
     pub fn key(&self) -> Option<&str> {
         match self {
             CaseError::Model {
+                source: gearhbm_core::error::Error::Invalid { key, .. },
+                ..
+            }
+            | CaseError::InFile {
                 source: gearhbm_core::error::Error::Invalid { key, .. },
                 ..
             }

@@ -37,6 +37,7 @@ mod engine;
 mod error;
 mod file;
 mod geometry_keys;
+mod key_position;
 mod keys;
 mod numbers;
 mod responders;

@@ -55,6 +55,45 @@ fn with_refusals_name_the_key() {
     assert!(e.to_string().contains("no_such_key"), "{e}");
 }
 
+/// A refused value of a case file is named with the line and column of its key: an
+/// unknown key of `[mesh.stiffness]` (checked after parsing, as it depends on the kind),
+/// a value out of range; `key()` still names the key. A rule about a key that the text
+/// does not write has no position to give.
+#[test]
+fn refusals_of_a_case_file_give_the_line_of_the_key() {
+    let text = include_str!("../../examples/cases/nasa-like.toml");
+    let at = |needle: &str| {
+        let i = text.find(needle).unwrap();
+        let line = text[..i].matches('\n').count() + 1;
+        (i, line)
+    };
+    let (i, line) = at("k = [");
+    let bad = format!("{}kk = 3\n{}", &text[..i], &text[i..]);
+    let e = Case::parse(&bad, "case.toml", std::path::Path::new(".")).unwrap_err();
+    assert_eq!(e.key(), Some("mesh.stiffness.kk"));
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "case.toml: line {line}, column 1: mesh.stiffness.kk: unknown key for kind = \"profile\""
+        )
+    );
+    let (i, line) = at("damping_ratio = 0.05");
+    let bad = format!("{}  damping_ratio = -0.05{}", &text[..i], &text[i + 20..]);
+    let e = Case::parse(&bad, "case.toml", std::path::Path::new(".")).unwrap_err();
+    assert!(
+        matches!(e, CaseError::InFile { line: l, column: 3, .. } if l == line),
+        "{e}"
+    );
+    assert_eq!(e.key(), Some("mesh.damping_ratio"));
+    // method "time" refuses the default order, a key this text does not write
+    let (i, _) = at("order = \"auto\"");
+    let end = i + text[i..].find('\n').unwrap();
+    let bad = format!("{}{}", &text[..i], &text[end..]).replace("\"galerkin\"", "\"time\"");
+    let e = Case::parse(&bad, "case.toml", std::path::Path::new(".")).unwrap_err();
+    assert_eq!(e.key(), Some("solver.order"));
+    assert!(matches!(e, CaseError::Model { .. }), "{e}");
+}
+
 /// A case built in code from the loaded input is the same case.
 #[test]
 fn from_input_builds_the_same_case() {
