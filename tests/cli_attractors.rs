@@ -204,3 +204,70 @@ fn attractors_refusals_write_nothing() {
     let out = run(&backlash, &["attractors", "--speed-rpm", "-5"]);
     assert_refused("speed", &out, "--speed-rpm");
 }
+
+/// `continue --from-attractor K` follows the branch of attractor K of the census at
+/// `--from` (with `--grid` as `attractors --grid`): the period-2 orbit with back-flank
+/// impacts at 19,000 rpm gives a period-2 branch whose first point is that attractor and
+/// which turns back at a fold between 16,000 and 17,000 rpm (16,377.9 rpm:
+/// docs/contact.md); an attractor that does not exist, or a --subharmonic that is not its
+/// period, is refused with nothing written.
+#[test]
+fn continue_from_an_attractor() {
+    let case = PathBuf::from(BACKLASH);
+    let census: serde_json::Value = serde_json::from_str(&ok(&run(
+        &case,
+        &[
+            "attractors",
+            "--speed-rpm",
+            "19000",
+            "--grid",
+            "4",
+            "--format",
+            "json",
+        ],
+    )))
+    .unwrap();
+    let attractors = census["attractors"].as_array().unwrap();
+    let k = attractors
+        .iter()
+        .position(|a| a["period"] == 2 && a["contact"]["impact"] == "double-sided")
+        .expect("the double-sided period-2 orbit attracts some of the 16 starts");
+    let k = k.to_string();
+    let base = [
+        "continue", "--from", "19000", "--to", "16000", "--grid", "4", "--quiet",
+    ];
+    let mut args = base.to_vec();
+    args.extend([
+        "--from-attractor",
+        &k,
+        "--max-points",
+        "30",
+        "--format",
+        "json",
+    ]);
+    let b: serde_json::Value = serde_json::from_str(&ok(&run(&case, &args))).unwrap();
+    assert_eq!(b["subharmonic"], 2);
+    let first = &b["points"][0];
+    assert_eq!(first["speed_rpm"], 19000.0);
+    assert_eq!(first["stable"], true);
+    let fold = b["folds_rpm"][0].as_f64().unwrap();
+    assert!(fold > 16_000.0 && fold < 17_000.0, "{fold}");
+
+    let count = attractors.len().to_string();
+    for (name, extra, needle) in [
+        (
+            "no such attractor",
+            vec!["--from-attractor", count.as_str()],
+            "--from-attractor",
+        ),
+        (
+            "wrong period",
+            vec!["--from-attractor", &k, "--subharmonic", "1"],
+            "--subharmonic",
+        ),
+    ] {
+        let mut args = base.to_vec();
+        args.extend(extra);
+        assert_refused(name, &run(&case, &args), needle);
+    }
+}

@@ -9,7 +9,9 @@ use gearhbm_core::contact::branch::{
     OrbitStability, SpeedBranch, SpeedBranchOptions, continue_speed_auto, continue_speed_lifted,
 };
 use gearhbm_core::contact::harmonic_balance::BacklashHbm;
-use gearhbm_core::contact::shooting::{OrbitGuess, ShootingContinuationOptions, SpecialPointKind};
+use gearhbm_core::contact::shooting::{
+    ContactOrbit, OrbitGuess, ShootingContinuationOptions, SpecialPointKind,
+};
 use gearhbm_core::error::Error;
 use gearhbm_core::hbm::{Method, Order};
 use gearhbm_core::series::Series;
@@ -108,6 +110,33 @@ impl Case {
         max_points: usize,
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<Branch> {
+        self.continue_branch_inner(from_rpm, to_rpm, max_points, None, progress)
+    }
+
+    /// [`Case::continue_branch_with`] from a given orbit at `from_rpm` instead of the one
+    /// reached from the linear solution: e.g. an attractor of [`Case::attractors`] there,
+    /// a period-2 orbit or the second of two stable orbits. The branch has the orbit's
+    /// period `ν` ([`ContactOrbit::subharmonic`], whatever `[solver] subharmonic` says);
+    /// the harmonic balance starts Newton from the orbit's harmonics, the shooting
+    /// continuation from its state.
+    pub fn continue_branch_from(
+        &self,
+        start: &ContactOrbit,
+        to_rpm: f64,
+        max_points: usize,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<Branch> {
+        self.continue_branch_inner(start.speed_rpm, to_rpm, max_points, Some(start), progress)
+    }
+
+    fn continue_branch_inner(
+        &self,
+        from_rpm: f64,
+        to_rpm: f64,
+        max_points: usize,
+        start: Option<&ContactOrbit>,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<Branch> {
         let model_err = |source| CaseError::Model {
             origin: self.origin().to_string(),
             source,
@@ -138,7 +167,7 @@ impl Case {
             source,
         };
         let o = self.options();
-        let nu = o.subharmonic;
+        let nu = start.map_or(o.subharmonic, |s| s.subharmonic);
         let fraction = |rpm: f64| ((rpm - from_rpm) / (to_rpm - from_rpm)).clamp(0.0, 1.0);
         match o.method {
             Method::Galerkin => {
@@ -198,8 +227,12 @@ impl Case {
                 // where neither Newton from the linear solution nor the homotopy reaches an
                 // orbit at the start speed (inside the range a resonance leans over), the
                 // single-speed solver's transient start gives the orbit to continue from
-                let (branch, estimate) = match run(None) {
-                    Err(e @ Error::Convergence { .. }) => {
+                let first = match start {
+                    Some(s) => run(Some(&s.dte)),
+                    None => run(None),
+                };
+                let (branch, estimate) = match first {
+                    Err(e @ Error::Convergence { .. }) if start.is_none() => {
                         let Ok((start, _)) = self.engine()?.solve(from_rpm, false) else {
                             return Err(err(e));
                         };
@@ -229,8 +262,12 @@ impl Case {
                 };
                 // as for the harmonic balance: where Newton from the linear state fails at
                 // the start, the orbit the motion settles on
-                let b = match run(&OrbitGuess::Linear) {
-                    Err(e @ Error::Time(_) | e @ Error::Convergence { .. }) => {
+                let first = match start {
+                    Some(s) => run(&OrbitGuess::State(s.x0)),
+                    None => run(&OrbitGuess::Linear),
+                };
+                let b = match first {
+                    Err(e @ Error::Time(_) | e @ Error::Convergence { .. }) if start.is_none() => {
                         let Ok(orbit) = reference_orbit(&r, from_rpm, nu) else {
                             return Err(err(e));
                         };

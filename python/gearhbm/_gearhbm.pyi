@@ -503,6 +503,7 @@ class Case:
         harmonics: int = 8,
         max_points: int = 2000,
         progress: Callable[[float], object] | None = None,
+        start: Attractor | None = None,
         **solver: Unpack[_Solver],
     ) -> Branch:
         """The branch of the backlash model from the solution at `from_rpm` (rpm) until
@@ -510,7 +511,9 @@ class Case:
         continue`). Method "galerkin" (default) or "time" (needs `order`). At most
         `max_points` points (`Branch.end` is "point_limit" when it stops there). `progress`
         gets the fraction of the way after every point; an exception it raises (or
-        Ctrl-C) stops the continuation. Releases the GIL while solving."""
+        Ctrl-C) stops the continuation. `start`, an attractor of `attractors(from_rpm)`,
+        starts the branch from that orbit, with its period. Releases the GIL while
+        solving."""
     def attractors(
         self,
         speed_rpm: float,

@@ -4,6 +4,7 @@
 
 use gearhbm_case::{AttractorOptions, Case, Census, CensusOptions, Outcome};
 use gearhbm_core::contact::ContactModel;
+use gearhbm_core::contact::shooting::ContactOrbit;
 use numpy::PyArray1;
 use numpy::PyArray2;
 use numpy::ndarray::Array2;
@@ -46,6 +47,14 @@ pub struct PyAttractor {
     /// The orbit's contact state (exact: its switches were located as events).
     #[pyo3(get)]
     contact: Py<PyContact>,
+    orbit: ContactOrbit,
+}
+
+impl PyAttractor {
+    /// The shooting orbit, for a continuation from it.
+    pub fn orbit(&self) -> &ContactOrbit {
+        &self.orbit
+    }
 }
 
 #[pymethods]
@@ -205,6 +214,7 @@ impl PyAttractors {
                         state: pairs(state)?,
                         dte: PySeries::new(py, o.dte.clone())?,
                         contact: PyContact::new(py, &o.contact(law))?,
+                        orbit: o.clone(),
                     },
                 )
             })

@@ -3,6 +3,7 @@
 //! `Case::continue_branch`), as the command line's `gearhbm continue` prints it.
 
 use gearhbm_case::{Branch, BranchPoint, Case, CaseError};
+use gearhbm_core::contact::shooting::ContactOrbit;
 use gearhbm_core::error::Error;
 use numpy::ndarray::Array2;
 use numpy::{Complex64, IntoPyArray, PyArray1, PyArray2};
@@ -159,23 +160,37 @@ fn masked<'py, T: numpy::Element>(
         .unbind())
 }
 
+/// Where a continuation runs: from `from_rpm` (from the orbit `start` there, if given)
+/// until the speed reaches `to_rpm`, at most `max_points` points.
+#[derive(Clone, Copy)]
+pub struct Range<'a> {
+    pub from_rpm: f64,
+    pub to_rpm: f64,
+    pub max_points: usize,
+    pub start: Option<&'a ContactOrbit>,
+}
+
 /// Runs the continuation with the GIL released; between points it takes the GIL back to
 /// let Ctrl-C (and a `progress` callable that raises) stop it.
 pub fn continuation(
     py: Python<'_>,
     case: &Case,
-    from_rpm: f64,
-    to_rpm: f64,
+    range: &Range<'_>,
     harmonics: usize,
-    max_points: usize,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyBranch> {
+    let Range {
+        from_rpm,
+        to_rpm,
+        max_points,
+        start,
+    } = *range;
     if harmonics == 0 {
         return Err(argument("harmonics", "must be at least 1"));
     }
     let mut stop: Option<PyErr> = None;
     let branch = py.detach(|| {
-        case.continue_branch_with(from_rpm, to_rpm, max_points, &mut |f| {
+        let mut step = |f: f64| {
             Python::attach(|py| {
                 let r = py.check_signals().and_then(|()| match &progress {
                     Some(p) => p.call1(py, (f,)).map(drop),
@@ -189,7 +204,11 @@ pub fn continuation(
                     }
                 }
             })
-        })
+        };
+        match start {
+            Some(s) => case.continue_branch_from(s, to_rpm, max_points, &mut step),
+            None => case.continue_branch_with(from_rpm, to_rpm, max_points, &mut step),
+        }
     });
     if let Some(e) = stop {
         return Err(e);

@@ -9,8 +9,8 @@ use gearhbm_core::hbm::Order;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 
-use crate::attractors::{PyAttractors, attractors};
-use crate::branch::{PyBranch, continuation};
+use crate::attractors::{PyAttractor, PyAttractors, attractors};
+use crate::branch::{PyBranch, Range, continuation};
 use crate::error::{OrRaise, case_error, from_case};
 use crate::modes::{PyCriticalSpeeds, PyModes};
 use crate::response::PyResponse;
@@ -227,10 +227,12 @@ impl PyCase {
     /// the branch ended (`"point_limit"` at it). `progress`, if given, is called with the fraction (0..1) of the
     /// way from `from_rpm` to `to_rpm` after every point; an exception it raises (or
     /// Ctrl-C) stops the continuation and propagates. The GIL is released between
-    /// those calls.
+    /// those calls. `start`, an `Attractor` of `attractors(from_rpm)`, starts the
+    /// branch from that orbit instead (with its period; `gearhbm continue
+    /// --from-attractor`).
     // the default written out (a constant would show as `...` in the signature the stubs
     // are checked against); the assertion below keeps it the library's
-    #[pyo3(signature = (from_rpm, to_rpm, *, harmonics = 8, max_points = 2000, progress = None, **solver))]
+    #[pyo3(signature = (from_rpm, to_rpm, *, harmonics = 8, max_points = 2000, progress = None, start = None, **solver))]
     #[allow(clippy::too_many_arguments)]
     fn continuation(
         &self,
@@ -240,6 +242,7 @@ impl PyCase {
         harmonics: i64,
         max_points: i64,
         progress: Option<Py<PyAny>>,
+        start: Option<Py<PyAttractor>>,
         solver: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<PyBranch> {
         let o = overrides(solver)?;
@@ -249,7 +252,25 @@ impl PyCase {
             crate::error::argument("max_points", "a branch needs at least 2 points")
         })?;
         let case = self.case.with_solver(&o).py()?;
-        continuation(py, &case, from_rpm, to_rpm, harmonics, max_points, progress)
+        let start = start.map(|a| a.get().orbit().clone());
+        if let Some(s) = &start
+            && s.speed_rpm != from_rpm
+        {
+            return Err(crate::error::argument(
+                "start",
+                format!(
+                    "is an attractor at {} rpm, not at from_rpm = {from_rpm}",
+                    s.speed_rpm
+                ),
+            ));
+        }
+        let range = Range {
+            from_rpm,
+            to_rpm,
+            max_points,
+            start: start.as_ref(),
+        };
+        continuation(py, &case, &range, harmonics, progress)
     }
 
     /// With `[contact] model = "backlash"`: every stable periodic orbit at `speed_rpm`

@@ -87,3 +87,20 @@ def test_attractor_refusals(backlash_path, cases_dir):
     with pytest.raises(gearhbm.CaseError) as info:
         linear.attractors(RPM)
     assert info.value.key == "contact.model"
+
+
+def test_continuation_from_an_attractor_equals_the_command_line(cli, backlash_path, census):
+    """`continuation(start=attractor)` is `continue --from-attractor K` on the same grid."""
+    k = next(i for i, a in enumerate(census.orbits)
+             if a.period == 2 and a.contact.impact == "double-sided")
+    case = gearhbm.Case.from_toml(backlash_path)
+    b = case.continuation(RPM, 16000.0, start=census.orbits[k], max_points=30)
+    j = cli.json("continue", backlash_path, "--from", RPM, "--to", 16000, "--grid", GRID,
+                 "--from-attractor", k, "--max-points", 30, "--quiet")
+    assert b.subharmonic == j["subharmonic"] == 2
+    assert len(b) == len(j["points"])
+    close(b.speed_rpm, [p["speed_rpm"] for p in j["points"]], "speeds")
+    close(b.folds_rpm, j["folds_rpm"], "folds")
+    with pytest.raises(gearhbm.CaseError) as info:
+        case.continuation(RPM + 1.0, 16000.0, start=census.orbits[k])
+    assert info.value.key == "start"

@@ -5,7 +5,10 @@
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
-use gearhbm_case::{Branch, BranchPoint, Case, DEFAULT_MAX_POINTS, Outputs, SweepOptions};
+use gearhbm_case::{
+    AttractorOptions, Branch, BranchPoint, Case, DEFAULT_MAX_POINTS, Outputs, SweepOptions,
+};
+use gearhbm_core::contact::shooting::ContactOrbit;
 use serde_json::{Value, json};
 
 use super::args::{DEFAULT_HARMONICS, SolverArgs, csv_harmonics};
@@ -56,6 +59,20 @@ pub struct ContinueArgs {
     /// --to is written as it is, with a warning on stderr.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POINTS as i64, allow_negative_numbers = true)]
     pub max_points: i64,
+    /// Start from attractor K of `gearhbm attractors CASE --speed-rpm R1` (its default
+    /// grid) instead of the orbit reached from the linear solution: a period-2 orbit, or
+    /// the second of two stable orbits. The branch has that orbit's period.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub from_attractor: Option<i64>,
+    /// The census grid of --from-attractor, G × G starts (as `attractors --grid`).
+    #[arg(
+        long,
+        value_name = "G",
+        default_value_t = 15,
+        allow_negative_numbers = true,
+        requires = "from_attractor"
+    )]
+    pub grid: i64,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
@@ -87,10 +104,17 @@ pub fn run(a: &ContinueArgs) -> Result<String> {
     };
     let pb = progress(1000, "of the speed range", a.quiet);
     pb.set_message("continuation");
-    let branch = case.continue_branch_with(a.from, a.to, max_points, &mut |f| {
+    let mut step = |f: f64| {
         pb.set_position((1000.0 * f) as u64);
         true
-    })?;
+    };
+    let branch = match a.from_attractor {
+        None => case.continue_branch_with(a.from, a.to, max_points, &mut step)?,
+        Some(k) => {
+            let start = attractor(&case, a, k)?;
+            case.continue_branch_from(&start, a.to, max_points, &mut step)?
+        }
+    };
     pb.finish_and_clear();
     if let Some(w) = branch.end.warning(a.to, branch.points.len()) {
         eprintln!("warning: {w}");
@@ -118,6 +142,45 @@ pub fn run(a: &ContinueArgs) -> Result<String> {
     let mut out = TextOut::new(a.output.as_deref())?;
     out.push(&text)?;
     out.finish()
+}
+
+/// Attractor `k` of the default census at `--from`, checked against `--subharmonic`.
+fn attractor(case: &Case, a: &ContinueArgs, k: i64) -> Result<ContactOrbit> {
+    let points = usize::try_from(a.grid)
+        .ok()
+        .filter(|g| (2..=1000).contains(g))
+        .ok_or_else(|| CliError::flag("--grid", format!("must be 2 to 1000, got {}", a.grid)))?;
+    let opts = AttractorOptions {
+        points,
+        ..AttractorOptions::default()
+    };
+    let census = case.attractors(a.from, &opts)?;
+    let n = census.attractors.len();
+    let Some(found) = usize::try_from(k)
+        .ok()
+        .and_then(|i| census.attractors.get(i))
+    else {
+        return Err(CliError::flag(
+            "--from-attractor",
+            format!(
+                "{k} is not an attractor at {} rpm: there are {n}, numbered from 0 (gearhbm attractors CASE --speed-rpm {} --grid {points} lists them)",
+                a.from, a.from
+            ),
+        ));
+    };
+    let orbit = found.orbit.clone();
+    if let Some(nu) = a.solver.subharmonic
+        && usize::try_from(nu).ok() != Some(orbit.subharmonic)
+    {
+        return Err(CliError::flag(
+            "--subharmonic",
+            format!(
+                "{nu} differs from the period of attractor {k}, {} mesh cycles (leave it out: the branch takes the attractor's)",
+                orbit.subharmonic
+            ),
+        ));
+    }
+    Ok(orbit)
 }
 
 fn stable(p: &BranchPoint) -> String {
