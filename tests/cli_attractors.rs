@@ -82,7 +82,7 @@ fn attractors_json_csv_text_and_plot_agree() {
     let mut lines = rows.lines();
     assert_eq!(
         lines.next(),
-        Some("delta0_m,velocity0_m_s,attractor,cycles")
+        Some("delta0_m,velocity0_m_s,attractor,cycles,outcome")
     );
     let mut counts = vec![0u64; attractors.len()];
     let mut n = 0;
@@ -201,6 +201,46 @@ fn attractors_refusals_write_nothing() {
         assert_refused(name, &out, needle);
     }
     assert!(!plot.exists() && !basins_clash.exists());
+    // the same file named twice, and a file that cannot be written: nothing is left
+    let same = scratch("same.txt");
+    let out = run(
+        &backlash,
+        &[
+            "attractors",
+            "--speed-rpm",
+            "19000",
+            "--grid",
+            "2",
+            "--output",
+            same.to_str().unwrap(),
+            "--basins",
+            same.to_str().unwrap(),
+        ],
+    );
+    assert_refused("one file twice", &out, "--basins");
+    assert!(!same.exists());
+    let basins = scratch("written_first.csv");
+    let nowhere = scratch("no/such/dir/p.svg");
+    let out = run(
+        &backlash,
+        &[
+            "attractors",
+            "--speed-rpm",
+            "19000",
+            "--grid",
+            "2",
+            "--basins",
+            basins.to_str().unwrap(),
+            "--plot",
+            nowhere.to_str().unwrap(),
+        ],
+    );
+    assert!(!out.status.success());
+    assert!(
+        !basins.exists(),
+        "a failed command left {}",
+        basins.display()
+    );
     let out = run(&backlash, &["attractors", "--speed-rpm", "-5"]);
     assert_refused("speed", &out, "--speed-rpm");
 }

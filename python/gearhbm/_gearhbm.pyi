@@ -332,12 +332,14 @@ class Attractors:
     """`(S,)`: index into `orbits` of each start's attractor, −1 where none."""
     cycles: _IntArray
     """`(S,)`: mesh cycles until the orbit was accepted, −1 where none."""
+    outcome: list[Literal["settled", "unsettled", "failed"]]
+    """Per start: settled on an orbit, reached none, or the integration stopped."""
     unsettled: int
     """Starts that reached no stable orbit of period up to `max_period`."""
     failed: int
     """Starts whose integration stopped."""
     orbits: list[Attractor]
-    """By period, then by the share of the period in contact (most first)."""
+    """By period, then by the share of the period on the drive flank (most first)."""
     def __len__(self) -> int: ...
 
 @final

@@ -92,6 +92,10 @@ pub struct PyAttractors {
     /// −1 where it settled on none.
     #[pyo3(get)]
     cycles: Py<PyArray1<i64>>,
+    /// Where each start went: `"settled"`, `"unsettled"` (no stable orbit of period up
+    /// to `max_period` within `max_cycles`) or `"failed"` (the integration stopped).
+    #[pyo3(get)]
+    outcome: Vec<&'static str>,
     /// Starts that reached no stable orbit of period up to `max_period` within
     /// `max_cycles`.
     #[pyo3(get)]
@@ -99,8 +103,8 @@ pub struct PyAttractors {
     /// Starts whose integration stopped.
     #[pyo3(get)]
     failed: usize,
-    /// The attractors, by period, then by the share of the period in contact (most
-    /// first).
+    /// The attractors, by period, then by the share of the period on the drive flank
+    /// (most first).
     #[pyo3(get)]
     orbits: Vec<Py<PyAttractor>>,
 }
@@ -225,6 +229,15 @@ impl PyAttractors {
             starts: pairs(c.starts.clone())?,
             attractor: PyArray1::from_vec(py, attractor).unbind(),
             cycles: PyArray1::from_vec(py, cycles).unbind(),
+            outcome: c
+                .outcomes
+                .iter()
+                .map(|o| match o {
+                    Outcome::Settled { .. } => "settled",
+                    Outcome::Unsettled => "unsettled",
+                    Outcome::Failed(_) => "failed",
+                })
+                .collect(),
             unsettled: c.unsettled(),
             failed: c.failed(),
             orbits,

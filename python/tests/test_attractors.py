@@ -50,6 +50,7 @@ def test_attractors_equal_the_command_line(cli, backlash_path, census, tmp_path)
     close(census.starts[:, 1], [float(r["velocity0_m_s"]) for r in rows], "start rate")
     want = [int(r["attractor"]) if r["attractor"] else -1 for r in rows]
     np.testing.assert_array_equal(census.attractor, want)
+    assert census.outcome == [r["outcome"] for r in rows]
     counts = np.bincount(census.attractor[census.attractor >= 0], minlength=len(census))
     np.testing.assert_array_equal(counts, [a.starts for a in census.orbits])
 

@@ -2,17 +2,17 @@
 //! model at one speed and the share of a grid of initial states each one attracts
 //! (docs/contact.md).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use gearhbm_case::{AttractorOptions, Case, CensusOptions, Outcome};
-use gearhbm_core::contact::ContactModel;
 use gearhbm_core::contact::shooting::{Census, MAX_CENSUS_PERIOD, MAX_SETTLE_CYCLES};
+use gearhbm_core::contact::{Backlash, ContactModel, Impact};
 use serde_json::{Value, json};
 
 use super::args::{DEFAULT_HARMONICS, check_harmonics};
 use super::error::{CliError, Result};
-use super::output::{TextOut, write_files};
+use super::output::{TextOut, distinct_outputs, write_files};
 use crate::plot;
 use crate::report::{contact_json, mesh_hz, number, series_json};
 
@@ -112,7 +112,15 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
     check_harmonics(a.harmonics)?;
     let points = count("--grid", a.grid, 2, 1000)?;
     let max_period = count("--max-period", a.max_period, 1, MAX_CENSUS_PERIOD)?;
-    let max_cycles = count("--max-cycles", a.max_cycles, 1, usize::MAX)?;
+    let max_cycles = usize::try_from(a.max_cycles)
+        .ok()
+        .filter(|&n| n >= 1)
+        .ok_or_else(|| {
+            CliError::flag(
+                "--max-cycles",
+                format!("must be at least 1, got {}", a.max_cycles),
+            )
+        })?;
     for (flag, r) in [("--delta", a.delta), ("--velocity", a.velocity)] {
         if let Some([lo, hi]) = r
             && !(lo.is_finite() && hi.is_finite() && lo < hi)
@@ -127,17 +135,18 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
         Some(p) => super::sweep::plot_csv_path(Some(p), a.output.as_deref())?,
         None => None,
     };
-    if let (Some(b), Some(csv)) = (&a.basins, &plot_csv)
-        && b == csv
-    {
-        return Err(CliError::flag(
-            "--basins",
-            format!(
-                "{} is also the CSV of --plot; give the basins another file",
-                b.display()
-            ),
-        ));
+    let mut outputs: Vec<(&'static str, &Path)> = Vec::new();
+    if let Some(o) = &a.output {
+        outputs.push(("--output", o));
     }
+    if let (Some(p), Some(csv)) = (&a.plot, &plot_csv) {
+        outputs.push(("--plot", p));
+        outputs.push(("--plot (its CSV)", csv));
+    }
+    if let Some(b) = &a.basins {
+        outputs.push(("--basins", b));
+    }
+    distinct_outputs(&outputs)?;
     let opts = AttractorOptions {
         points,
         delta: a.delta,
@@ -156,7 +165,7 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
     };
     let zp = case.input().pair.pinion_teeth;
     let body = match a.format {
-        AttractorsFormat::Text => text(&census, zp, &opts),
+        AttractorsFormat::Text => text(&census, zp, &opts, law),
         AttractorsFormat::Json => format!(
             "{}\n",
             serde_json::to_string_pretty(&census_json(&census, zp, &opts, law))?
@@ -173,7 +182,7 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
             .ok_or_else(|| {
                 CliError::flag("--plot", format!("{}: not a file name", path.display()))
             })?;
-        let fig = plot::basins::figure_of(&stem, &plot::case_name(&a.case), &census)?;
+        let fig = plot::basins::figure_of(&stem, &plot::case_name(&a.case), &census, law)?;
         files.push((path.clone(), plot::image_at(path, &fig.svg)?));
         files.push((csv, fig.csv.into_bytes()));
     }
@@ -183,15 +192,14 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
     out.finish()
 }
 
-/// `period ν`, `keeps contact`, `single-sided`, `double-sided`: one attractor in words.
-pub fn kind(census: &Census, i: usize) -> String {
+/// `period ν, keeps contact`, `… single-sided impacts`, `… double-sided impacts`: one
+/// attractor in words.
+pub fn kind(census: &Census, i: usize, law: Backlash) -> String {
     let o = &census.attractors[i].orbit;
-    let impact = if o.back_fraction > 0.0 {
-        "double-sided impacts"
-    } else if o.separated_fraction > 0.0 {
-        "single-sided impacts"
-    } else {
-        "keeps contact"
+    let impact = match o.contact(law).impact {
+        Impact::None => "keeps contact",
+        Impact::SingleSided => "single-sided impacts",
+        Impact::DoubleSided => "double-sided impacts",
     };
     format!("period {}, {impact}", o.subharmonic)
 }
@@ -200,7 +208,7 @@ fn share(census: &Census, starts: usize) -> f64 {
     starts as f64 / census.starts.len() as f64
 }
 
-fn text(census: &Census, zp: u32, opts: &AttractorOptions) -> String {
+fn text(census: &Census, zp: u32, opts: &AttractorOptions, law: Backlash) -> String {
     let n = census.starts.len();
     let (d, v) = grid_ranges(census);
     let mut s = format!(
@@ -241,7 +249,7 @@ fn text(census: &Census, zp: u32, opts: &AttractorOptions) -> String {
         s.push_str(&format!(
             "{:>3}  {:<30} {:>7.4} {:>9.4} {:>9.4} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}  {} ({:.1} %)\n",
             i,
-            kind(census, i),
+            kind(census, i, law),
             o.stability.max_multiplier,
             o.separated_fraction,
             o.back_fraction,
@@ -270,6 +278,15 @@ fn text(census: &Census, zp: u32, opts: &AttractorOptions) -> String {
         s.push_str("several stable orbits coexist: which one the gears run on depends on where the motion started (solve reports one of them)\n");
     }
     s
+}
+
+/// `settled`, `unsettled` or `failed`.
+pub fn outcome_name(o: &Outcome) -> &'static str {
+    match o {
+        Outcome::Settled { .. } => "settled",
+        Outcome::Unsettled => "unsettled",
+        Outcome::Failed(_) => "failed",
+    }
 }
 
 fn first_failure(census: &Census) -> Option<String> {
@@ -324,16 +341,28 @@ pub fn census_json(
     })
 }
 
-/// `delta0_m, velocity0_m_s, attractor, cycles`, one row per start.
+/// `delta0_m, velocity0_m_s, attractor, cycles, outcome`, one row per start.
 pub fn basins_csv(census: &Census) -> Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(["delta0_m", "velocity0_m_s", "attractor", "cycles"])?;
+    w.write_record([
+        "delta0_m",
+        "velocity0_m_s",
+        "attractor",
+        "cycles",
+        "outcome",
+    ])?;
     for (s, o) in census.starts.iter().zip(&census.outcomes) {
         let (attractor, cycles) = match o {
             Outcome::Settled { attractor, cycles } => (attractor.to_string(), cycles.to_string()),
             Outcome::Unsettled | Outcome::Failed(_) => (String::new(), String::new()),
         };
-        w.write_record([number(s[0]), number(s[1]), attractor, cycles])?;
+        w.write_record([
+            number(s[0]),
+            number(s[1]),
+            attractor,
+            cycles,
+            outcome_name(o).to_string(),
+        ])?;
     }
     let bytes = w.into_inner().map_err(|e| CliError::Plot(e.to_string()))?;
     String::from_utf8(bytes).map_err(|e| CliError::Plot(e.to_string()))

@@ -36,9 +36,7 @@ impl TextOut {
         let target = match output {
             None => Target::Stdout(String::new()),
             Some(path) => {
-                let mut name = path.file_name().unwrap_or_default().to_os_string();
-                name.push(format!(".partial-{}", std::process::id()));
-                let tmp = path.with_file_name(name);
+                let tmp = partial(path);
                 let f = File::create(&tmp).map_err(|e| write_error(path, e))?;
                 Target::File {
                     path: path.to_path_buf(),
@@ -99,10 +97,66 @@ impl Drop for TextOut {
     }
 }
 
-/// Writes rendered files (figures and their CSVs) after everything was computed.
+/// Writes rendered files (figures and their CSVs) after everything was computed: each
+/// into a temporary file beside it first, then all renamed into place, so that a file
+/// that cannot be written (a missing directory) leaves none of them behind.
 pub fn write_files(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    let mut staged: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
+    let unstage = |staged: &[(PathBuf, &Path)]| {
+        for (tmp, _) in staged {
+            let _ = std::fs::remove_file(tmp);
+        }
+    };
     for (p, bytes) in files {
-        std::fs::write(p, bytes).map_err(|e| write_error(p, e))?;
+        let tmp = partial(p);
+        if let Err(e) = std::fs::write(&tmp, bytes) {
+            unstage(&staged);
+            let _ = std::fs::remove_file(&tmp);
+            return Err(write_error(p, e));
+        }
+        staged.push((tmp, p));
+    }
+    for (i, (tmp, p)) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, p) {
+            unstage(&staged[i..]);
+            return Err(write_error(p, e));
+        }
+    }
+    Ok(())
+}
+
+/// The temporary name a file is written under before it is renamed into place.
+fn partial(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".partial-{}", std::process::id()));
+    path.with_file_name(name)
+}
+
+/// Refuses two of a command's output files that are one file (`out.csv` and
+/// `./out.csv`, or a name given to two flags): the second would overwrite the first.
+/// Compared by their directory resolved on disk (where it exists) and their name.
+pub fn distinct_outputs(outputs: &[(&'static str, &Path)]) -> Result<()> {
+    let resolve = |p: &Path| -> PathBuf {
+        let dir = match p.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+        dir.join(p.file_name().unwrap_or_default())
+    };
+    let resolved: Vec<PathBuf> = outputs.iter().map(|(_, p)| resolve(p)).collect();
+    for (i, (flag, path)) in outputs.iter().enumerate() {
+        if let Some(j) = resolved[..i].iter().position(|r| *r == resolved[i]) {
+            return Err(CliError::flag(
+                flag,
+                format!(
+                    "{} is the same file as {} of {}; give each output its own file",
+                    path.display(),
+                    outputs[j].1.display(),
+                    outputs[j].0
+                ),
+            ));
+        }
     }
     Ok(())
 }

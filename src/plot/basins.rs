@@ -8,7 +8,12 @@ use super::style::{self, Curve, LegendAt, Marker, Panel};
 use super::{Figure, figure};
 
 /// The figure of `census` for case `case`.
-pub fn figure_of(stem: &str, case: &str, census: &Census) -> Result<Figure, String> {
+pub fn figure_of(
+    stem: &str,
+    case: &str,
+    census: &Census,
+    law: gearhbm_core::contact::Backlash,
+) -> Result<Figure, String> {
     let mut p = Panel::new(
         "a",
         "initial state at τ = 0, coloured by the orbit the motion settles on",
@@ -28,27 +33,38 @@ pub fn figure_of(stem: &str, case: &str, census: &Census) -> Result<Figure, Stri
             .collect();
         let label = format!(
             "{i}: {} ({:.0} % of the starts)",
-            crate::cli::attractors::kind(census, i),
+            crate::cli::attractors::kind(census, i, law),
             100.0 * a.starts as f64 / n
         );
         let colour = style::PALETTE[i % style::PALETTE.len()];
         p.curves
             .push(Curve::markers(label, points, colour, Marker::Square));
     }
-    let lost: Vec<(f64, f64)> = census
-        .starts
-        .iter()
-        .zip(&census.outcomes)
-        .filter(|(_, o)| !matches!(o, Outcome::Settled { .. }))
-        .map(|(s, _)| (s[0], s[1]))
-        .collect();
-    if !lost.is_empty() {
-        p.curves.push(Curve::markers(
+    let of = |want: fn(&Outcome) -> bool| -> Vec<(f64, f64)> {
+        census
+            .starts
+            .iter()
+            .zip(&census.outcomes)
+            .filter(|(_, o)| want(o))
+            .map(|(s, _)| (s[0], s[1]))
+            .collect()
+    };
+    for (label, points, marker) in [
+        (
             "settled on no orbit of the periods looked for",
-            lost,
-            style::GREY,
+            of(|o| matches!(o, Outcome::Unsettled)),
             Marker::Circle,
-        ));
+        ),
+        (
+            "the integration stopped",
+            of(|o| matches!(o, Outcome::Failed(_))),
+            Marker::Triangle,
+        ),
+    ] {
+        if !points.is_empty() {
+            p.curves
+                .push(Curve::markers(label, points, style::GREY, marker));
+        }
     }
     let states: Vec<(f64, f64)> = census
         .attractors

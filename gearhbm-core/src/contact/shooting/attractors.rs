@@ -16,12 +16,20 @@
 //! `2π x_s` for `δ′`), Newton closes an orbit of period `ν` from the current state. The
 //! orbit is accepted when it is stable and within 1e-2 of that state: the same rule as
 //! [`BacklashReference::settle`], so that it is the orbit the motion tends to, not one
-//! Newton found elsewhere. An accepted orbit of period `ν` that is also periodic over a
-//! divisor of `ν` cycles is reported with that shorter period. Two starts reached the
-//! same attractor when the periods agree and the orbit's state at `τ = 0` is within 1e-6
-//! of one of the other's `ν` states at `τ ≡ 0` (a period-`ν` orbit passes the section
-//! `τ ≡ 0 (mod 1)` at `ν` points; orbits found to Newton's tolerance agree to about
-//! 1e-12 there, distinct attractors differ by order one).
+//! Newton found elsewhere; after an attempt that is not accepted the comparisons pause
+//! for 8 cycles. An accepted orbit of period `ν` that is also periodic over a divisor of
+//! `ν` cycles is reported with that shorter period. Two starts reached the same
+//! attractor when one's period divides the other's and they share a state at `τ ≡ 0`
+//! to 1e-6 (a period-`ν` orbit passes the section `τ ≡ 0 (mod 1)` at `ν` points; orbits
+//! found to Newton's tolerance agree to about 1e-12 there, distinct attractors differ by
+//! order one). An orbit of period 2 or more is reported from its section point of lowest
+//! `δ`, whichever start found it.
+//!
+//! A start on a contact surface (`d(0) = 0` or `d(0) = −b_l` to within 1e-9 `x_s`, as a
+//! symmetric grid can place one) is moved 2e-9 `x_s` above it: on the surface with no
+//! rate the contact state the motion starts in is undefined and the integrator stops
+//! (grazing). Where the integration of a start stops for another reason it is counted
+//! as failed, with the reason, and the census goes on.
 
 use alloc::string::{String, ToString};
 use alloc::vec::Vec;
@@ -41,6 +49,9 @@ const NEAR: f64 = 1e-2;
 const SAME: f64 = 1e-6;
 /// Cycles to wait after a Newton attempt that was not accepted.
 const RETRY: usize = 8;
+/// A start within this many static deflections of a contact surface is moved off it
+/// ([`BacklashReference::census`]); far below what a grid resolves.
+const OFF_SURFACE: f64 = 1e-9;
 
 /// The initial states of a census: a `points × points` grid of mesh deflections
 /// `δ(0)` (m) and their rates `dδ/dt(0)` (m/s), at `τ = 0` of the mesh cycle, both
@@ -172,8 +183,8 @@ pub struct Census {
     pub starts: Vec<[f64; 2]>,
     /// Where each start went, in the same order.
     pub outcomes: Vec<Outcome>,
-    /// The stable orbits found, by period, then by the share of the period out of
-    /// contact (the orbit that keeps contact first), then by `δ(0)`.
+    /// The stable orbits found, by period, then by the share of the period on the drive
+    /// flank (most first: the orbit that keeps contact leads), then by `δ(0)`.
     pub attractors: Vec<Attractor>,
 }
 
@@ -195,11 +206,28 @@ impl Census {
     }
 }
 
-/// What following one start gave.
+/// What following one start gave: an attractor (with `starts` 0) and the cycles it
+/// took, or why not.
 enum Followed {
-    Orbit(alloc::boxed::Box<ContactOrbit>, usize),
+    Orbit(alloc::boxed::Box<Attractor>, usize),
     Unsettled,
     Failed(String),
+}
+
+/// `items` in the order `order` (a permutation of their indices: `order[r]` is the item
+/// that goes to place `r`), and each settled outcome's index moved with its item.
+pub(super) fn reorder<T>(items: Vec<T>, order: &[usize], outcomes: &mut [Outcome]) -> Vec<T> {
+    let mut rank = alloc::vec![0; order.len()];
+    for (r, &i) in order.iter().enumerate() {
+        rank[i] = r;
+    }
+    for o in outcomes.iter_mut() {
+        if let Outcome::Settled { attractor, .. } = o {
+            *attractor = rank[*attractor];
+        }
+    }
+    let mut slots: Vec<Option<T>> = items.into_iter().map(Some).collect();
+    order.iter().filter_map(|&i| slots[i].take()).collect()
 }
 
 impl BacklashReference<'_> {
@@ -251,16 +279,11 @@ impl BacklashReference<'_> {
         let mut outcomes = Vec::with_capacity(starts.len());
         for f in followed {
             outcomes.push(match f? {
-                Followed::Orbit(orbit, cycles) => {
-                    let attractor = match attractors.iter().position(|a| self.same(a, &orbit)) {
+                Followed::Orbit(found, cycles) => {
+                    let attractor = match attractors.iter().position(|a| self.same(a, &found)) {
                         Some(i) => i,
                         None => {
-                            let section = self.section(rpm, &orbit)?;
-                            attractors.push(Attractor {
-                                orbit: *orbit,
-                                section,
-                                starts: 0,
-                            });
+                            attractors.push(self.canonical(rpm, *found));
                             attractors.len() - 1
                         }
                     };
@@ -280,17 +303,7 @@ impl BacklashReference<'_> {
                 .then(a.drive_fraction.total_cmp(&b.drive_fraction).reverse())
                 .then(a.x0[0].total_cmp(&b.x0[0]))
         });
-        let mut rank = alloc::vec![0; order.len()];
-        for (r, &i) in order.iter().enumerate() {
-            rank[i] = r;
-        }
-        for o in &mut outcomes {
-            if let Outcome::Settled { attractor, .. } = o {
-                *attractor = rank[*attractor];
-            }
-        }
-        let mut slots: Vec<Option<Attractor>> = attractors.into_iter().map(Some).collect();
-        let attractors = order.iter().filter_map(|&i| slots[i].take()).collect();
+        let attractors = reorder(attractors, &order, &mut outcomes);
         Ok(Census {
             speed_rpm: rpm,
             mesh_period: t_c,
@@ -305,18 +318,21 @@ impl BacklashReference<'_> {
         self.model.f_e / self.model.mean_mesh_stiffness()
     }
 
-    /// The scaled max-norm distance of two states.
-    fn distance(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
+    /// The scaled max-norm distance of two states: `δ` over `x_s`, `δ′` over `2π x_s`.
+    pub(super) fn distance(&self, a: [f64; 2], b: [f64; 2]) -> f64 {
         let x_s = self.x_s();
         ((a[0] - b[0]).abs() / x_s).max((a[1] - b[1]).abs() / (TAU * x_s))
     }
 
-    /// Whether `orbit` is the attractor `a`.
-    fn same(&self, a: &Attractor, orbit: &ContactOrbit) -> bool {
-        a.orbit.subharmonic == orbit.subharmonic
+    /// Whether `found` is the attractor `a`: one's period divides the other's (an orbit
+    /// whose shorter period Newton did not confirm is still the same orbit) and they
+    /// share a section point.
+    fn same(&self, a: &Attractor, found: &Attractor) -> bool {
+        let (p, q) = (a.orbit.subharmonic, found.orbit.subharmonic);
+        (p.is_multiple_of(q) || q.is_multiple_of(p))
             && a.section
                 .iter()
-                .any(|p| self.distance(*p, orbit.x0) <= SAME)
+                .any(|x| found.section.iter().any(|y| self.distance(*x, *y) <= SAME))
     }
 
     /// The states of `orbit` at `τ = 0, 1, …, ν − 1`.
@@ -330,10 +346,38 @@ impl BacklashReference<'_> {
         Ok(points)
     }
 
-    /// The motion from `x0 = (δ, δ′)` (m, m per unit `τ`) until it settles.
+    /// `a` started at its section point of lowest `δ`, so that what is reported of an
+    /// orbit of period 2 or more (its state at `τ = 0`, the phases of its harmonics) does
+    /// not depend on the start that found it: closed again by Newton from that point
+    /// (kept as it is where Newton does not confirm it).
+    fn canonical(&self, rpm: f64, a: Attractor) -> Attractor {
+        let k = (0..a.section.len())
+            .min_by(|&i, &j| a.section[i][0].total_cmp(&a.section[j][0]))
+            .unwrap_or(0);
+        if k == 0 {
+            return a;
+        }
+        match self.orbit(rpm, &OrbitGuess::State(a.section[k]), a.orbit.subharmonic) {
+            Ok(o) if o.stability.stable && self.distance(o.x0, a.section[k]) <= SAME => {
+                let mut section = a.section[k..].to_vec();
+                section.extend_from_slice(&a.section[..k]);
+                section[0] = o.x0;
+                Attractor {
+                    orbit: o,
+                    section,
+                    starts: a.starts,
+                }
+            }
+            _ => a,
+        }
+    }
+
+    /// The motion from `x0 = (δ, δ′)` (m, m per unit `τ`) until it settles, moved off
+    /// a contact surface it starts on (see the module documentation).
     fn follow(&self, rpm: f64, x0: [f64; 2], opts: &CensusOptions) -> Result<Followed> {
         let sys = self.system(rpm)?;
         let mut engine = Engine::new(&sys, &self.shooting)?;
+        let x0 = self.off_surface(x0);
         let p = opts.max_period;
         let mut ring = alloc::vec![x0; p + 1];
         let mut x = x0;
@@ -359,10 +403,18 @@ impl BacklashReference<'_> {
                     continue;
                 };
                 if o.stability.stable && self.distance(o.x0, x) <= NEAR {
-                    return Ok(Followed::Orbit(
-                        alloc::boxed::Box::new(self.shortest_period(rpm, o)?),
-                        c,
-                    ));
+                    let orbit = self.shortest_period(rpm, o);
+                    return Ok(match self.section(rpm, &orbit) {
+                        Ok(section) => Followed::Orbit(
+                            alloc::boxed::Box::new(Attractor {
+                                orbit,
+                                section,
+                                starts: 0,
+                            }),
+                            c,
+                        ),
+                        Err(e) => Followed::Failed(e.to_string()),
+                    });
                 }
             }
         }
@@ -370,21 +422,37 @@ impl BacklashReference<'_> {
     }
 
     /// `orbit` with its shortest period: the same orbit closed over a divisor `d` of its
-    /// `ν` cycles where it returns to its start after `d` cycles.
-    fn shortest_period(&self, rpm: f64, orbit: ContactOrbit) -> Result<ContactOrbit> {
+    /// `ν` cycles where it returns to its start after `d` cycles (as it is where that
+    /// cannot be confirmed).
+    fn shortest_period(&self, rpm: f64, orbit: ContactOrbit) -> ContactOrbit {
         let nu = orbit.subharmonic;
         for d in (1..nu).filter(|d| nu.is_multiple_of(*d)) {
-            let end = self.monodromy(rpm, orbit.x0, d)?.x_end;
-            if self.distance(end, orbit.x0) > SAME {
+            let Ok(flow) = self.monodromy(rpm, orbit.x0, d) else {
+                continue;
+            };
+            if self.distance(flow.x_end, orbit.x0) > SAME {
                 continue;
             }
             if let Ok(short) = self.orbit(rpm, &OrbitGuess::State(orbit.x0), d)
                 && short.stability.stable
                 && self.distance(short.x0, orbit.x0) <= SAME
             {
-                return Ok(short);
+                return short;
             }
         }
-        Ok(orbit)
+        orbit
+    }
+
+    /// `x0` moved `2 OFF_SURFACE x_s` above a contact surface it lies within
+    /// `OFF_SURFACE x_s` of.
+    fn off_surface(&self, x0: [f64; 2]) -> [f64; 2] {
+        let x_s = self.x_s();
+        let (eps, _) = self.model.static_error_at(0.0);
+        let d = x0[0] - eps;
+        if d.abs() <= OFF_SURFACE * x_s || (d + self.law.backlash).abs() <= OFF_SURFACE * x_s {
+            [x0[0] + 2.0 * OFF_SURFACE * x_s, x0[1]]
+        } else {
+            x0
+        }
     }
 }

@@ -86,6 +86,10 @@ fn check_census(r: &BacklashReference<'_>, c: &Census) {
     }
     let starts: Vec<usize> = c.attractors.iter().map(|a| a.starts).collect();
     assert_eq!(counts, starts);
+    // an orbit of period 2 or more is reported from its section point of lowest δ
+    for a in &c.attractors {
+        assert!(a.section.iter().all(|p| p[0] >= a.section[0][0]));
+    }
 }
 
 /// At 19,000 rpm docs/contact.md's independent check found three stable orbits: the
@@ -129,7 +133,7 @@ fn nasa_like_backlash_at_19000_rpm_has_three_attractors() {
 }
 
 /// At 12,000 rpm, between the folds, the orbit that keeps contact and the separated
-/// resonant orbit are both stable (docs/contact.md: `max|μ|` 0.594 and 0.774).
+/// resonant orbit are both stable (docs/contact.md: `max|μ|` 0.5936 and 0.7735).
 #[test]
 fn nasa_like_backlash_at_12000_rpm_has_two_period_one_attractors() {
     let model = GearModel::new(&nasa_input()).unwrap();
@@ -145,8 +149,10 @@ fn nasa_like_backlash_at_12000_rpm_has_two_period_one_attractors() {
         .iter()
         .map(|a| a.orbit.stability.max_multiplier)
         .collect();
+    // four digits of the shooting orbits (docs/contact.md's table); the continuation by
+    // harmonic balance, another method, gives 0.594 and 0.774 to its three digits
     assert!(
-        (mu[0] - 0.594).abs() < 5e-4 && (mu[1] - 0.774).abs() < 5e-4,
+        (mu[0] - 0.5936).abs() < 1e-4 && (mu[1] - 0.7735).abs() < 1e-4,
         "{mu:?}"
     );
     assert_eq!(c.attractors[0].orbit.drive_fraction, 1.0);
@@ -170,6 +176,44 @@ fn a_linear_regime_has_one_attractor() {
     assert_eq!(c.attractors[0].starts, 9);
     let lin = r.linear_state(2_000.0).unwrap();
     assert!(distance(&model, lin, c.attractors[0].orbit.x0) < 1e-9);
+}
+
+/// A symmetric grid puts a start on the contact surface `d(0) = 0` with no rate, where
+/// the contact state is undefined (the integrator stops there, grazing): it is moved off
+/// it and settles like its neighbours.
+#[test]
+fn a_start_on_the_contact_surface_settles() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let r = reference(&model, 1e-4);
+    let grid = StartGrid {
+        delta: [-1e-4, 1e-4],
+        velocity: [-1.0, 1.0],
+        points: 3,
+    };
+    assert!(grid.states().contains(&[0.0, 0.0]));
+    let c = r
+        .census(12_000.0, &grid, &CensusOptions::default())
+        .unwrap();
+    assert_eq!(c.failed(), 0, "{:?}", c.outcomes);
+    assert_eq!(c.unsettled(), 0);
+}
+
+/// The attractors' presentation order moves the starts' indices with them: a 3-cycle,
+/// which no permutation that is its own inverse can stand in for.
+#[test]
+fn reordering_moves_the_starts_with_their_attractors() {
+    let settled = |attractor| Outcome::Settled {
+        attractor,
+        cycles: 1,
+    };
+    let mut outcomes = alloc::vec![settled(0), settled(1), Outcome::Unsettled, settled(2)];
+    // place 0 gets item 2, place 1 item 0, place 2 item 1
+    let items = super::attractors::reorder(alloc::vec!['a', 'b', 'c'], &[2, 0, 1], &mut outcomes);
+    assert_eq!(items, ['c', 'a', 'b']);
+    assert_eq!(
+        outcomes,
+        [settled(1), settled(2), Outcome::Unsettled, settled(0)]
+    );
 }
 
 /// The result is the same on one thread and on two, bit for bit; and too few cycles

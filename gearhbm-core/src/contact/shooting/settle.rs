@@ -36,19 +36,15 @@ impl BacklashReference<'_> {
             return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
         }
         let mut x = self.guess_state(rpm, from, periods)?;
-        let x_s = self.model.f_e / self.model.mean_mesh_stiffness();
-        let scale = [x_s, core::f64::consts::TAU * x_s];
         let mut cycles = 0;
         while cycles < max_cycles {
             x = self.monodromy(rpm, x, CHUNK * periods)?.x_end;
             cycles += CHUNK * periods;
-            if let Ok(o) = self.orbit(rpm, &OrbitGuess::State(x), periods) {
-                let distance = (0..2)
-                    .map(|i| (o.x0[i] - x[i]).abs() / scale[i])
-                    .fold(0.0, f64::max);
-                if o.stability.stable && distance <= NEAR {
-                    return Ok(o);
-                }
+            if let Ok(o) = self.orbit(rpm, &OrbitGuess::State(x), periods)
+                && o.stability.stable
+                && self.distance(o.x0, x) <= NEAR
+            {
+                return Ok(o);
             }
         }
         Err(Error::convergence(
