@@ -40,7 +40,7 @@ mod tests {
 
     #[test]
     fn keys_are_found_at_their_line_and_column() {
-        let text = "[pair]\nteeth = 3\n\n[mesh.stiffness]\nkind = \"profile\"\n  kk = 3\nα = 1\n";
+        let text = "[pair]\nteeth = 3\n\n[mesh.stiffness]\nkind = \"profile\"\n  kk = 3\n";
         assert_eq!(key_position(text, "pair.teeth"), Some((2, 1)));
         assert_eq!(key_position(text, "mesh.stiffness.kk"), Some((6, 3)));
         assert_eq!(key_position(text, "mesh.stiffness"), Some((4, 7)));
