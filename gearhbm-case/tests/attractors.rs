@@ -52,7 +52,7 @@ fn a_period_two_branch_from_its_attractor() {
         })
         .unwrap();
     let shooting = time
-        .continue_branch_from(start, 16_000.0, 35, &mut |_| true)
+        .continue_branch_from(start, 16_000.0, 70, &mut |_| true)
         .unwrap();
     assert_eq!(shooting.subharmonic, 2);
     let (f_hbm, f_time) = (hbm.folds[0], shooting.folds[0]);
