@@ -354,6 +354,68 @@ fn refused_sweep_writes_no_file() {
     }
 }
 
+/// Two outputs that are one file, however the paths are spelled (`./x.csv` is `x.csv`), are
+/// refused before anything is written: `--output` and the plot's CSV of `sweep` and
+/// `stability-map`, `--output` and the figure itself.
+#[test]
+fn outputs_that_are_one_file_are_refused() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("refusals-same-file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = write_case("same-file", BASE);
+    let run_in = |args: &[&str]| bin().current_dir(&dir).args(args).output().unwrap();
+    let case = p.to_str().unwrap();
+    let sweep = [
+        "sweep", case, "--from", "1000", "--to", "2000", "--steps", "2",
+    ];
+    let map = [
+        "stability-map",
+        case,
+        "--from",
+        "3000",
+        "--to",
+        "4000",
+        "--steps",
+        "2",
+        "--param",
+        "damping_ratio",
+        "--values",
+        "0:0.1:2",
+    ];
+    for (name, base, extra, needle) in [
+        (
+            "sweep: ./ and the plot's CSV",
+            &sweep[..],
+            ["--output", "./s.csv", "--plot", "s.svg"],
+            "--plot",
+        ),
+        (
+            "sweep: the figure itself",
+            &sweep[..],
+            ["--output", "s.svg", "--plot", "./s.svg"],
+            "--output",
+        ),
+        (
+            "stability-map: ./ and the plot's CSV",
+            &map[..],
+            ["--output", "./m.csv", "--plot", "m.svg"],
+            "--plot",
+        ),
+    ] {
+        let mut args = base.to_vec();
+        args.extend(extra);
+        let out = run_in(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{name}: accepted");
+        assert!(
+            out.stdout.is_empty() && stderr.contains(needle),
+            "{name}: {stderr}"
+        );
+    }
+    for f in ["s.csv", "s.svg", "m.csv", "m.svg"] {
+        assert!(!dir.join(f).exists(), "{f} was written");
+    }
+}
+
 #[test]
 fn modes_and_6dof_rules() {
     refused("modes_orders", BASE, &["modes", "--orders", "0"], "orders");

@@ -132,18 +132,40 @@ fn partial(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// `p` with its directory resolved on disk where it exists (`./a.csv` and `a.csv` are one).
+fn resolve(p: &Path) -> PathBuf {
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+    dir.join(p.file_name().unwrap_or_default())
+}
+
+/// Whether two output paths name one file ([`distinct_outputs`]' comparison).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    resolve(a) == resolve(b)
+}
+
+/// Refuses `--output` when it names one of the files a command writes beside it.
+pub fn output_apart(output: Option<&Path>, files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    match output.and_then(|o| files.iter().find(|(p, _)| same_file(o, p)).map(|f| (o, f))) {
+        Some((o, (p, _))) => Err(CliError::flag(
+            "--output",
+            format!(
+                "{} is {}, a file of --plot; give each output its own file",
+                o.display(),
+                p.display()
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Refuses two of a command's output files that are one file (`out.csv` and
 /// `./out.csv`, or a name given to two flags): the second would overwrite the first.
 /// Compared by their directory resolved on disk (where it exists) and their name.
 pub fn distinct_outputs(outputs: &[(&'static str, &Path)]) -> Result<()> {
-    let resolve = |p: &Path| -> PathBuf {
-        let dir = match p.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
-        dir.join(p.file_name().unwrap_or_default())
-    };
     let resolved: Vec<PathBuf> = outputs.iter().map(|(_, p)| resolve(p)).collect();
     for (i, (flag, path)) in outputs.iter().enumerate() {
         if let Some(j) = resolved[..i].iter().position(|r| *r == resolved[i]) {

@@ -11,7 +11,7 @@ use gearhbm_core::solution::Solution;
 use super::args::{DEFAULT_HARMONICS, RangeArgs, SolverArgs};
 use super::error::{CliError, Result};
 use super::model_arg::ModelArg;
-use super::output::{TextOut, write_files};
+use super::output::{TextOut, same_file, write_files};
 use super::progress::progress;
 use crate::plot::{self, style::Scale};
 use crate::report::{SweepColumns, solve_json};
@@ -221,7 +221,18 @@ pub(super) fn plot_csv_path(plot: Option<&Path>, output: Option<&Path>) -> Resul
         return Ok(None);
     };
     let csv = path.with_extension("csv");
-    if csv == path || output.is_some_and(|o| o == csv) {
+    if let Some(o) = output
+        && same_file(o, path)
+    {
+        return Err(CliError::flag(
+            "--output",
+            format!(
+                "{} is the --plot file itself; give each output its own file",
+                o.display()
+            ),
+        ));
+    }
+    if same_file(&csv, path) || output.is_some_and(|o| same_file(o, &csv)) {
         return Err(CliError::flag(
             "--plot",
             format!(

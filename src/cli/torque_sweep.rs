@@ -10,7 +10,7 @@ use rayon::prelude::*;
 
 use super::args::{DEFAULT_HARMONICS, RangeArgs, SolverArgs};
 use super::error::{CliError, Result};
-use super::output::{deliver, write_files};
+use super::output::{deliver, output_apart, write_files};
 use crate::report::{number, optional};
 
 /// Arguments of `torque-sweep`.
@@ -180,7 +180,9 @@ pub fn run(a: &TorqueSweepArgs) -> Result<String> {
     let h = super::args::csv_harmonics(a.harmonics, case.options());
     let text = torque_csv(&rows, h, case.bearings().is_some())?;
     if let Some(p) = &a.plot {
-        write_files(&plot_files(&a.case, &rows, rpm, p)?)?;
+        let files = plot_files(&a.case, &rows, rpm, p)?;
+        output_apart(a.output.as_deref(), &files)?;
+        write_files(&files)?;
     }
     deliver(text, a.output.as_deref())
 }
