@@ -7,19 +7,10 @@ mod support;
 
 use std::path::PathBuf;
 
-use support::{assert_refused, run};
+use support::{assert_refused, ok, run};
 
 const BACKLASH: &str = "examples/cases/nasa-like-backlash.toml";
 const LINEAR: &str = "examples/cases/nasa-like.toml";
-
-fn ok(out: &std::process::Output) -> String {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
 
 fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_attractors");

@@ -5,19 +5,10 @@ mod support;
 
 use std::path::PathBuf;
 
-use support::{assert_refused, run};
+use support::{assert_refused, ok, run};
 
 const LINEAR: &str = "examples/cases/nasa-like.toml";
 const BACKLASH: &str = "examples/cases/nasa-like-backlash.toml";
-
-fn ok(out: &std::process::Output) -> String {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
 
 fn json(args: &[&str], case: &str) -> serde_json::Value {
     serde_json::from_str(&ok(&run(&PathBuf::from(case), args))).unwrap()

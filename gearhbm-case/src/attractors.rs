@@ -50,10 +50,7 @@ impl Case {
     /// stable orbits coexist, `solve` reports one of them; this says which there are and
     /// how much of the grid each one draws.
     pub fn attractors(&self, rpm: f64, opts: &AttractorOptions) -> Result<Census> {
-        let model_err = |source| CaseError::Model {
-            origin: self.origin().to_string(),
-            source,
-        };
+        let model_err = |source| self.model_error(source);
         let ContactModel::Backlash(law) = *self.contact() else {
             return Err(model_err(Error::invalid(
                 "contact.model",
@@ -68,7 +65,7 @@ impl Case {
             .map_err(model_err)?;
         let err = |source| CaseError::Solve { rpm, source };
         let r = reference(self.model(), law, opts.harmonics).map_err(model_err)?;
-        let default = r.default_grid(rpm, opts.points.max(2)).map_err(model_err)?;
+        let default = r.default_grid(rpm, opts.points).map_err(model_err)?;
         let grid = StartGrid {
             delta: opts.delta.unwrap_or(default.delta),
             velocity: opts.velocity.unwrap_or(default.velocity),

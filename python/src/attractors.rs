@@ -3,7 +3,6 @@
 //! `Case::attractors`), as `gearhbm attractors` prints them.
 
 use gearhbm_case::{AttractorOptions, Case, Census, CensusOptions, Outcome};
-use gearhbm_core::contact::ContactModel;
 use gearhbm_core::contact::shooting::ContactOrbit;
 use numpy::PyArray1;
 use numpy::PyArray2;
@@ -158,23 +157,12 @@ pub fn attractors(
         },
     };
     let census = py.detach(|| case.attractors(speed_rpm, &opts)).py()?;
-    let ContactModel::Backlash(law) = *case.contact() else {
-        return Err(argument(
-            "contact.model",
-            "attractors needs the backlash model",
-        ));
-    };
     let mesh = mesh_hz(case.input().pair.pinion_teeth, speed_rpm);
-    PyAttractors::new(py, &census, mesh, law)
+    PyAttractors::new(py, &census, mesh)
 }
 
 impl PyAttractors {
-    fn new(
-        py: Python<'_>,
-        c: &Census,
-        mesh: f64,
-        law: gearhbm_core::contact::Backlash,
-    ) -> PyResult<PyAttractors> {
+    fn new(py: Python<'_>, c: &Census, mesh: f64) -> PyResult<PyAttractors> {
         let n = c.starts.len();
         let to_i64 = |v: usize| i64::try_from(v).map_err(|e| argument("grid", e));
         let mut attractor = Vec::with_capacity(n);
@@ -217,7 +205,7 @@ impl PyAttractors {
                         max_floquet_multiplier: o.stability.max_multiplier,
                         state: pairs(state)?,
                         dte: PySeries::new(py, o.dte.clone())?,
-                        contact: PyContact::new(py, &o.contact(law))?,
+                        contact: PyContact::new(py, &o.contact(c.law))?,
                         orbit: o.clone(),
                     },
                 )
@@ -229,15 +217,7 @@ impl PyAttractors {
             starts: pairs(c.starts.clone())?,
             attractor: PyArray1::from_vec(py, attractor).unbind(),
             cycles: PyArray1::from_vec(py, cycles).unbind(),
-            outcome: c
-                .outcomes
-                .iter()
-                .map(|o| match o {
-                    Outcome::Settled { .. } => "settled",
-                    Outcome::Unsettled => "unsettled",
-                    Outcome::Failed(_) => "failed",
-                })
-                .collect(),
+            outcome: c.outcomes.iter().map(Outcome::name).collect(),
             unsettled: c.unsettled(),
             failed: c.failed(),
             orbits,

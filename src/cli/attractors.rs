@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use gearhbm_case::{AttractorOptions, Case, CensusOptions, Outcome};
+use gearhbm_core::contact::Impact;
 use gearhbm_core::contact::shooting::{Census, MAX_CENSUS_PERIOD, MAX_SETTLE_CYCLES};
-use gearhbm_core::contact::{Backlash, ContactModel, Impact};
 use serde_json::{Value, json};
 
 use super::args::{DEFAULT_HARMONICS, check_harmonics};
@@ -158,17 +158,12 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
         },
     };
     let census = case.attractors(rpm, &opts)?;
-    let ContactModel::Backlash(law) = *case.contact() else {
-        return Err(CliError::Refused(
-            "attractors needs the backlash model".into(),
-        ));
-    };
     let zp = case.input().pair.pinion_teeth;
     let body = match a.format {
-        AttractorsFormat::Text => text(&census, zp, &opts, law),
+        AttractorsFormat::Text => text(&census, zp, &opts),
         AttractorsFormat::Json => format!(
             "{}\n",
-            serde_json::to_string_pretty(&census_json(&census, zp, &opts, law))?
+            serde_json::to_string_pretty(&census_json(&census, zp, &opts))?
         ),
     };
     let mut files = Vec::new();
@@ -182,7 +177,7 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
             .ok_or_else(|| {
                 CliError::flag("--plot", format!("{}: not a file name", path.display()))
             })?;
-        let fig = plot::basins::figure_of(&stem, &plot::case_name(&a.case), &census, law)?;
+        let fig = plot::basins::figure_of(&stem, &plot::case_name(&a.case), &census)?;
         files.push((path.clone(), plot::image_at(path, &fig.svg)?));
         files.push((csv, fig.csv.into_bytes()));
     }
@@ -194,9 +189,9 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
 
 /// `period ν, keeps contact`, `… single-sided impacts`, `… double-sided impacts`: one
 /// attractor in words.
-pub fn kind(census: &Census, i: usize, law: Backlash) -> String {
+pub fn kind(census: &Census, i: usize) -> String {
     let o = &census.attractors[i].orbit;
-    let impact = match o.contact(law).impact {
+    let impact = match o.contact(census.law).impact {
         Impact::None => "keeps contact",
         Impact::SingleSided => "single-sided impacts",
         Impact::DoubleSided => "double-sided impacts",
@@ -208,7 +203,7 @@ fn share(census: &Census, starts: usize) -> f64 {
     starts as f64 / census.starts.len() as f64
 }
 
-fn text(census: &Census, zp: u32, opts: &AttractorOptions, law: Backlash) -> String {
+fn text(census: &Census, zp: u32, opts: &AttractorOptions) -> String {
     let n = census.starts.len();
     let (d, v) = grid_ranges(census);
     let mut s = format!(
@@ -249,7 +244,7 @@ fn text(census: &Census, zp: u32, opts: &AttractorOptions, law: Backlash) -> Str
         s.push_str(&format!(
             "{:>3}  {:<30} {:>7.4} {:>9.4} {:>9.4} {:>12.4e} {:>12.4e} {:>12.4e} {:>12.4e}  {} ({:.1} %)\n",
             i,
-            kind(census, i, law),
+            kind(census, i),
             o.stability.max_multiplier,
             o.separated_fraction,
             o.back_fraction,
@@ -280,15 +275,6 @@ fn text(census: &Census, zp: u32, opts: &AttractorOptions, law: Backlash) -> Str
     s
 }
 
-/// `settled`, `unsettled` or `failed`.
-pub fn outcome_name(o: &Outcome) -> &'static str {
-    match o {
-        Outcome::Settled { .. } => "settled",
-        Outcome::Unsettled => "unsettled",
-        Outcome::Failed(_) => "failed",
-    }
-}
-
 fn first_failure(census: &Census) -> Option<String> {
     census.outcomes.iter().find_map(|o| match o {
         Outcome::Failed(r) => Some(r.clone()),
@@ -303,12 +289,7 @@ fn grid_ranges(census: &Census) -> ([f64; 2], [f64; 2]) {
 }
 
 /// The JSON of a census (docs/cli.md).
-pub fn census_json(
-    census: &Census,
-    zp: u32,
-    opts: &AttractorOptions,
-    law: gearhbm_core::contact::Backlash,
-) -> Value {
+pub fn census_json(census: &Census, zp: u32, opts: &AttractorOptions) -> Value {
     let mesh = mesh_hz(zp, census.speed_rpm);
     let (d, v) = grid_ranges(census);
     json!({
@@ -335,7 +316,7 @@ pub fn census_json(
                     "velocity": x[1] / census.mesh_period,
                 })).collect::<Vec<_>>(),
                 "dte": series_json(&o.dte),
-                "contact": contact_json(&o.contact(law)),
+                "contact": contact_json(&o.contact(census.law)),
             })
         }).collect::<Vec<_>>(),
     })
@@ -361,7 +342,7 @@ pub fn basins_csv(census: &Census) -> Result<String> {
             number(s[1]),
             attractor,
             cycles,
-            outcome_name(o).to_string(),
+            o.name().to_string(),
         ])?;
     }
     let bytes = w.into_inner().map_err(|e| CliError::Plot(e.to_string()))?;

@@ -9,7 +9,7 @@ use gearhbm_case::{Case, StabilityMap};
 
 use super::args::RangeArgs;
 use super::error::{CliError, Result};
-use super::output::{deliver, same_file, write_files};
+use super::output::{deliver, write_files};
 use crate::report::number;
 
 /// `--values A:B:M`: `M` values evenly spaced from `A` to `B` inclusive.
@@ -151,28 +151,7 @@ fn plot_files(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .ok_or_else(|| CliError::flag("--plot", format!("{}: not a file name", path.display())))?;
-    let csv_path = path.with_extension("csv");
-    if let Some(o) = output
-        && same_file(o, path)
-    {
-        return Err(CliError::flag(
-            "--output",
-            format!(
-                "{} is the --plot file itself; give each output its own file",
-                o.display()
-            ),
-        ));
-    }
-    if same_file(&csv_path, path) || output.is_some_and(|o| same_file(o, &csv_path)) {
-        return Err(CliError::flag(
-            "--plot",
-            format!(
-                "{}: its data go to {}, which is the plot or --output itself; choose another name",
-                path.display(),
-                csv_path.display()
-            ),
-        ));
-    }
+    let csv_path = super::sweep::csv_beside(path, output)?;
     let fig =
         crate::plot::stability_map::figure_map(&stem, &crate::plot::case_name(case_path), map)?;
     let image = crate::plot::image_at(path, &fig.svg)?;

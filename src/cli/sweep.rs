@@ -215,11 +215,14 @@ fn csv_line(fields: &[String]) -> Result<String> {
     String::from_utf8(bytes).map_err(|e| CliError::Plot(e.to_string()))
 }
 
-/// The CSV beside `--plot FILE` (refused when it would overwrite the plot or `--output`).
+/// The CSV beside `--plot FILE`, if given ([`csv_beside`]).
 pub(super) fn plot_csv_path(plot: Option<&Path>, output: Option<&Path>) -> Result<Option<PathBuf>> {
-    let Some(path) = plot else {
-        return Ok(None);
-    };
+    plot.map(|p| csv_beside(p, output)).transpose()
+}
+
+/// The CSV beside the figure `path` (refused when it would overwrite the figure, or when
+/// `--output` is the figure or that CSV).
+pub(super) fn csv_beside(path: &Path, output: Option<&Path>) -> Result<PathBuf> {
     let csv = path.with_extension("csv");
     if let Some(o) = output
         && same_file(o, path)
@@ -242,7 +245,7 @@ pub(super) fn plot_csv_path(plot: Option<&Path>, output: Option<&Path>) -> Resul
             ),
         ));
     }
-    Ok(Some(csv))
+    Ok(csv)
 }
 
 /// The resonances within the swept speeds, for the plot: from the lowest speed whose

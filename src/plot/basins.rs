@@ -8,12 +8,7 @@ use super::style::{self, Curve, LegendAt, Marker, Panel};
 use super::{Figure, figure};
 
 /// The figure of `census` for case `case`.
-pub fn figure_of(
-    stem: &str,
-    case: &str,
-    census: &Census,
-    law: gearhbm_core::contact::Backlash,
-) -> Result<Figure, String> {
+pub fn figure_of(stem: &str, case: &str, census: &Census) -> Result<Figure, String> {
     let mut p = Panel::new(
         "a",
         "initial state at τ = 0, coloured by the orbit the motion settles on",
@@ -33,7 +28,7 @@ pub fn figure_of(
             .collect();
         let label = format!(
             "{i}: {} ({:.0} % of the starts)",
-            crate::cli::attractors::kind(census, i, law),
+            crate::cli::attractors::kind(census, i),
             100.0 * a.starts as f64 / n
         );
         let colour = style::PALETTE[i % style::PALETTE.len()];

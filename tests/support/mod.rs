@@ -29,6 +29,17 @@ pub fn run(case: &PathBuf, args: &[&str]) -> Output {
         .unwrap()
 }
 
+/// The stdout of a command that must have succeeded (its stderr in the failure message).
+#[track_caller]
+pub fn ok(out: &Output) -> String {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
 /// Asserts that the command was refused: non-zero exit, nothing on stdout, and a
 /// message on stderr that contains `needle`.
 #[track_caller]

@@ -36,6 +36,7 @@ use alloc::vec::Vec;
 use core::f64::consts::TAU;
 
 use super::{BacklashReference, ContactOrbit, OrbitGuess};
+use crate::contact::Backlash;
 use crate::error::{Error, Result};
 use crate::model::check_speed;
 use crate::time::switched::Engine;
@@ -161,6 +162,17 @@ pub enum Outcome {
     Failed(String),
 }
 
+impl Outcome {
+    /// `settled`, `unsettled` or `failed`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::Settled { .. } => "settled",
+            Outcome::Unsettled => "unsettled",
+            Outcome::Failed(_) => "failed",
+        }
+    }
+}
+
 /// One attractor: a stable periodic orbit and the starts that settle on it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Attractor {
@@ -179,6 +191,9 @@ pub struct Census {
     pub speed_rpm: f64,
     /// Mesh period `t_c`, s.
     pub mesh_period: f64,
+    /// The contact law the orbits were computed with (their
+    /// [`ContactOrbit::contact`] metrics take it).
+    pub law: Backlash,
     /// The starts `(δ(0), dδ/dt(0))`, m and m/s, in the order of [`StartGrid::states`].
     pub starts: Vec<[f64; 2]>,
     /// Where each start went, in the same order.
@@ -307,6 +322,7 @@ impl BacklashReference<'_> {
         Ok(Census {
             speed_rpm: rpm,
             mesh_period: t_c,
+            law: self.law,
             starts,
             outcomes,
             attractors,
