@@ -39,6 +39,20 @@ pub(crate) struct Stepper<'a, S: ?Sized> {
     taus: Vec<f64>,
     ds: Vec<f64>,
     scratch: Vec<f64>,
+    /// The solved stage systems of whole grid steps ([`Stepper::solve_kept`]).
+    kept: KeptSteps,
+}
+
+/// `K̃`, `τ_j` and `d_j` of the whole steps of a grid, by step index, once solved: a
+/// periodic system meets the same steps every period, and the attractor census and the
+/// long transients integrate thousands of periods (the stage systems' evaluation,
+/// factorisation and solves were 60 % of a census, perf). A kept step is a copy of what
+/// solving it again gives, so the flow is the same to the bit.
+#[derive(Default)]
+struct KeptSteps {
+    /// Record `i` at `i · len`: `K̃` (`s·n·(n+1)`), then `τ_j`, then `d_j`.
+    data: Vec<f64>,
+    have: Vec<bool>,
 }
 
 impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
@@ -65,6 +79,7 @@ impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
             taus: vec![0.0; s],
             ds: vec![0.0; s],
             scratch: vec![0.0; s * (n + 1)],
+            kept: KeptSteps::default(),
         }
     }
 
@@ -118,6 +133,37 @@ impl<'a, S: PeriodicLinearSystem + ?Sized> Stepper<'a, S> {
             return Err(TimeError::SingularStage { tau: step.tau0() });
         }
         super::lu::solve(&self.mat, m, &self.piv, &mut self.k, w);
+        Ok(())
+    }
+
+    /// [`Stepper::solve`] of `step`, the whole step `slot` of a grid of `slots` steps
+    /// (the same step at every call with that slot): solved at its first call, copied
+    /// from the kept solution after.
+    pub(crate) fn solve_kept(
+        &mut self,
+        step: &Step,
+        slot: usize,
+        slots: usize,
+    ) -> Result<(), TimeError> {
+        let (kl, s) = (self.k.len(), self.s);
+        let len = kl + 2 * s;
+        if self.kept.have.len() != slots {
+            self.kept.have = vec![false; slots];
+            self.kept.data = vec![0.0; slots * len];
+        }
+        let rec = &mut self.kept.data[slot * len..(slot + 1) * len];
+        if self.kept.have[slot] {
+            self.k.copy_from_slice(&rec[..kl]);
+            self.taus.copy_from_slice(&rec[kl..kl + s]);
+            self.ds.copy_from_slice(&rec[kl + s..]);
+            return Ok(());
+        }
+        self.solve(step)?;
+        let rec = &mut self.kept.data[slot * len..(slot + 1) * len];
+        rec[..kl].copy_from_slice(&self.k);
+        rec[kl..kl + s].copy_from_slice(&self.taus);
+        rec[kl + s..].copy_from_slice(&self.ds);
+        self.kept.have[slot] = true;
         Ok(())
     }
 

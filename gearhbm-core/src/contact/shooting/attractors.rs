@@ -399,8 +399,8 @@ impl BacklashReference<'_> {
         let mut x = x0;
         let mut next_try = 0;
         for c in 1..=opts.max_cycles {
-            x = match engine.run(&x, 1, &[], 0) {
-                Ok(f) => [f.x_end[0], f.x_end[1]],
+            x = match engine.advance(&x, 1) {
+                Ok(f) => [f[0], f[1]],
                 Err(e) => return Ok(Followed::Failed(e.to_string())),
             };
             if !x.iter().all(|v| v.is_finite()) {
@@ -415,7 +415,7 @@ impl BacklashReference<'_> {
                     continue;
                 }
                 next_try = c + RETRY;
-                let Ok(o) = self.orbit(rpm, &OrbitGuess::State(x), nu) else {
+                let Ok(o) = self.orbit_on(rpm, &sys, &mut engine, x, nu) else {
                     continue;
                 };
                 if o.stability.stable && self.distance(o.x0, x) <= NEAR {

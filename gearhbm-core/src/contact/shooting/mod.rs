@@ -129,17 +129,31 @@ impl<'m> BacklashReference<'m> {
     pub fn orbit(&self, rpm: f64, guess: &OrbitGuess, periods: usize) -> Result<ContactOrbit> {
         let x0 = self.guess_state(rpm, guess, periods)?;
         let sys = self.system(rpm)?;
-        let t_c = self.model.mesh_period_rpm(rpm);
         let mut engine = Engine::new(&sys, &self.shooting)?;
+        self.orbit_on(rpm, &sys, &mut engine, x0, periods)
+    }
+
+    /// [`BacklashReference::orbit`] from the state `x0` with an engine of `sys` (the
+    /// system at `rpm`) that the caller keeps: a transient followed on the same engine
+    /// has its grid steps solved already.
+    pub(super) fn orbit_on(
+        &self,
+        rpm: f64,
+        sys: &BacklashSystem<'_>,
+        engine: &mut Engine<'_, BacklashSystem<'_>>,
+        x0: [f64; 2],
+        periods: usize,
+    ) -> Result<ContactOrbit> {
+        let t_c = self.model.mesh_period_rpm(rpm);
         let orbit = crate::time::switched::orbit_with(
-            &mut engine,
+            engine,
             &self.shooting,
             &self.newton,
             &orbit::to_vector(x0),
             periods,
             &orbit::dte_output(),
         )?;
-        Ok(self.orbit_result(rpm, t_c, &sys, orbit))
+        Ok(self.orbit_result(rpm, t_c, sys, orbit))
     }
 
     /// The flow over `periods` mesh cycles from `x0 = (δ(0), δ′(0))` at `rpm`: its end

@@ -3,6 +3,7 @@
 
 use super::{BacklashReference, ContactOrbit, OrbitGuess};
 use crate::error::{Error, Result};
+use crate::time::switched::Engine;
 
 /// Mesh cycles a transient is followed at most before [`BacklashReference::settle`] is
 /// given up: the callers' limit (run-up/run-down after a jump, the shooting reference
@@ -36,11 +37,16 @@ impl BacklashReference<'_> {
             return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
         }
         let mut x = self.guess_state(rpm, from, periods)?;
+        let sys = self.system(rpm)?;
+        // one engine for the whole transient and its Newton attempts: every chunk
+        // meets the same grid steps
+        let mut engine = Engine::new(&sys, &self.shooting)?;
         let mut cycles = 0;
         while cycles < max_cycles {
-            x = self.monodromy(rpm, x, CHUNK * periods)?.x_end;
+            let end = engine.advance(&x, CHUNK * periods)?;
+            x = [end[0], end[1]];
             cycles += CHUNK * periods;
-            if let Ok(o) = self.orbit(rpm, &OrbitGuess::State(x), periods)
+            if let Ok(o) = self.orbit_on(rpm, &sys, &mut engine, x, periods)
                 && o.stability.stable
                 && self.distance(o.x0, x) <= NEAR
             {

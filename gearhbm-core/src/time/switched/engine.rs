@@ -381,6 +381,43 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
         outputs: &[Vec<f64>],
         harmonics: usize,
     ) -> Result<SwitchedFlow, TimeError> {
+        let (x, mut acc) = self.integrate(x0, periods, outputs, harmonics)?;
+        let n = self.n;
+        let min_switching = self.refine_min(acc.min.take())?;
+        let harmonics = (0..outputs.len())
+            .map(|o| {
+                Harmonics::from_fourier(
+                    &acc.fourier[o * (harmonics + 1)..(o + 1) * (harmonics + 1)],
+                )
+            })
+            .collect();
+        Ok(SwitchedFlow {
+            periods,
+            x_end: DVector::from_column_slice(&x),
+            phi: DMatrix::from_row_slice(n, n, &acc.phi),
+            events: acc.events,
+            mode_time: acc.mode_time,
+            harmonics,
+            min_switching,
+            steps: acc.steps,
+        })
+    }
+
+    /// The state after `periods` periods from `x0`, the end of [`Engine::run`]'s flow
+    /// without the refined minimum of the switching variable (a solve and a search per
+    /// call, a sixth of an attractor census that follows starts period by period).
+    pub(crate) fn advance(&mut self, x0: &[f64], periods: usize) -> Result<Vec<f64>, TimeError> {
+        Ok(self.integrate(x0, periods, &[], 0)?.0)
+    }
+
+    /// The end state and the accumulators of the flow over `periods` periods from `x0`.
+    fn integrate(
+        &mut self,
+        x0: &[f64],
+        periods: usize,
+        outputs: &[Vec<f64>],
+        harmonics: usize,
+    ) -> Result<(Vec<f64>, Acc), TimeError> {
         let n = self.n;
         check_x0(n, x0)?;
         if periods == 0 {
@@ -407,7 +444,12 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
                 let mut cur = self.grid.steps[k];
                 let mut count = 0;
                 loop {
-                    self.steppers[mode].solve(&cur)?;
+                    if count == 0 {
+                        let slots = self.grid.steps.len();
+                        self.steppers[mode].solve_kept(&cur, k, slots)?;
+                    } else {
+                        self.steppers[mode].solve(&cur)?;
+                    }
                     let poly = self.step_poly(mode, &cur, &x);
                     let Some(exit) = self.scan(mode, &poly) else {
                         self.accept(
@@ -463,24 +505,7 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
                 tau: periods as f64,
             });
         }
-        let min_switching = self.refine_min(acc.min.take())?;
-        let harmonics = (0..outputs.len())
-            .map(|o| {
-                Harmonics::from_fourier(
-                    &acc.fourier[o * (harmonics + 1)..(o + 1) * (harmonics + 1)],
-                )
-            })
-            .collect();
-        Ok(SwitchedFlow {
-            periods,
-            x_end: DVector::from_column_slice(&x),
-            phi: DMatrix::from_row_slice(n, n, &acc.phi),
-            events: acc.events,
-            mode_time: acc.mode_time,
-            harmonics,
-            min_switching,
-            steps: acc.steps,
-        })
+        Ok((x, acc))
     }
 
     /// The minimum of the switching variable on the recorded (sub)step: minimiser of the

@@ -244,3 +244,48 @@ fn bad_input_is_an_error() {
     };
     assert!(switched_flow(&bad, &opts, &x, 1, &[]).is_err());
 }
+
+/// The engine keeps the solved stage systems of whole grid steps between periods and
+/// flows: a flow over several periods, whose contact switches split different steps in
+/// each period, is the same to the bit on an engine that has run before (every whole step
+/// kept, every split one solved) as on a fresh one, and [`Engine::advance`] ends where
+/// [`Engine::run`] does.
+#[test]
+fn kept_steps_give_the_same_flow() {
+    let osc = |k: f64, c: f64| Mode {
+        n: 2,
+        bp: vec![0.5],
+        f: Box::new(move |t, a, f| {
+            a[(0, 0)] = 0.0;
+            a[(0, 1)] = 1.0;
+            a[(1, 0)] = -k;
+            a[(1, 1)] = -c;
+            f[0] = 0.0;
+            f[1] = 8.0 * libm::cos(2.0 * PI * t);
+        }),
+    };
+    let sys = Sys {
+        modes: vec![osc(20.0, 0.0), osc(60.0, 1.5)],
+        thr: vec![0.0],
+        w: vec![1.0, 0.0],
+        e: (0.0, 0.0),
+    };
+    let opts = ShootingOptions::default();
+    let outputs = vec![vec![1.0, 0.0]];
+    let mut used = Engine::new(&sys, &opts).unwrap();
+    let warm = used.run(&[0.3, -0.2], 6, &outputs, 4).unwrap();
+    assert!(warm.events.len() >= 6, "{} switches", warm.events.len());
+    for x0 in [[0.1, 0.0], [-0.05, 0.4], [0.3, -0.2]] {
+        let again = used.run(&x0, 5, &outputs, 4).unwrap();
+        let fresh = Engine::new(&sys, &opts)
+            .unwrap()
+            .run(&x0, 5, &outputs, 4)
+            .unwrap();
+        assert_eq!(again.x_end, fresh.x_end);
+        assert_eq!(again.phi, fresh.phi);
+        assert_eq!(again.events, fresh.events);
+        assert_eq!(again.harmonics, fresh.harmonics);
+        assert_eq!(again.min_switching, fresh.min_switching);
+        assert_eq!(used.advance(&x0, 5).unwrap(), fresh.x_end.as_slice());
+    }
+}
