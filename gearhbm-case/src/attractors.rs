@@ -50,6 +50,25 @@ impl Case {
     /// stable orbits coexist, `solve` reports one of them; this says which there are and
     /// how much of the grid each one draws.
     pub fn attractors(&self, rpm: f64, opts: &AttractorOptions) -> Result<Census> {
+        let stopped = || {
+            self.model_error(Error::invalid(
+                "attractors",
+                "stopped, though nothing asked it to stop",
+            ))
+        };
+        self.attractors_with(rpm, opts, &|| true)?
+            .ok_or_else(stopped)
+    }
+
+    /// [`Case::attractors`] that calls `progress` after each start it has followed (from
+    /// the thread that followed it; `opts.points²` calls in all) and stops when it
+    /// returns `false`, with `None` (`BacklashReference::census_with`).
+    pub fn attractors_with(
+        &self,
+        rpm: f64,
+        opts: &AttractorOptions,
+        progress: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Option<Census>> {
         let model_err = |source| self.model_error(source);
         let ContactModel::Backlash(law) = *self.contact() else {
             return Err(model_err(Error::invalid(
@@ -73,6 +92,7 @@ impl Case {
         };
         grid.validate().map_err(model_err)?;
         opts.census.validate().map_err(model_err)?;
-        r.census(rpm, &grid, &opts.census).map_err(err)
+        r.census_with(rpm, &grid, &opts.census, progress)
+            .map_err(err)
     }
 }

@@ -526,11 +526,14 @@ class Case:
         max_period: int = 4,
         max_cycles: int = 4000,
         harmonics: int = 8,
+        progress: Callable[[float], object] | None = None,
     ) -> Attractors:
         """With `[contact] model = "backlash"`: every stable periodic orbit at `speed_rpm`
         and the share of a grid × grid grid of initial states `(δ(0), dδ/dt(0))` (m, m/s;
         `delta`, `velocity` as `(lo, hi)`) whose motion settles on it (`gearhbm
-        attractors`). Releases the GIL while it runs."""
+        attractors`). Releases the GIL while it runs; every 50 ms `progress` gets the
+        fraction of the starts followed, and an exception it raises (or Ctrl-C) stops
+        the census."""
     def stability_map(
         self,
         speeds: npt.ArrayLike,

@@ -133,19 +133,39 @@ fn count(name: &str, v: i64, lo: usize) -> PyResult<usize> {
         .ok_or_else(|| argument(name, format!("must be at least {lo}, got {v}")))
 }
 
-/// Runs the census with the GIL released.
-#[allow(clippy::too_many_arguments)]
-pub fn attractors(
-    py: Python<'_>,
-    case: &Case,
-    speed_rpm: f64,
-    grid: i64,
-    delta: Option<(f64, f64)>,
-    velocity: Option<(f64, f64)>,
-    max_period: i64,
-    max_cycles: i64,
-    harmonics: i64,
-) -> PyResult<PyAttractors> {
+/// The census's arguments as Python gives them.
+pub struct CensusArgs {
+    pub speed_rpm: f64,
+    pub grid: i64,
+    pub delta: Option<(f64, f64)>,
+    pub velocity: Option<(f64, f64)>,
+    pub max_period: i64,
+    pub max_cycles: i64,
+    pub harmonics: i64,
+    pub progress: Option<Py<PyAny>>,
+}
+
+/// How often the waiting thread looks for Ctrl-C and calls `progress`.
+const POLL: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// Runs the census with the GIL released, on a thread of its own (its starts on
+/// rayon's): the calling thread, Python's main thread when called from there, waits
+/// and every 50 ms takes the GIL back to let Ctrl-C (and a `progress` callable that
+/// raises) stop it. Signals reach only the main thread, and rayon's workers never run
+/// there, so the census cannot check them itself.
+pub fn attractors(py: Python<'_>, case: &Case, args: CensusArgs) -> PyResult<PyAttractors> {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    use std::sync::mpsc::RecvTimeoutError;
+    let CensusArgs {
+        speed_rpm,
+        grid,
+        delta,
+        velocity,
+        max_period,
+        max_cycles,
+        harmonics,
+        progress,
+    } = args;
     let opts = AttractorOptions {
         points: count("grid", grid, 2)?,
         delta: delta.map(|(a, b)| [a, b]),
@@ -156,7 +176,53 @@ pub fn attractors(
             max_cycles: count("max_cycles", max_cycles, 1)?,
         },
     };
-    let census = py.detach(|| case.attractors(speed_rpm, &opts)).py()?;
+    let total = (opts.points * opts.points) as f64;
+    let done = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let mut raised: Option<PyErr> = None;
+    let census = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (tx, rx) = std::sync::mpsc::channel();
+            let (done, stop) = (&done, &stop);
+            scope.spawn(move || {
+                let r = case.attractors_with(speed_rpm, &opts, &|| {
+                    done.fetch_add(1, Ordering::Relaxed);
+                    !stop.load(Ordering::Relaxed)
+                });
+                // the receiver waits for this; it is gone only if the waiter returned
+                let _ = tx.send(r);
+            });
+            loop {
+                match rx.recv_timeout(POLL) {
+                    Ok(r) => return Some(r),
+                    Err(RecvTimeoutError::Disconnected) => return None,
+                    Err(RecvTimeoutError::Timeout) => {}
+                }
+                if raised.is_some() {
+                    continue;
+                }
+                let fraction = done.load(Ordering::Relaxed) as f64 / total;
+                let r = Python::attach(|py| {
+                    py.check_signals().and_then(|()| match &progress {
+                        Some(p) => p.call1(py, (fraction,)).map(drop),
+                        None => Ok(()),
+                    })
+                });
+                if let Err(e) = r {
+                    stop.store(true, Ordering::Relaxed);
+                    raised = Some(e);
+                }
+            }
+        })
+    });
+    if let Some(e) = raised {
+        return Err(e);
+    }
+    let runtime = pyo3::exceptions::PyRuntimeError::new_err;
+    let census = census
+        .ok_or_else(|| runtime("the census's thread ended without an answer"))?
+        .py()?
+        .ok_or_else(|| runtime("the census stopped, though nothing asked it to"))?;
     let mesh = mesh_hz(case.input().pair.pinion_teeth, speed_rpm);
     PyAttractors::new(py, &census, mesh)
 }

@@ -9,7 +9,7 @@ use gearhbm_core::hbm::Order;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString, PyTuple};
 
-use crate::attractors::{PyAttractor, PyAttractors, attractors};
+use crate::attractors::{CensusArgs, PyAttractor, PyAttractors, attractors};
 use crate::branch::{PyBranch, Range, continuation};
 use crate::error::{OrRaise, case_error, from_case};
 use crate::modes::{PyCriticalSpeeds, PyModes};
@@ -281,8 +281,9 @@ impl PyCase {
     /// followed in time by the shooting reference for at most `max_cycles` mesh cycles,
     /// looking for orbits of period 1 to `max_period` (at most 8); `harmonics` DTE
     /// harmonics of each orbit's fundamental. The starts run in parallel with the GIL
-    /// released.
-    #[pyo3(signature = (speed_rpm, *, grid = 15, delta = None, velocity = None, max_period = 4, max_cycles = 4000, harmonics = 8))]
+    /// released; every 50 ms `progress` (a callable) gets the fraction of the starts
+    /// followed, and an exception it raises (or Ctrl-C) stops the census.
+    #[pyo3(signature = (speed_rpm, *, grid = 15, delta = None, velocity = None, max_period = 4, max_cycles = 4000, harmonics = 8, progress = None))]
     #[allow(clippy::too_many_arguments)]
     fn attractors(
         &self,
@@ -294,10 +295,19 @@ impl PyCase {
         max_period: i64,
         max_cycles: i64,
         harmonics: i64,
+        progress: Option<Py<PyAny>>,
     ) -> PyResult<PyAttractors> {
-        attractors(
-            py, &self.case, speed_rpm, grid, delta, velocity, max_period, max_cycles, harmonics,
-        )
+        let args = CensusArgs {
+            speed_rpm,
+            grid,
+            delta,
+            velocity,
+            max_period,
+            max_cycles,
+            harmonics,
+            progress,
+        };
+        attractors(py, &self.case, args)
     }
 
     /// The largest Floquet multiplier of the SDOF equation (docs/model.md §7) on the

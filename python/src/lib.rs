@@ -22,6 +22,12 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _gearhbm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    // rust-numpy loads numpy's C API on first use, running Python code, and panics if
+    // that fails: a Ctrl-C arriving while a first result is converted did so
+    // (PanicException instead of KeyboardInterrupt). Loaded here, at import, after a
+    // plain import of numpy that raises ImportError where numpy is missing.
+    py.import("numpy")?;
+    let _ = numpy::PyArray1::<f64>::zeros(py, 0, false);
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     let err = py.get_type::<error::CaseError>();
     // the class default, for instances raised from Python code without a key

@@ -105,3 +105,57 @@ def test_continuation_from_an_attractor_equals_the_command_line(cli, backlash_pa
     with pytest.raises(gearhbm.CaseError) as info:
         case.continuation(RPM + 1.0, 16000.0, start=census.orbits[k])
     assert info.value.key == "start"
+
+
+# 1,600 starts: about 0.3 s on two cores, six poll intervals of 50 ms, so `progress` is
+# called a few times and a stop lands mid-census; no machine follows them in 50 ms
+BIG_GRID = 40
+
+
+def test_progress_sees_the_starts_and_leaves_the_census_alone(backlash_path, census):
+    case = gearhbm.Case.from_toml(backlash_path)
+    seen = []
+    with_progress = case.attractors(RPM, grid=GRID, progress=seen.append)
+    assert [a.starts for a in with_progress.orbits] == [a.starts for a in census.orbits]
+    np.testing.assert_array_equal(with_progress.attractor, census.attractor)
+    seen = []
+    case.attractors(RPM, grid=BIG_GRID, progress=seen.append)
+    assert seen, "progress was never called"
+    assert all(0.0 <= f <= 1.0 for f in seen) and seen == sorted(seen)
+
+
+def test_an_exception_in_progress_stops_the_census(backlash_path):
+    class Stop(Exception):
+        pass
+
+    calls = []
+
+    def stop_at_once(f):
+        calls.append(f)
+        raise Stop
+
+    with pytest.raises(Stop):
+        gearhbm.Case.from_toml(backlash_path).attractors(
+            RPM, grid=BIG_GRID, progress=stop_at_once)
+    assert len(calls) == 1 and calls[0] < 1.0
+
+
+def test_ctrl_c_stops_the_census(backlash_path):
+    """Ctrl-C (here `_thread.interrupt_main`, the signal's effect) reaches the waiting
+    main thread, which stops the census and raises KeyboardInterrupt. 3,600 starts take
+    0.6 s or more; the interrupt comes after 50 ms. Were it seen only when the census
+    returned, KeyboardInterrupt would still be raised, but `progress`, called on every
+    poll until then, would have seen the census nearly done (past 0.9)."""
+    import _thread
+    import threading
+
+    case = gearhbm.Case.from_toml(backlash_path)
+    seen = []
+    timer = threading.Timer(0.05, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            case.attractors(RPM, grid=60, progress=seen.append)
+    finally:
+        timer.cancel()
+    assert all(f < 0.5 for f in seen), seen

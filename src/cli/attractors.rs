@@ -13,6 +13,7 @@ use serde_json::{Value, json};
 use super::args::{DEFAULT_HARMONICS, check_harmonics};
 use super::error::{CliError, Result};
 use super::output::{TextOut, distinct_outputs, write_files};
+use super::progress::progress;
 use crate::plot;
 use crate::report::{contact_json, mesh_hz, number, series_json};
 
@@ -80,6 +81,9 @@ pub struct AttractorsArgs {
     /// FILE's stem .csv.
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `LO:HI`, two numbers.
@@ -157,7 +161,15 @@ pub fn run(a: &AttractorsArgs) -> Result<String> {
             max_cycles,
         },
     };
-    let census = case.attractors(rpm, &opts)?;
+    let pb = progress((points * points) as u64, "starts", a.quiet);
+    pb.set_message("attractors");
+    let census = case.attractors_with(rpm, &opts, &|| {
+        pb.inc(1);
+        true
+    })?;
+    pb.finish_and_clear();
+    // the bar's callback never asks to stop
+    let census = census.ok_or_else(|| CliError::Refused("the census stopped early".into()))?;
     let zp = case.input().pair.pinion_teeth;
     let body = match a.format {
         AttractorsFormat::Text => text(&census, zp, &opts),

@@ -276,24 +276,57 @@ impl BacklashReference<'_> {
     /// (see the module documentation). The starts are followed in parallel (with `std`);
     /// the result does not depend on the number of threads.
     pub fn census(&self, rpm: f64, grid: &StartGrid, opts: &CensusOptions) -> Result<Census> {
+        self.census_with(rpm, grid, opts, &|| true)?
+            .ok_or_else(|| Error::invalid("census", "stopped, though nothing asked it to stop"))
+    }
+
+    /// [`BacklashReference::census`] that calls `progress` after each start it has
+    /// followed (from the thread that followed it) and stops when it returns `false`:
+    /// the starts not yet begun are skipped and the answer is `None`. For a progress bar,
+    /// and for a caller that must be able to interrupt a long census (one start takes up
+    /// to `max_cycles` mesh cycles, about 0.2 s at the default).
+    pub fn census_with(
+        &self,
+        rpm: f64,
+        grid: &StartGrid,
+        opts: &CensusOptions,
+        progress: &(dyn Fn() -> bool + Sync),
+    ) -> Result<Option<Census>> {
+        use core::sync::atomic::{AtomicBool, Ordering};
         check_speed("speed_rpm", rpm)?;
         grid.validate()?;
         opts.validate()?;
         let t_c = self.model.mesh_period_rpm(rpm);
         let starts = grid.states();
-        let follow = |s: &[f64; 2]| self.follow(rpm, [s[0], s[1] * t_c], opts);
+        let stop = AtomicBool::new(false);
+        let follow = |s: &[f64; 2]| {
+            if stop.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            let f = self.follow(rpm, [s[0], s[1] * t_c], opts)?;
+            if !progress() {
+                stop.store(true, Ordering::Relaxed);
+            }
+            Ok(Some(f))
+        };
         #[cfg(feature = "std")]
-        let followed: Vec<Result<Followed>> = {
+        let followed: Vec<Result<Option<Followed>>> = {
             use rayon::prelude::*;
             starts.par_iter().with_max_len(1).map(follow).collect()
         };
         #[cfg(not(feature = "std"))]
-        let followed: Vec<Result<Followed>> = starts.iter().map(follow).collect();
+        let followed: Vec<Result<Option<Followed>>> = starts.iter().map(follow).collect();
+        if stop.load(Ordering::Relaxed) {
+            return Ok(None);
+        }
 
         let mut attractors: Vec<Attractor> = Vec::new();
         let mut outcomes = Vec::with_capacity(starts.len());
         for f in followed {
-            outcomes.push(match f? {
+            let Some(f) = f? else {
+                return Ok(None);
+            };
+            outcomes.push(match f {
                 Followed::Orbit(found, cycles) => {
                     let attractor = match attractors.iter().position(|a| self.same(a, &found)) {
                         Some(i) => i,
@@ -319,14 +352,14 @@ impl BacklashReference<'_> {
                 .then(a.x0[0].total_cmp(&b.x0[0]))
         });
         let attractors = reorder(attractors, &order, &mut outcomes);
-        Ok(Census {
+        Ok(Some(Census {
             speed_rpm: rpm,
             mesh_period: t_c,
             law: self.law,
             starts,
             outcomes,
             attractors,
-        })
+        }))
     }
 
     /// `x_s = F_e/k_m`, m: the scale of `δ` (and `2π x_s` of `δ′`).

@@ -306,3 +306,45 @@ fn bad_census_requests_are_refused_by_name() {
     assert_eq!(key(r.census(-1.0, &good, &opts).unwrap_err()), "speed_rpm");
     assert_eq!(key(r.default_grid(17_000.0, 1).unwrap_err()), "grid");
 }
+
+/// `census_with` calls `progress` once per start and gives the census of `census`;
+/// a `false` from it stops the census (`None`), with no start begun after the one that
+/// said so on one thread.
+#[test]
+fn progress_counts_the_starts_and_can_stop_the_census() {
+    use core::sync::atomic::{AtomicUsize, Ordering};
+    let model = GearModel::new(&nasa_input()).unwrap();
+    let r = reference(&model, f64::INFINITY);
+    let grid = StartGrid {
+        delta: [0.5e-5, 2.0e-5],
+        velocity: [-0.05, 0.05],
+        points: 4,
+    };
+    let opts = CensusOptions::default();
+    let calls = AtomicUsize::new(0);
+    let counted = r
+        .census_with(2_000.0, &grid, &opts, &|| {
+            calls.fetch_add(1, Ordering::Relaxed);
+            true
+        })
+        .unwrap()
+        .unwrap();
+    assert_eq!(calls.load(Ordering::Relaxed), 16);
+    let plain = r.census(2_000.0, &grid, &opts).unwrap();
+    assert_eq!(counted.outcomes, plain.outcomes);
+    assert_eq!(counted.attractors[0].orbit.x0, plain.attractors[0].orbit.x0);
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let calls = AtomicUsize::new(0);
+    let stopped = pool.install(|| {
+        r.census_with(2_000.0, &grid, &opts, &|| {
+            calls.fetch_add(1, Ordering::Relaxed) + 1 < 3
+        })
+        .unwrap()
+    });
+    assert!(stopped.is_none());
+    assert_eq!(calls.load(Ordering::Relaxed), 3);
+}
