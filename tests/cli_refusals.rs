@@ -160,6 +160,12 @@ fn positive_and_non_negative_numbers() {
     ] {
         case_refused(key, &edit(from, to), key);
     }
+    // a count beyond u32 is refused by its limit, not as "not positive"
+    case_refused(
+        "teeth_beyond_u32",
+        &edit("pinion_teeth = 28", "pinion_teeth = 4294967296"),
+        "the limit is 10000",
+    );
     // a speed given on the command line
     refused("speed_cli", BASE, &["solve", "--speed-rpm", "0"], "speed");
     refused(

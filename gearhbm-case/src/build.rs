@@ -14,10 +14,20 @@ use crate::numbers::value_numbers;
 use crate::stiffness::{StiffnessSpec, stiffness};
 
 fn teeth(key: &str, v: i64) -> Result<u32, Error> {
-    u32::try_from(v)
-        .ok()
-        .filter(|z| *z > 0)
-        .ok_or_else(|| Error::invalid(key, format!("must be a positive integer, got {v}")))
+    if v <= 0 {
+        return Err(Error::invalid(
+            key,
+            format!("must be a positive integer, got {v}"),
+        ));
+    }
+    // above u32 the count is refused as the model refuses any count over its limit
+    let limit = gearhbm_core::limits::TEETH_MAX;
+    u32::try_from(v).map_err(|_| {
+        Error::invalid(
+            key,
+            format!("{v} teeth: the limit is {limit} (the largest gears have a few hundred)"),
+        )
+    })
 }
 
 pub(crate) type Built = (

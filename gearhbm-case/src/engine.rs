@@ -70,7 +70,8 @@ impl<'a> Engine<'a> {
 
     /// The periodic response at `rpm` and, for the backlash model and the linear model's
     /// shooting reference, its contact metrics from the orbit (those of the linear
-    /// harmonic balance are derived by the caller from the solution's series). With
+    /// harmonic balance, and of a backlash one that keeps contact, are derived by the
+    /// caller from the solution, `Responder::contact_summary`). With
     /// `stability` the Floquet multipliers are added where the method did not compute
     /// them.
     pub fn solve(&self, rpm: f64, stability: bool) -> Result<(Solution, Option<ContactSummary>)> {
@@ -82,7 +83,11 @@ impl<'a> Engine<'a> {
                 } else {
                     s.solve(rpm)?
                 };
-                Ok((b.solution, Some(b.contact)))
+                // a solution that keeps contact is the linear one: its metrics are the
+                // responder's, which takes them on the orbit where the series' tail
+                // could move the minimum (Responder::contact_summary)
+                let kept = b.contact.min_deflection > 0.0;
+                Ok((b.solution, (!kept).then_some(b.contact)))
             }
             Engine::BacklashTime {
                 reference,

@@ -4,14 +4,18 @@
 use alloc::vec::Vec;
 
 use crate::bearings::{BearingMotion, Bearings};
+use crate::contact::summary::upper_half_at;
 use crate::contact::{ContactModel, ContactSummary};
 use crate::error::Result;
+use crate::hbm::{Method, SolverOptions, Variant};
 use crate::loads::{ContactLoads, LoadSeries};
 use crate::model::GearModel;
 use crate::series::Series;
 use crate::sixdof::SixDofResponse;
 use crate::solution::Solution;
 use crate::solution::{check_series, check_series_named};
+use crate::solver::Solver;
+use crate::time::ShootingOptions;
 
 /// Which equations produced a [`Response`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,7 +102,20 @@ pub struct Responder<'a> {
     contact: ContactModel,
     series: LoadSeries,
     contact_loads: Option<ContactLoads>,
+    /// The linear model's shooting reference, for the metrics of a series whose tail
+    /// may move its minimum ([`Responder::contact_summary`]).
+    orbit: Solver<'a>,
 }
+
+/// A harmonic balance series of the linear model whose upper half of harmonics adds more
+/// than this fraction of the mean deflection at its minimum
+/// ([`crate::contact::summary::upper_half_at`]) has its contact metrics taken on the
+/// orbit instead (1e-3 of the mean is the accuracy promised for `min_deflection`).
+pub const TAIL_LIMIT: f64 = 1e-3;
+/// Gauss–Legendre stages of the orbit those metrics are taken on.
+const ORBIT_STAGES: usize = 4;
+/// Its step scale (the reference's default is 1).
+const ORBIT_STEP_SCALE: f64 = 2.0;
 
 impl<'a> Responder<'a> {
     /// Prepares the exact series of `k_i`, `c_i`, `s_i k_i`, `s_i c_i` (and their
@@ -128,12 +145,20 @@ impl<'a> Responder<'a> {
             ContactModel::Linear => None,
             ContactModel::Backlash(law) => Some(ContactLoads::new(model, *law)?),
         };
+        let mut orbit = Solver::new(model, SolverOptions::given(Method::Time, 1, Variant::Exact))?;
+        // the metrics need 1e-3 of the mean deflection, not the reference's 1e-10
+        orbit.shooting = ShootingOptions {
+            stages: ORBIT_STAGES,
+            step_scale: ORBIT_STEP_SCALE,
+            ..ShootingOptions::default()
+        };
         Ok(Responder {
             model,
             bearings,
             contact: *contact,
             series: LoadSeries::new_to(model, max_order.max(1), harmonics.max(1))?,
             contact_loads,
+            orbit,
         })
     }
 
@@ -147,14 +172,38 @@ impl<'a> Responder<'a> {
         self.series.max_order()
     }
 
-    /// The contact metrics of `solution` under the responder's contact law.
+    /// The contact metrics of `solution` under the responder's contact law: those of its
+    /// series ([`ContactSummary::of`]), except where the linear model's series (of a
+    /// method other than `time`, `ν = 1`) is too short for them. Its minimum carries the
+    /// truncated tail, which a mesh stiffness with jumps makes slow to fall off: at low
+    /// speed 1.1e-3 to 2.8e-3 of the mean deflection at `N = 64–256` on generated
+    /// pairs. Where the upper half of its harmonics adds more than [`TAIL_LIMIT`] of the
+    /// mean at the minimum, the metrics are taken on the orbit of the shooting reference
+    /// ([`Solver::solve_with_contact`]), as `--method time` reports them. The same for a
+    /// backlash solution that keeps contact (it is the linear solution) where the linear
+    /// orbit keeps contact too.
     pub fn contact_summary(&self, solution: &Solution) -> Result<ContactSummary> {
-        ContactSummary::of(
-            self.model,
-            &self.contact,
-            &solution.dte,
-            solution.subharmonic,
-        )
+        let dte = &solution.dte;
+        let (summary, at) =
+            ContactSummary::located(self.model, &self.contact, dte, solution.subharmonic)?;
+        // a backlash solution that keeps contact is the linear one, and its orbit the
+        // linear orbit where that keeps contact too
+        let linear = self.contact == ContactModel::Linear;
+        if solution.method == Method::Time
+            || solution.subharmonic != 1
+            || !(linear || summary.min_deflection > 0.0)
+            || upper_half_at(dte, at) <= TAIL_LIMIT * dte.mean.abs()
+        {
+            return Ok(summary);
+        }
+        match self.orbit.solve_with_contact(solution.speed_rpm, false)? {
+            (_, Some(on_orbit)) if linear => Ok(on_orbit),
+            (_, Some(on_orbit)) if on_orbit.min_deflection > 0.0 => Ok(ContactSummary {
+                model: self.contact,
+                ..on_orbit
+            }),
+            _ => Ok(summary),
+        }
     }
 
     /// Loads, friction and (with bearings) the one-way bearing motion of an SDOF

@@ -4,6 +4,7 @@
 //! `model = "backlash"`.
 
 use alloc::format;
+use alloc::string::ToString;
 use nalgebra::DVector;
 
 use super::harmonic_balance::{BacklashHbm, NewtonSolution, resize, to_series};
@@ -242,10 +243,17 @@ impl<'a> BacklashSolver<'a> {
                         match self.newton_after_transient(n, rpm, t_c) {
                             Ok(s) => Ok((s, Start::Transient)),
                             Err(e @ Error::Invalid { .. }) => Err(e),
-                            Err(e) => Err(Error::convergence(
-                                "nonlinear harmonic balance",
-                                format!("{h}; and from the transient: {e}"),
-                            )),
+                            Err(e) => {
+                                // the homotopy's error already names this solver
+                                let first = match &h {
+                                    Error::Convergence { reason, .. } => reason.clone(),
+                                    other => other.to_string(),
+                                };
+                                Err(Error::convergence(
+                                    "nonlinear harmonic balance",
+                                    format!("{first}; and from the transient: {e}"),
+                                ))
+                            }
                         }
                     }
                     Err(e) => Err(e),

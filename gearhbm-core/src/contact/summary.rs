@@ -88,6 +88,17 @@ impl ContactSummary {
         dte: &Series,
         subharmonic: usize,
     ) -> Result<Self> {
+        Ok(Self::located(model, contact, dte, subharmonic)?.0)
+    }
+
+    /// [`ContactSummary::of`] and `τ*`, the fraction of the period `ν t_c` where the
+    /// minimum deflection is.
+    pub fn located(
+        model: &GearModel,
+        contact: &ContactModel,
+        dte: &Series,
+        subharmonic: usize,
+    ) -> Result<(Self, f64)> {
         if !dte.is_finite() {
             return Err(Error::invalid(
                 "dte",
@@ -100,7 +111,7 @@ impl ContactSummary {
             ContactModel::Backlash(b) => b.backlash,
         };
         let scanned = d.scanned();
-        let (_, min_deflection) = d.minimum_on(&scanned);
+        let (at, min_deflection) = d.minimum_on(&scanned);
         let (mut drive, mut sep, mut back) = (0.0, 0.0, 0.0);
         // above zero everywhere there is no switching instant to look for: the whole
         // period is on the drive flank (what the root search would also find, at the
@@ -129,7 +140,7 @@ impl ContactSummary {
         } else {
             Impact::None
         };
-        Ok(ContactSummary {
+        let summary = ContactSummary {
             model: *contact,
             min_deflection,
             contact_loss: min_deflection < 0.0,
@@ -137,6 +148,23 @@ impl ContactSummary {
             separated_fraction: sep,
             back_fraction: back,
             impact,
-        })
+        };
+        Ok((summary, at))
     }
+}
+
+/// `|Σ_{N/2 < q ≤ N} δ_q(τ*)|`, m: what the upper half of the `N` harmonics of `dte`
+/// contribute at `τ*` (a fraction of the period), the size of the truncated tail's effect
+/// on the minimum there. A series whose harmonics fall off only algebraically (a mesh
+/// stiffness with jumps makes `δ″` jump, and the harmonics fall as `q⁻³`) has its
+/// minimum off by about this much or less: on the cases measured (docs/accuracy.md) it
+/// was 0.6–25 times the minimum's true error.
+pub fn upper_half_at(dte: &Series, at: f64) -> f64 {
+    let n = dte.harmonics();
+    let mut sum = 0.0;
+    for q in n / 2 + 1..=n {
+        let (s, c) = libm::sincos(core::f64::consts::TAU * q as f64 * at);
+        sum += dte.cos[q - 1] * c + dte.sin[q - 1] * s;
+    }
+    sum.abs()
 }
