@@ -17,6 +17,12 @@ const CHUNK: usize = 8;
 /// the one the motion tends to and not one Newton found elsewhere. At the multipliers of
 /// the cases in docs/contact.md (|μ| ≤ 0.8) this costs a few more chunks at most.
 const NEAR: f64 = 1e-2;
+/// Newton is tried only when the state has come back to within this much (scaled as
+/// [`NEAR`]) of itself over the orbit's period: far above `NEAR`, so that a state within
+/// `NEAR` of a stable orbit passes it wherever the largest multiplier exceeds 0.05 (the
+/// state a period before is within about `NEAR/|μ|` of the orbit); a faster contraction
+/// passes it a chunk later.
+const NEAR_RETURN: f64 = 0.25;
 
 impl BacklashReference<'_> {
     /// The stable orbit of period `periods` (`ν`) mesh cycles that the motion from
@@ -43,10 +49,16 @@ impl BacklashReference<'_> {
         let mut engine = Engine::new(&sys, &self.shooting)?;
         let mut cycles = 0;
         while cycles < max_cycles {
-            let end = engine.advance(&x, CHUNK * periods)?;
+            let end = engine.advance(&x, (CHUNK - 1) * periods)?;
+            let before = [end[0], end[1]];
+            let end = engine.advance(&before, periods)?;
             x = [end[0], end[1]];
             cycles += CHUNK * periods;
-            if let Ok(o) = self.orbit_on(rpm, &sys, &mut engine, x, periods)
+            // Newton only where the motion nearly repeats over a period: one that does
+            // not settle (undamped, quasi-periodic, of another period) cost a Newton
+            // attempt per chunk, 500 in all, minutes on an undamped pair
+            if self.distance(x, before) <= NEAR_RETURN
+                && let Ok(o) = self.orbit_on(rpm, &sys, &mut engine, x, periods)
                 && o.stability.stable
                 && self.distance(o.x0, x) <= NEAR
             {
