@@ -160,6 +160,19 @@ fn positive_and_non_negative_numbers() {
     ] {
         case_refused(key, &edit(from, to), key);
     }
+    // an angle is echoed as given, not as its round trip through radians (59.99999999999999)
+    let geometry = include_str!("../examples/cases/geometry.toml").replacen(
+        "pressure_angle_deg = 20.0      #",
+        "pressure_angle_deg = 60.0      #",
+        1,
+    );
+    case_refused("angle_echo", &geometry, "degrees, got 60\n");
+    // a missing table is named, not pointed at line 1 (a comment)
+    case_refused(
+        "no_load",
+        &edit("[load]\ntorque_pinion = 62.14\nspeed_rpm = 500.0\n", ""),
+        "the [load] table is missing",
+    );
     // a count beyond u32 is refused by its limit, not as "not positive"
     case_refused(
         "teeth_beyond_u32",

@@ -68,7 +68,7 @@ impl Case {
     pub fn parse(text: &str, origin: &str, base: &Path) -> Result<Case> {
         let syntax = |e: toml::de::Error| CaseError::Syntax {
             origin: origin.to_string(),
-            message: e.to_string().trim_end().to_string(),
+            message: missing_table(&e).unwrap_or_else(|| e.to_string().trim_end().to_string()),
         };
         // typed from the text, for messages with the line and column of the bad key
         let file: CaseFile = toml::from_str(text).map_err(syntax)?;
@@ -382,4 +382,20 @@ fn table_of(input: &GearInput, bearings: Option<&Bearings>, speed_rpm: Option<f6
     t.insert("load".into(), Table(load));
     t.insert("mesh".into(), Table(mesh));
     t
+}
+
+/// The message for a case file without one of its required tables: the parser reports
+/// the missing field at line 1, column 1 (the document), whatever line 1 holds, often a
+/// comment.
+fn missing_table(e: &toml::de::Error) -> Option<String> {
+    let name = e
+        .message()
+        .strip_prefix("missing field `")?
+        .strip_suffix('`')?;
+    // a key missing from a table that starts the file is reported at 0 too
+    let required = ["pair", "load", "mesh"].contains(&name);
+    let at_document = e.span().is_none_or(|s| s.start == 0);
+    (required && at_document).then(|| {
+        format!("the [{name}] table is missing (every case file has [pair], [load] and [mesh])")
+    })
 }

@@ -6,13 +6,16 @@ use toml::de::{DeTable, DeValue};
 /// The 1-based line and column (in characters) where the last part of `key` is written
 /// in `text`: the key of a `key = value` line, or the name in a `[table]` header. `None`
 /// when the text does not parse, or does not write that key (a default, or a key reached
-/// through an array of tables).
+/// through an array of tables). An element of an array value (`mesh.stiffness.k[0]`) is at
+/// its key.
 pub(crate) fn key_position(text: &str, key: &str) -> Option<(usize, usize)> {
     let root = DeTable::parse(text).ok()?;
     let mut table = root.get_ref();
     let mut parts = key.split('.').peekable();
     let mut span = None;
     while let Some(part) = parts.next() {
+        // an element of an array value (`k[0]`) is pointed at by its key
+        let part = part.split_once('[').map_or(part, |(name, _)| name);
         let (k, v) = table.iter().find(|(k, _)| k.get_ref().as_ref() == part)?;
         span = Some(k.span());
         if parts.peek().is_some() {
@@ -44,6 +47,8 @@ mod tests {
         assert_eq!(key_position(text, "pair.teeth"), Some((2, 1)));
         assert_eq!(key_position(text, "mesh.stiffness.kk"), Some((6, 3)));
         assert_eq!(key_position(text, "mesh.stiffness"), Some((4, 7)));
+        let text = "[mesh.stiffness]\nkind = \"table\"\nk = [\"1.5e7\", 2.0]\n";
+        assert_eq!(key_position(text, "mesh.stiffness.k[0]"), Some((3, 1)));
         // columns count characters, not bytes
         let text = "[a]\n\"é\" = 1\nb = 2\n[c]\nd = { e = 1, ff = 2 }\n";
         assert_eq!(key_position(text, "a.b"), Some((3, 1)));

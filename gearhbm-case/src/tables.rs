@@ -88,5 +88,14 @@ pub(crate) fn read_csv(
             data[j].push(v);
         }
     }
+    // the columns' own check ("the table is empty") would name a key the file has not
+    if data.first().is_none_or(Vec::is_empty) {
+        let what = if header.iter().all(String::is_empty) {
+            "is empty"
+        } else {
+            "has a header and no rows of numbers"
+        };
+        return Err(Error::invalid(key, format!("{} {what}", path.display())));
+    }
     Ok((header, data))
 }

@@ -125,6 +125,17 @@ fn csv_tables_are_inlined() {
     let back = Case::parse(&toml, "back", Path::new("/nonexistent")).unwrap();
     assert_eq!(back.model(), c.model());
     assert_eq!(c.model(), nasa().model());
+    // a file with only its header, or nothing, is named, not the column it lacks
+    for (csv, want) in [
+        ("rho,k\n", "k.csv has a header and no rows"),
+        ("", "k.csv is empty"),
+    ] {
+        std::fs::write(dir.join("k.csv"), csv).unwrap();
+        let e = Case::parse(&with_file, "csv", &dir)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("mesh.stiffness.file") && e.contains(want), "{e}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

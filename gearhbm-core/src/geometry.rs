@@ -100,7 +100,7 @@ impl Geometry {
                 "pair.pressure_angle_deg",
                 format!(
                     "must lie strictly between 0 and 90 degrees, got {}",
-                    alpha.to_degrees()
+                    shown_degrees(alpha)
                 ),
             ));
         }
@@ -260,6 +260,13 @@ pub(crate) fn non_negative(key: &str, v: f64) -> Result<()> {
             format!("must be a non-negative finite number, got {v:?}"),
         ))
     }
+}
+
+/// An angle of the input (rad) in degrees as a message shows it: rounded to 1e-9 degree,
+/// so that the 60 a case file gave is echoed as 60, not as the 59.99999999999999 the
+/// round trip through radians makes of it.
+pub(crate) fn shown_degrees(rad: f64) -> f64 {
+    libm::round(rad.to_degrees() * 1e9) / 1e9
 }
 
 #[cfg(test)]

@@ -130,7 +130,10 @@ impl GeometryInput {
         if !(a.is_finite() && a > 0.0 && a < 1.0) {
             return Err(Error::invalid(
                 key("pressure_angle_deg"),
-                format!("must lie between 0 and 57 degrees, got {}", a.to_degrees()),
+                format!(
+                    "must lie between 0 and 57 degrees, got {}",
+                    crate::geometry::shown_degrees(a)
+                ),
             ));
         }
         positive(&key("addendum_coefficient"), self.addendum)?;
