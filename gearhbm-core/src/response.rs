@@ -196,9 +196,12 @@ impl<'a> Responder<'a> {
         {
             return Ok(summary);
         }
-        match self.orbit.solve_with_contact(solution.speed_rpm, false)? {
-            (_, Some(on_orbit)) if linear => Ok(on_orbit),
-            (_, Some(on_orbit)) if on_orbit.min_deflection > 0.0 => Ok(ContactSummary {
+        // the orbit refines the series' metrics; where it cannot be had (a grid over the
+        // integrator's step limit at a very low speed) the series' metrics stand rather
+        // than the whole answer failing
+        match self.orbit.solve_with_contact(solution.speed_rpm, false) {
+            Ok((_, Some(on_orbit))) if linear => Ok(on_orbit),
+            Ok((_, Some(on_orbit))) if on_orbit.min_deflection > 0.0 => Ok(ContactSummary {
                 model: self.contact,
                 ..on_orbit
             }),
