@@ -3,7 +3,7 @@
 
 mod support;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use support::{bin, run};
 
@@ -227,4 +227,64 @@ fn torque_sweep_columns() {
     assert_eq!(count(&h, "dte_amp_"), 4);
     assert_eq!(count(&h, "yp_over_xp_"), 4);
     assert_eq!(rows[0][0], "30.0");
+}
+
+/// An `--output` that cannot be written leaves none of the command's other files (its
+/// `--plot` figure and the figure's CSV): each command writes them all or none.
+#[test]
+fn an_unwritable_output_leaves_no_plot_behind() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("cli_output_unwritable");
+    std::fs::create_dir_all(&dir).unwrap();
+    let unwritable = dir.join("no-such-dir").join("o.csv");
+    let cases = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/cases");
+    let runs: [(&str, &str, &[&str]); 3] = [
+        (
+            "torque-sweep",
+            "geometry.toml",
+            &["--from", "10", "--to", "20", "--steps", "2"],
+        ),
+        (
+            "continue",
+            "nasa-like-backlash.toml",
+            &["--from", "8000", "--to", "9000"],
+        ),
+        (
+            "stability-map",
+            "nasa-like.toml",
+            &[
+                "--from",
+                "1000",
+                "--to",
+                "2000",
+                "--steps",
+                "3",
+                "--param",
+                "damping_ratio",
+                "--values",
+                "0:0.1:2",
+            ],
+        ),
+    ];
+    for (command, case, args) in runs {
+        let plot = dir.join(format!("{command}.svg"));
+        let beside = dir.join(format!("{command}.csv"));
+        let _ = std::fs::remove_file(&plot);
+        let _ = std::fs::remove_file(&beside);
+        let out = bin()
+            .arg(command)
+            .arg(cases.join(case))
+            .args(args)
+            .arg("--output")
+            .arg(&unwritable)
+            .arg("--plot")
+            .arg(&plot)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{command}");
+        assert!(out.stdout.is_empty(), "{command}");
+        assert!(
+            !plot.exists() && !beside.exists(),
+            "{command} left its plot"
+        );
+    }
 }

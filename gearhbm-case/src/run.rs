@@ -91,7 +91,7 @@ impl Case {
         if let ContactModel::Backlash(_) = self.contact() {
             return Err(self.model_error(Error::invalid(
                 "contact.model",
-                "the linear solver (K_h, the 6DOF model) is not the backlash model; use solve or sweep, or model = \"linear\"",
+                "this is computed for the linear model only (the harmonic matrix K_h of kh, the 6DOF model, torque-sweep); with model = \"backlash\" use solve or sweep (SDOF), continue or attractors, or set model = \"linear\"",
             )));
         }
         Solver::new(self.model(), *self.options()).map_err(|e| self.model_error(e))

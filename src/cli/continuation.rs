@@ -13,7 +13,7 @@ use serde_json::{Value, json};
 
 use super::args::{DEFAULT_HARMONICS, SolverArgs, csv_harmonics};
 use super::error::{CliError, Result};
-use super::output::{TextOut, write_files};
+use super::output::{deliver_with, write_files};
 use super::progress::progress;
 use crate::plot;
 use crate::report::{contact_json, mesh_hz, number, optional, series_json};
@@ -132,16 +132,14 @@ pub fn run(a: &ContinueArgs) -> Result<String> {
     if let (Some(p), Some(Some(csv))) = (&a.plot, plot_csv) {
         files = plot_files(a, &case, &branch, p, csv)?;
     }
-    write_files(&files)?;
     if !print {
+        write_files(&files)?;
         for (p, _) in &files {
             eprintln!("wrote {}", p.display());
         }
         return Ok(String::new());
     }
-    let mut out = TextOut::new(a.output.as_deref())?;
-    out.push(&text)?;
-    out.finish()
+    deliver_with(text, a.output.as_deref(), files)
 }
 
 /// Attractor `k` of the default census at `--from`, checked against `--subharmonic`.

@@ -183,6 +183,27 @@ pub fn distinct_outputs(outputs: &[(&'static str, &Path)]) -> Result<()> {
     Ok(())
 }
 
+/// `files` and a command's `text` together: the text to `--output` in the same
+/// [`write_files`] (so a file that cannot be written leaves none of the others), or
+/// back for stdout once `files` are in place.
+pub fn deliver_with(
+    text: String,
+    output: Option<&Path>,
+    mut files: Vec<(PathBuf, Vec<u8>)>,
+) -> Result<String> {
+    match output {
+        Some(o) => {
+            files.push((o.to_path_buf(), text.into_bytes()));
+            write_files(&files)?;
+            Ok(String::new())
+        }
+        None => {
+            write_files(&files)?;
+            Ok(text)
+        }
+    }
+}
+
 /// `text` to `--output` (then nothing for stdout), or back for stdout.
 pub fn deliver(text: String, output: Option<&Path>) -> Result<String> {
     let mut o = TextOut::new(output)?;

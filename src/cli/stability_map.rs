@@ -9,7 +9,7 @@ use gearhbm_case::{Case, StabilityMap};
 
 use super::args::RangeArgs;
 use super::error::{CliError, Result};
-use super::output::{deliver, write_files};
+use super::output::{deliver_with, write_files};
 use crate::report::number;
 
 /// `--values A:B:M`: `M` values evenly spaced from `A` to `B` inclusive.
@@ -129,13 +129,18 @@ pub fn run(a: &StabilityMapArgs) -> Result<String> {
     }
     let map = case.stability_map(&speeds, &a.param, &values)?;
     let text = map_csv(&map)?;
-    if let Some(p) = &a.plot {
-        write_files(&plot_files(&a.case, &map, &text, p, a.output.as_deref())?)?;
-        if a.output.is_none() {
-            return Ok(String::new());
+    match &a.plot {
+        Some(p) => {
+            let files = plot_files(&a.case, &map, &text, p, a.output.as_deref())?;
+            if a.output.is_none() {
+                // the plot's CSV is the table; nothing for stdout
+                write_files(&files)?;
+                return Ok(String::new());
+            }
+            deliver_with(text, a.output.as_deref(), files)
         }
+        None => deliver_with(text, a.output.as_deref(), Vec::new()),
     }
-    deliver(text, a.output.as_deref())
 }
 
 /// The figure and the map's CSV beside it (refused when that would overwrite the plot or

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 
 use super::args::{DEFAULT_HARMONICS, RangeArgs, SolverArgs};
 use super::error::{CliError, Result};
-use super::output::{deliver, output_apart, write_files};
+use super::output::{deliver_with, output_apart};
 use crate::report::{number, optional};
 
 /// Arguments of `torque-sweep`.
@@ -179,12 +179,12 @@ pub fn run(a: &TorqueSweepArgs) -> Result<String> {
     let rows = torque_rows(&case, &torques, rpm)?;
     let h = super::args::csv_harmonics(a.harmonics, case.options());
     let text = torque_csv(&rows, h, case.bearings().is_some())?;
-    if let Some(p) = &a.plot {
-        let files = plot_files(&a.case, &rows, rpm, p)?;
-        output_apart(a.output.as_deref(), &files)?;
-        write_files(&files)?;
-    }
-    deliver(text, a.output.as_deref())
+    let files = match &a.plot {
+        Some(p) => plot_files(&a.case, &rows, rpm, p)?,
+        None => Vec::new(),
+    };
+    output_apart(a.output.as_deref(), &files)?;
+    deliver_with(text, a.output.as_deref(), files)
 }
 
 /// The files of `torque-sweep --plot FILE`: the figure and its CSV beside it.
