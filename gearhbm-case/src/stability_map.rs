@@ -3,6 +3,7 @@
 
 use gearhbm_core::error::Error;
 use gearhbm_core::model::check_speed;
+use gearhbm_core::periodic::PeriodicFn;
 use gearhbm_core::stability::boundary::{Crossing, crossings};
 use gearhbm_core::stability::resonances::{Resonance, parametric_resonances, sdof_natural_hz};
 use gearhbm_core::stability::{max_multiplier, multipliers};
@@ -308,8 +309,31 @@ impl Case {
 /// multipliers at every speed).
 fn same_homogeneous_part(a: &Case, b: &Case) -> bool {
     let (ma, mb) = (a.model(), b.model());
-    ma.m_e == mb.m_e
-        && ma.k_total == mb.k_total
-        && ma.c_total == mb.c_total
+    close(ma.m_e, mb.m_e, ma.m_e.abs())
+        && same_function(&ma.k_total, &mb.k_total)
+        && same_function(&ma.c_total, &mb.c_total)
         && ma.input.pair.pinion_teeth == mb.input.pair.pinion_teeth
+}
+
+/// Relative difference that counts as none: a stiffness recomputed from the geometry at
+/// another torque differs by round-off (1e-16 relative) where the load does not change
+/// it, and rows of the map would then be equal to 1e-16.
+const UNCHANGED: f64 = 1e-12;
+
+fn close(a: f64, b: f64, scale: f64) -> bool {
+    (a - b).abs() <= UNCHANGED * scale
+}
+
+/// `f` and `g` equal to [`UNCHANGED`] of `max |f|` at both functions' knots (from each
+/// side) and at 1,024 points between.
+fn same_function(f: &PeriodicFn, g: &PeriodicFn) -> bool {
+    let mut taus: Vec<f64> = f.knots().iter().chain(g.knots()).copied().collect();
+    taus.extend((0..1024).map(|i| (i as f64 + 0.5) / 1024.0));
+    let scale = taus
+        .iter()
+        .map(|&t| f.eval(t).abs().max(f.eval_left(t).abs()))
+        .fold(0.0, f64::max);
+    taus.iter().all(|&t| {
+        close(f.eval(t), g.eval(t), scale) && close(f.eval_left(t), g.eval_left(t), scale)
+    })
 }

@@ -138,15 +138,19 @@ fn keys_that_cannot_change_the_multipliers_are_refused() {
     );
     // from the gear geometry: a perfect involute's stiffness is the same at every torque,
     // a tip relief's is not (the load closes it over a longer part of the cycle)
-    let e = Case::load(case_path("geometry.toml"))
-        .unwrap()
-        .stability_map(&speeds, "torque_pinion", &[30.0, 60.0])
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("unchanged") && e.contains("perfect involute"),
-        "{e}"
-    );
+    // (at 10 and 100 N m the recomputed stiffness differs by round-off, 1e-16: that is
+    // no change either)
+    for torques in [[30.0, 60.0], [10.0, 100.0]] {
+        let e = Case::load(case_path("geometry.toml"))
+            .unwrap()
+            .stability_map(&speeds, "torque_pinion", &torques)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("unchanged") && e.contains("perfect involute"),
+            "{e}"
+        );
+    }
     let relief = Case::load(case_path("geometry-relief.toml")).unwrap();
     let m = relief
         .stability_map(&speeds, "torque_pinion", &[30.0, 60.0])

@@ -118,6 +118,37 @@ pub fn lowest_rpm(model: &GearModel, nu: usize) -> f64 {
     2.0 * h_at_1 / (MAX_RESONANCE_ORDER as f64 - 2.0)
 }
 
+/// The order of the pencil that resolves every harmonic whose resonance lies at or above
+/// `from_rpm`: twice the natural-frequency harmonic there, plus two, at least `8ν`, as a
+/// power of two; refused (naming `from`) above [`MAX_RESONANCE_ORDER`].
+fn resonance_order(model: &GearModel, from_rpm: f64, nu: usize) -> Result<usize> {
+    let t_lo = model.mesh_period_rpm(from_rpm);
+    let h = natural_harmonic(model.mean_mesh_stiffness(), model.m_e, t_lo) * nu as f64;
+    let need = (2.0 * h).ceil() + 2.0;
+    if need > MAX_RESONANCE_ORDER as f64 {
+        // below this speed the harmonic of the natural frequency exceeds N/2 at the
+        // largest order, so its resonances would be missed, not reported
+        return Err(Error::invalid(
+            "from",
+            alloc::format!(
+                "{from_rpm} rpm needs harmonic {h:.2} of the fundamental, more than the {} an order of {MAX_RESONANCE_ORDER} resolves; give at least {} rpm",
+                MAX_RESONANCE_ORDER / 2 - 1,
+                lowest_named_rpm(model, nu)
+            ),
+        ));
+    }
+    Ok((need as usize)
+        .max(8 * nu)
+        .next_power_of_two()
+        .min(MAX_RESONANCE_ORDER))
+}
+
+/// [`lowest_rpm`] as a refusal names it: rounded up to 0.1 rpm, so that the speed it
+/// names is accepted.
+fn lowest_named_rpm(model: &GearModel, nu: usize) -> f64 {
+    libm::ceil(lowest_rpm(model, nu) * 10.0) / 10.0
+}
+
 /// The resonances of `model` between `from_rpm` and `to_rpm` from the Galerkin pencil
 /// (variant E) with subharmonic index `nu` (1: mesh harmonics; 2: also the half-order
 /// ones), at an order that resolves every harmonic whose resonance lies at or above
@@ -138,25 +169,7 @@ pub fn resonances(
     if nu == 0 {
         return Err(Error::invalid("solver.subharmonic", "must be at least 1"));
     }
-    let t_lo = model.mesh_period_rpm(from_rpm);
-    let h = natural_harmonic(model.mean_mesh_stiffness(), model.m_e, t_lo) * nu as f64;
-    let need = (2.0 * h).ceil() + 2.0;
-    if need > MAX_RESONANCE_ORDER as f64 {
-        // below this speed the harmonic of the natural frequency exceeds N/2 at the
-        // largest order, so its resonances would be missed, not reported
-        return Err(Error::invalid(
-            "from",
-            alloc::format!(
-                "{from_rpm} rpm needs harmonic {h:.0} of the fundamental, more than the {} an order of {MAX_RESONANCE_ORDER} resolves; give at least {:.0} rpm",
-                MAX_RESONANCE_ORDER / 2 - 1,
-                lowest_rpm(model, nu).ceil()
-            ),
-        ));
-    }
-    let order = (need as usize)
-        .max(8 * nu)
-        .next_power_of_two()
-        .min(MAX_RESONANCE_ORDER);
+    let order = resonance_order(model, from_rpm, nu)?;
     let omega = libm::sqrt(model.mean_mesh_stiffness() / model.m_e);
     let op = ExactSeries::new(model)?.operator(order, nu)?;
     let pencil = Pencil::new(&op)?;

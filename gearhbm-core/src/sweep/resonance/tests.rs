@@ -122,3 +122,24 @@ fn nasa_like_resonances_against_modes_and_floquet() {
         "stable outside [{lo}, {hi}]"
     );
 }
+
+/// The lowest speed a refusal names is accepted at the largest order, and a speed just
+/// below the limit is refused (the name was once rounded to the nearest rpm, 125 for a
+/// limit of 124.05, and 124.5 was accepted though 124 was named as too low).
+#[test]
+fn the_lowest_speed_named_is_accepted() {
+    let model = GearModel::new(&nasa_input()).unwrap();
+    for nu in [1, 2] {
+        let named = lowest_named_rpm(&model, nu);
+        assert_eq!(
+            resonance_order(&model, named, nu).unwrap(),
+            MAX_RESONANCE_ORDER
+        );
+        let below = lowest_rpm(&model, nu) * (1.0 - 1e-3);
+        let e = resonance_order(&model, below, nu).unwrap_err().to_string();
+        assert!(
+            e.contains(&alloc::format!("give at least {named} rpm")),
+            "{e}"
+        );
+    }
+}
