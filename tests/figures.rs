@@ -343,6 +343,27 @@ fn figures_command_draws_every_figure() {
         .unwrap();
     assert!(!out.status.success());
     assert!(!bad.exists());
+    // a --fig11 case without the gear geometry is named with its flag, and nothing written
+    let out = bin()
+        .args([
+            "figures",
+            CASE,
+            "--quiet",
+            "--steps",
+            "3",
+            "--time-steps",
+            "2",
+        ])
+        .args(["--fig11", CASE, CASE, "--out"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && e.contains("--fig11") && e.contains(CASE),
+        "{e}"
+    );
+    assert!(!bad.exists());
 }
 
 #[test]

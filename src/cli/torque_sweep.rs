@@ -230,6 +230,15 @@ pub fn figure11_pair(
     let mut rpm = 0.0;
     for path in cases {
         let c = Case::load(path)?.with_solver(overrides)?;
+        if c.mesh_geometry().is_none() {
+            return Err(CliError::flag(
+                "--fig11",
+                format!(
+                    "{}: Fig. 11 recomputes the stiffness per torque and needs the gear geometry, [mesh.stiffness] kind = \"geometry\"",
+                    path.display()
+                ),
+            ));
+        }
         let t = *t0.get_or_insert(c.input().torque_pinion);
         rpm = c.speed(None)?;
         let torques = gearhbm_core::solver::speed_grid(0.25 * t, 2.0 * t, steps);
