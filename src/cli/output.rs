@@ -203,10 +203,3 @@ pub fn deliver_with(
         }
     }
 }
-
-/// `text` to `--output` (then nothing for stdout), or back for stdout.
-pub fn deliver(text: String, output: Option<&Path>) -> Result<String> {
-    let mut o = TextOut::new(output)?;
-    o.push(&text)?;
-    o.finish()
-}

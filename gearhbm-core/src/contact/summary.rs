@@ -157,14 +157,50 @@ impl ContactSummary {
 /// contribute at `τ*` (a fraction of the period), the size of the truncated tail's effect
 /// on the minimum there. A series whose harmonics fall off only algebraically (a mesh
 /// stiffness with jumps makes `δ″` jump, and the harmonics fall as `q⁻³`) has its
-/// minimum off by about this much or less: on the cases measured (docs/accuracy.md) it
-/// was 0.6–25 times the minimum's true error.
+/// minimum off by about this much or less: on the cases measured (docs/contact.md, "When
+/// the series is too short for its minimum") it was 0.6–25 times the minimum's true error.
 pub fn upper_half_at(dte: &Series, at: f64) -> f64 {
     let n = dte.harmonics();
+    let first = n / 2 + 1;
+    // every speed of a sweep takes this: one rotation per harmonic instead of a sincos
+    // (its round-off, about N ulps, is far below what the indicator resolves)
+    let angle = |q: usize| libm::sincos(core::f64::consts::TAU * q as f64 * at);
+    let (s1, c1) = angle(1);
+    let (mut s, mut c) = angle(first);
     let mut sum = 0.0;
-    for q in n / 2 + 1..=n {
-        let (s, c) = libm::sincos(core::f64::consts::TAU * q as f64 * at);
+    for q in first..=n {
         sum += dte.cos[q - 1] * c + dte.sin[q - 1] * s;
+        (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
     }
     sum.abs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rotated sum equals the sum of each harmonic's own cosine and sine, for odd and
+    /// even `N` and a point of no symmetry.
+    #[test]
+    fn upper_half_is_the_sum_of_the_upper_harmonics() {
+        for n in [7, 64, 257] {
+            let mut s = Series::zeros(n);
+            for q in 1..=n {
+                s.cos[q - 1] = 1.0 / (q as f64).powi(2);
+                s.sin[q - 1] = (-1.0f64).powi(q as i32) / (q as f64).powi(3);
+            }
+            let at = 0.2917;
+            let direct: f64 = (n / 2 + 1..=n)
+                .map(|q| {
+                    let th = core::f64::consts::TAU * q as f64 * at;
+                    s.cos[q - 1] * libm::cos(th) + s.sin[q - 1] * libm::sin(th)
+                })
+                .sum();
+            // N rotations: about N ulps of the largest term
+            assert!(
+                (upper_half_at(&s, at) - direct.abs()).abs() < 1e-14,
+                "N = {n}"
+            );
+        }
+    }
 }

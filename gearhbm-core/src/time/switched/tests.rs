@@ -157,10 +157,9 @@ fn moving_surface_closed_form() {
 }
 
 /// A forced oscillator whose stiffness and damping both change across `x = 0`
-/// (bilinear spring, one-sided damper, continuous force): the monodromy with saltation
-/// against central differences of the one-period map, and without saltation wrong.
-#[test]
-fn monodromy_matches_finite_differences() {
+/// (bilinear spring, one-sided damper, continuous force), with a jump of the forcing at
+/// the breakpoint `τ = 0.5` too.
+fn bilinear_oscillator() -> Sys {
     let osc = |k: f64, c: f64| Mode {
         n: 2,
         bp: vec![0.5],
@@ -170,16 +169,23 @@ fn monodromy_matches_finite_differences() {
             a[(1, 0)] = -k;
             a[(1, 1)] = -c;
             f[0] = 0.0;
-            // a jump of the forcing at the breakpoint τ = 0.5 too
             f[1] = if t < 0.5 { 8.0 } else { -4.0 } * libm::cos(2.0 * PI * t);
         }),
     };
-    let sys = Sys {
+    Sys {
         modes: vec![osc(20.0, 0.0), osc(60.0, 1.5)],
         thr: vec![0.0],
         w: vec![1.0, 0.0],
         e: (0.0, 0.0),
-    };
+    }
+}
+
+/// A forced oscillator whose stiffness and damping both change across `x = 0`
+/// (bilinear spring, one-sided damper, continuous force): the monodromy with saltation
+/// against central differences of the one-period map, and without saltation wrong.
+#[test]
+fn monodromy_matches_finite_differences() {
+    let sys = bilinear_oscillator();
     let opts = ShootingOptions::default();
     let orbit = switched_periodic_orbit(
         &sys,
@@ -252,24 +258,7 @@ fn bad_input_is_an_error() {
 /// [`Engine::run`] does.
 #[test]
 fn kept_steps_give_the_same_flow() {
-    let osc = |k: f64, c: f64| Mode {
-        n: 2,
-        bp: vec![0.5],
-        f: Box::new(move |t, a, f| {
-            a[(0, 0)] = 0.0;
-            a[(0, 1)] = 1.0;
-            a[(1, 0)] = -k;
-            a[(1, 1)] = -c;
-            f[0] = 0.0;
-            f[1] = 8.0 * libm::cos(2.0 * PI * t);
-        }),
-    };
-    let sys = Sys {
-        modes: vec![osc(20.0, 0.0), osc(60.0, 1.5)],
-        thr: vec![0.0],
-        w: vec![1.0, 0.0],
-        e: (0.0, 0.0),
-    };
+    let sys = bilinear_oscillator();
     let opts = ShootingOptions::default();
     let outputs = vec![vec![1.0, 0.0]];
     let mut used = Engine::new(&sys, &opts).unwrap();
