@@ -14,10 +14,9 @@ use crate::case::Case;
 use crate::error::{CaseError, Result};
 use crate::keys;
 
-/// How far outside the unit circle a multiplier must lie to count as unstable: an
-/// undamped, stable equation has its multipliers on the unit circle (`det Φ = 1`), where
-/// round-off puts `max |μ|` a few 1e-15 on either side of 1.
-pub const NEUTRAL: f64 = 1e-9;
+// how far outside the unit circle a multiplier must lie to count as unstable: the
+// band of the solvers' own `stable`
+pub use gearhbm_core::solution::NEUTRAL;
 
 /// Highest order `p` of the resonances `2 f_n / p` a tongue is labelled with.
 pub const MAX_RESONANCE_ORDER: u32 = 8;

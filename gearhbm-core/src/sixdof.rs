@@ -277,11 +277,7 @@ pub fn solve_sixdof(
             yp: to_series(&h[4], 3 * order),
             yg: to_series(&h[5], 3 * order),
         },
-        stability: Stability {
-            max_multiplier: sol.max_multiplier(),
-            stable: sol.stable(),
-            multipliers: sol.multipliers().to_vec(),
-        },
+        stability: Stability::linear(sol.multipliers().to_vec(), sol.max_multiplier()),
         contact: ContactSummary::of_linear_orbit(watched.min.value, watched.nonpositive_fraction),
     })
 }

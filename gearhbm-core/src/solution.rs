@@ -7,6 +7,11 @@ use crate::error::{Error, Result};
 use crate::hbm::{Method, Variant};
 use crate::series::Series;
 
+/// How far above 1 the largest Floquet multiplier of the linear model may lie and still
+/// count as stable: an undamped equation's multipliers lie on the unit circle (the
+/// response stays bounded), which round-off puts a few 1e-15 on either side of it.
+pub const NEUTRAL: f64 = 1e-9;
+
 /// Floquet stability of the periodic response (docs/model.md §7).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Stability {
@@ -14,9 +19,24 @@ pub struct Stability {
     pub multipliers: Vec<Complex64>,
     /// Largest modulus.
     pub max_multiplier: f64,
-    /// `max_multiplier < 1`: a disturbance decays and the periodic response is the one
-    /// that is observed.
+    /// Linear model: `max_multiplier ≤ 1 + NEUTRAL` ([`Stability::linear`]); backlash
+    /// model: `max_multiplier < 1`. A disturbance does not grow (decays where the
+    /// largest multiplier is below 1) and the periodic response is the one observed.
     pub stable: bool,
+}
+
+impl Stability {
+    /// The linear model's verdict from its multipliers: stable where
+    /// `max_multiplier ≤ 1 + NEUTRAL`, so that an undamped equation outside its
+    /// instability tongues is stable (neutrally, its multipliers on the unit circle)
+    /// whichever side of 1 round-off puts them, by every method alike.
+    pub fn linear(multipliers: Vec<Complex64>, max_multiplier: f64) -> Self {
+        Stability {
+            stable: max_multiplier <= 1.0 + NEUTRAL,
+            multipliers,
+            max_multiplier,
+        }
+    }
 }
 
 /// The periodic response at one pinion speed.

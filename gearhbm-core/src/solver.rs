@@ -357,11 +357,7 @@ impl<'a> Solver<'a> {
             dte.cos[q - 1] = h.a[q / nu];
             dte.sin[q - 1] = h.b[q / nu];
         }
-        let stab = Stability {
-            max_multiplier: sol.max_multiplier(),
-            stable: sol.stable(),
-            multipliers: sol.multipliers().to_vec(),
-        };
+        let stab = Stability::linear(sol.multipliers().to_vec(), sol.max_multiplier());
         Ok((dte, stab, watched))
     }
 }

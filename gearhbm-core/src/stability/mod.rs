@@ -30,11 +30,7 @@ pub fn multipliers(model: &GearModel, rpm: f64, opts: &ShootingOptions) -> Resul
     o.harmonics = 0;
     let mono = monodromy_second_order(&sys, &o)?;
     let f = Floquet::of(&mono.phi)?;
-    Ok(Stability {
-        max_multiplier: f.max_modulus,
-        stable: f.stable,
-        multipliers: f.multipliers,
-    })
+    Ok(Stability::linear(f.multipliers, f.max_modulus))
 }
 
 /// `max_k |μ_k|` of [`multipliers`]: below 1 the periodic response is stable, above 1 a
