@@ -37,7 +37,7 @@ pub struct BranchPoint {
     /// computed).
     pub stability: Option<Stability>,
     /// A located fold: a turning point in speed, where the response jumps on run-up or
-    /// run-down.
+    /// run-down. Not set at [`Branch::branch_point`], where the continuation also turns.
     pub fold: bool,
     /// Harmonic order `N` of this point. At the automatic order of the harmonic balance
     /// the order is raised point by point, so it may differ along the branch.
@@ -275,7 +275,7 @@ impl Case {
                     }
                     other => other.map_err(err)?,
                 };
-                let points: Vec<BranchPoint> = b
+                let mut points: Vec<BranchPoint> = b
                     .points
                     .iter()
                     .map(|p| {
@@ -299,8 +299,9 @@ impl Case {
                         .map(|s| s.speed_rpm)
                         .collect()
                 };
-                let complete = reached(&points, to_rpm);
                 let branch_point = of(SpecialPointKind::BranchPoint).first().copied();
+                unflag_branch_point(&mut points, branch_point);
+                let complete = reached(&points, to_rpm);
                 Ok(Branch {
                     method: Method::Time,
                     order: n,
@@ -331,6 +332,23 @@ fn last_speed(points: &[BranchPoint]) -> f64 {
     points.last().map_or(f64::NAN, |p| p.speed_rpm)
 }
 
+/// Relative distance in speed within which a turning point of the continuation is the
+/// branch point rather than a fold: the continuation detects the branch point as two
+/// turns at one speed to 1e-7 (the segment of linear orbits is vertical in speed).
+const AT_BRANCH_POINT: f64 = 1e-6;
+
+/// Clears the fold flag of the points at the branch point: there the continuation turns
+/// back along the segment of orbits of the linear model, which is no saddle-node (no
+/// jump on a run-up or run-down); the branch point is reported on its own.
+fn unflag_branch_point(points: &mut [BranchPoint], branch_point: Option<f64>) {
+    let Some(bp) = branch_point else { return };
+    for p in points.iter_mut() {
+        if p.fold && (p.speed_rpm - bp).abs() <= AT_BRANCH_POINT * bp {
+            p.fold = false;
+        }
+    }
+}
+
 /// Whether the last point is at the end speed (to the continuation's round-off).
 fn reached(points: &[BranchPoint], to_rpm: f64) -> bool {
     points
@@ -347,7 +365,7 @@ struct Estimates {
 }
 
 fn hbm_branch(b: SpeedBranch, to_rpm: f64, estimates: Option<Estimates>) -> Branch {
-    let points: Vec<BranchPoint> = b
+    let mut points: Vec<BranchPoint> = b
         .points
         .iter()
         .enumerate()
@@ -364,6 +382,7 @@ fn hbm_branch(b: SpeedBranch, to_rpm: f64, estimates: Option<Estimates>) -> Bran
                 .and_then(|e| e.points.get(i).copied().flatten()),
         })
         .collect();
+    unflag_branch_point(&mut points, b.branch_point);
     let folds = points
         .iter()
         .filter(|p| p.fold)

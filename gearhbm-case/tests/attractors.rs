@@ -18,7 +18,8 @@ fn backlash() -> Case {
 /// 1e-3 relative of each other (the harmonic balance's fold-speed tolerance against the
 /// reference, docs/contact.md; measured 1.1e-6); the branch starts at the attractor,
 /// stable, and the harmonic balance's first point has the orbit's half-order harmonic to
-/// 1e-4 of it (the automatic order's tolerance).
+/// 1e-4 of it (the automatic order's tolerance). The harmonic balance's branch goes on to
+/// its branch point, which is not listed among the folds.
 #[test]
 fn a_period_two_branch_from_its_attractor() {
     let case = backlash();
@@ -34,9 +35,18 @@ fn a_period_two_branch_from_its_attractor() {
         .expect("the period-2 orbit with back-flank impacts attracts some of 25 starts")
         .orbit;
     let hbm = case
-        .continue_branch_from(start, 16_000.0, 30, &mut |_| true)
+        .continue_branch_from(start, 16_000.0, 200, &mut |_| true)
         .unwrap();
     assert_eq!(hbm.subharmonic, 2);
+    // past its fold the branch turns back, unstable, and ends where it meets the period
+    // doubling of the period-1 orbit (≈ 30,589 rpm); the continuation turns there too,
+    // twice, but that is the branch point, not a fold
+    let bp = hbm
+        .branch_point
+        .expect("the branch meets the period-1 orbit");
+    assert!(bp > 30_000.0 && bp < 31_000.0, "{bp}");
+    assert_eq!(hbm.folds.len(), 1, "{:?}", hbm.folds);
+    assert!(hbm.points.iter().filter(|p| p.fold).count() == 1);
     let first = &hbm.points[0];
     assert_eq!(first.speed_rpm, 19_000.0);
     assert!(first.stability.as_ref().unwrap().stable);
