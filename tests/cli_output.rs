@@ -140,6 +140,24 @@ fn mesh_frequency_without_noise() {
     assert_eq!(mesh[1], "280.0");
 }
 
+/// An automatic order that stops at its maximum says so, and what to do: at 500 rpm
+/// nasa-like needs N = 64, more than `--max-order 16` allows.
+#[test]
+fn an_unconverged_order_says_what_to_do() {
+    let text = stdout(&run(
+        &case(),
+        &["solve", "--speed-rpm", "500", "--max-order", "16"],
+    ));
+    assert!(
+        text.contains(
+            "NOT converged at the maximum order: raise --max-order, or use --method time"
+        ),
+        "{text}"
+    );
+    let converged = stdout(&run(&case(), &["solve", "--speed-rpm", "500"]));
+    assert!(converged.contains("(converged)"), "{converged}");
+}
+
 /// `--output` gets what stdout would, and stdout nothing; a refused run leaves no file,
 /// not even a partial one.
 #[test]

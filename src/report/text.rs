@@ -45,7 +45,9 @@ pub fn solve_text(model: &GearModel, r: &Response) -> String {
             if c {
                 "converged"
             } else {
-                "NOT converged at the maximum order"
+                // the usual cause: a stiff pair at low speed, whose natural frequency
+                // lies beyond the orders tried; the shooting reference is cheap there
+                "NOT converged at the maximum order: raise --max-order, or use --method time"
             }
         );
     }
