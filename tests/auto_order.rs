@@ -56,12 +56,39 @@ fn estimate_bounds_the_error_at_every_speed() {
     ignore = "time-domain references and automatic orders up to N = 32: run with --release"
 )]
 fn generated_pair_at_its_critical_speed() {
-    let file = format!(
-        "{}/tests/data/random-pair-548.toml",
-        env!("CARGO_MANIFEST_DIR")
-    );
+    assert_honest("random-pair-548", &[3400.0, 3406.0, 3410.0]);
+}
+
+/// The generated pair whose first ratio misled the rule of before 2026-12-25 (29, credited
+/// at 4: N = 32, estimate 7.7e-5, error 1.06e-4 at 4,985 rpm; `docs/performance.md`,
+/// "The first ratio"): the error is within the tolerance and at most the estimate.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "time-domain references and automatic orders up to N = 64: run with --release"
+)]
+fn generated_pair_with_a_misleading_first_ratio() {
+    assert_honest("first-ratio-pair", &[4980.0, 4985.039, 4990.0]);
+}
+
+/// A stiff generated pair at a few hundred rpm (natural frequency 110–170 mesh harmonics
+/// up), which the former default `max_order` of 256 left unconverged (estimates 1.2e-4
+/// to 4.2e-4): with the default of 512 it converges, within the tolerance and the
+/// estimate.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "time-domain references and automatic orders up to N = 512: run with --release"
+)]
+fn stiff_pair_at_low_speed_converges_by_the_default_maximum() {
+    assert_honest("stiff-pair", &[337.31, 455.392]);
+}
+
+/// [`check`] of the case `tests/data/{name}.toml` at `speeds`, failing on any record.
+fn assert_honest(name: &str, speeds: &[f64]) {
+    let file = format!("{}/tests/data/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     let mut failures = Vec::new();
-    check("pair 548", &file, &[3400.0, 3406.0, 3410.0], &mut failures);
+    check(name, &file, speeds, &mut failures);
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
@@ -80,7 +107,7 @@ fn check(name: &str, file: &str, speeds: &[f64], failures: &mut Vec<String>) {
         SolverOptions {
             order: Order::Auto {
                 tolerance: TOLERANCE,
-                max_order: 256,
+                max_order: gearhbm::core::hbm::options::DEFAULT_MAX_ORDER,
             },
             ..SolverOptions::default()
         },

@@ -86,7 +86,7 @@ pub struct SolverArgs {
     /// tolerance, else 1e-4).
     #[arg(long, allow_negative_numbers = true)]
     pub tolerance: Option<f64>,
-    /// Largest automatic order, at least 16 (default: [solver] max_order, else 256).
+    /// Largest automatic order, at least 16 (default: [solver] max_order, else 512).
     #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub max_order: Option<i64>,
 }

@@ -7,14 +7,15 @@
 `collect` draws the pairs of random_pairs.py, and at four speeds of each (two log-uniform
 in 300-30,000 rpm, one within 10 % of the first critical speed, one within 10 % of half of
 it: the speeds where the convergence with N is least regular) solves the linear model at
-every order N = 4, 8, ..., 256 (`--order N`), by the default, and by the shooting reference
+every order N = 4, 8, ..., 512 (`--order N`), by the default, and by the shooting reference
 (`--method time --order 16`, exact to about 1e-10). It writes one JSON line per speed with
 the complex mesh harmonics 0-4 of each.
 
 `evaluate` runs the rule of gearhbm-core/src/hbm/auto.rs on those sequences, offline and
 exactly (orders from the natural-frequency harmonic, which is the first critical speed
 over the speed; changes c_N over harmonics 0-4 relative to |delta_1|; ratio r; credit
-min(r, R_MAX) where 2 < r <= R_REGULAR; Richardson extrapolation when the ratio is stable), checks that it picks the
+min(r, R_MAX) where 2 < r <= R_REGULAR, R_FIRST_MAX in place of R_MAX at the first ratio from a start at 8,
+--first-change times the first change; Richardson extrapolation when the ratio is stable), checks that it picks the
 order the CLI's default picked, and prints, at the order where it stops: the true error
 (harmonics 0-4 against the reference, relative to |delta_1| of the reference), the ratio
 error / estimate, how often that ratio exceeds 1, and the largest true error. Candidate
@@ -26,7 +27,7 @@ import argparse, json, math, os, random, subprocess, sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import random_pairs  # noqa: E402
 
-ORDERS = [4, 8, 16, 32, 64, 128, 256]
+ORDERS = [4, 8, 16, 32, 64, 128, 256, 512]
 
 
 def solve(binary, path, rpm, *args):
@@ -84,7 +85,8 @@ def change(a, b):
     return max(abs(C(x) - C(y)) for x, y in zip(a, b)) / s
 
 
-def rule(seq, ords, tol, r_max=4.0, r_regular=32.0, r_extrapolation=8.0, stable_log2=0.5):
+def rule(seq, ords, tol, r_max=4.0, r_regular=32.0, r_extrapolation=8.0, stable_log2=0.5,
+         first_change=1.0, r_first_max=3.0, first_min=8):
     """hbm::auto::solve_auto_with on solutions known by their harmonics 0-4."""
     prev, c_prev, r_prev = None, None, None
     for n in ords:
@@ -92,7 +94,13 @@ def rule(seq, ords, tol, r_max=4.0, r_regular=32.0, r_extrapolation=8.0, stable_
         if prev is not None:
             c = change(prev, z)
             r = (c_prev / c if c > 0 else math.inf) if c_prev is not None else None
-            est = c / (min(r, r_max) - 1) if r is not None and 2 < r <= r_regular else c
+            credit = r_first_max if r_prev is None and ords[0] <= first_min else r_max
+            if r is None:
+                est = first_change * c
+            elif 2 < r <= r_regular:
+                est = c / (min(r, credit) - 1)
+            else:
+                est = c
             stable = (r is not None and r_prev is not None and r > 2 and r_prev > 2 and math.isfinite(r)
                       and math.isfinite(r_prev) and abs(math.log2(r) - math.log2(r_prev)) < stable_log2)
             if est < tol or n == ords[-1]:
@@ -110,8 +118,11 @@ def evaluate(o):
     rows = [d for d in rows if not d.get("refused") and all(d["seq"].values())]
     lies, worst, largest, mismatched, levels = [], 0.0, (0.0, None), 0, 0
     for d in rows:
-        ords = orders(d["critical_rpm"] / d["rpm"], first_min=o.first_order)
-        n, est, z = rule(d["seq"], ords, o.tolerance, r_regular=o.r_regular)
+        # the CLI's maximum, or the highest order the file has (collected before 512 was)
+        top = min(o.max_order, max(int(k) for k in d["seq"]))
+        ords = orders(d["critical_rpm"] / d["rpm"], max_order=top, first_min=o.first_order)
+        n, est, z = rule(d["seq"], ords, o.tolerance, r_regular=o.r_regular,
+                         first_change=o.first_change, r_first_max=o.r_first_max, first_min=o.first_order)
         if o.tolerance == 1e-4 and n != d["default"]["order"]:
             mismatched += 1
         levels += ords.index(n) + 1
@@ -143,7 +154,11 @@ def main():
     e.add_argument("--tolerance", type=float, default=1e-4)
     e.add_argument("--show", type=int, default=10)
     e.add_argument("--first-order", type=int, default=8, help="MIN_FIRST_ORDER (4 before 2026-12-24)")
+    e.add_argument("--max-order", type=int, default=512, help="max_order (256 before 2026-12-25)")
     e.add_argument("--r-regular", type=float, default=32.0, help="R_REGULAR (inf before 2026-12-24)")
+    e.add_argument("--first-change", type=float, default=1.0,
+                   help="a factor on the first change (1 in the rule; 1.5 was measured and not kept)")
+    e.add_argument("--r-first-max", type=float, default=3.0, help="R_FIRST_MAX (4 before 2026-12-25)")
     o = ap.parse_args()
     collect(o) if o.cmd == "collect" else evaluate(o)
 

@@ -10,15 +10,21 @@
 //! e_N = c_N                          otherwise,
 //! ```
 //!
-//! and the order stops at the first `N` with `e_N` below the tolerance. With convergence
+//! with `R_MAX` lowered to `R_FIRST_MAX = 3` at the first ratio (three orders solved)
+//! where the orders start at their smallest (the first power of two at or above `8ν`);
+//! the order stops at the first `N` with `e_N` below the tolerance. With convergence
 //! `N^{−p}` the error of `Δ_N` is `c_N / (2^p − 1)`; variant E converges as `N^{−3}`
 //! (`r → 8`) once `N` is past the harmonic of the natural frequency, and `R_MAX = 4`
 //! (that is, `p ≥ 2` credited at most) keeps `e_N` above the error where `r` is still
 //! settling. Before the asymptotic regime (`r ≤ 2`), and after a drop far faster than it
-//! (`r > R_REGULAR = 32`, faster than `N^{−5}`), the change itself is the estimate. It
-//! is an estimate, not a bound: near critical speeds the errors of successive doublings
-//! alternate between fast and slow steps, and on generated pairs it fell below the error
-//! at 0.8 % of the speeds (docs/performance.md "Automatic order").
+//! (`r > R_REGULAR = 32`, faster than `N^{−5}`), and at the first change, which has no
+//! ratio to go by, the change itself is the estimate; a first ratio that compares the
+//! order-`8ν` solution, which may not resolve the stiffness steps, is credited at most
+//! `p = log₂ 3`. It is an estimate, not a bound: near
+//! critical speeds the errors of successive doublings alternate between fast and slow
+//! steps, and on 3,826 speeds of generated pairs it fell below the error at 0.24 % of
+//! them, by at most 1.39×, with every error within the tolerance (docs/performance.md
+//! "Automatic order").
 //!
 //! When the ratio is stable over three steps (`|log₂ r − log₂ r_prev| < 1/2`), the
 //! result is Richardson-extrapolated, `Δ_N + (Δ_N − Δ_{N/2})/(r̂ − 1)` with
@@ -42,6 +48,16 @@ pub const COMPARED_ORDERS: usize = 4;
 pub const MIN_FIRST_ORDER: usize = 8;
 /// Largest convergence ratio credited to the error estimate (`p = 2`).
 pub const R_MAX: f64 = 4.0;
+/// Largest ratio credited at the first observed ratio `c_{2N₀}/c_{4N₀}` where the first
+/// order `N₀` is the smallest [`orders`] gives, the first power of two at or above `8ν`
+/// (the natural frequency's harmonic below `2N₀`; measured for `ν = 1`): the
+/// ratio then compares a solution that may not resolve the stiffness steps (as
+/// [`MIN_FIRST_ORDER`] says of order 4). A start set by the natural frequency is past
+/// that, and its first ratio is credited as any other. On generated pairs first ratios
+/// of 9.8 and 29 were followed by doublings that converged by 2.8 and 2.6, where
+/// crediting 4 put the estimate below an error beyond the tolerance (docs/performance.md
+/// "Automatic order").
+pub const R_FIRST_MAX: f64 = 3.0;
 /// Largest observed ratio taken as a sign of regular convergence: far above variant E's
 /// asymptotic 8, a ratio says that the order before was not yet converging (a drop as
 /// the order passes what the solution needs), not how fast the next doubling will; the
@@ -76,6 +92,12 @@ pub struct AutoOrder {
 /// harmonics at mesh period `t_c` (s).
 pub fn natural_harmonic(k_m: f64, m_e: f64, t_c: f64) -> f64 {
     libm::sqrt(k_m / m_e) / core::f64::consts::TAU * t_c
+}
+
+/// The smallest first order of [`orders`] (where `max_order` does not lower it): its
+/// doubling from [`MIN_FIRST_ORDER`] stops at the first power of two at or above `8ν`.
+fn smallest_first_order(nu: usize) -> usize {
+    (MIN_FIRST_ORDER * nu.max(1)).next_power_of_two()
 }
 
 /// The orders tried for ϑ-harmonic `h = ν t_c f_n` of the natural frequency: powers of
@@ -137,13 +159,21 @@ pub fn solve_auto_with(
     let mut change_prev: Option<f64> = None;
     let mut ratio_prev: Option<f64> = None;
     let mut prev_order = 0;
+    let at_smallest_start = orders
+        .first()
+        .is_some_and(|&n| n <= smallest_first_order(nu));
     for &n in orders {
         let dte = solve(n, prev.as_ref())?;
         if let Some(p) = &prev {
             let c = change_estimate(p, &dte, nu);
             let ratio = change_prev.map(|cp| if c > 0.0 { cp / c } else { f64::INFINITY });
+            let credit = if ratio_prev.is_none() && at_smallest_start {
+                R_FIRST_MAX
+            } else {
+                R_MAX
+            };
             let est = match ratio {
-                Some(r) if r > 2.0 && r <= R_REGULAR => c / (r.min(R_MAX) - 1.0),
+                Some(r) if r > 2.0 && r <= R_REGULAR => c / (r.min(credit) - 1.0),
                 _ => c,
             };
             let stable = match (ratio, ratio_prev) {
@@ -229,6 +259,58 @@ mod tests {
         assert!((a.error_estimate - change).abs() < 1e-15, "{a:?}");
         assert!(a.error_estimate > error(32), "{a:?}");
         assert!(change / (R_MAX - 1.0) < error(32));
+    }
+
+    /// The errors of `Δ_N` at the orders `8, 16, 32` of a model sequence (mesh order 1
+    /// only, `|δ_1| ≈ 1`).
+    fn model_sequence(errors: [f64; 3]) -> impl Fn(usize) -> Series {
+        move |n: usize| {
+            let mut s = Series::zeros(n);
+            s.cos[0] = 1.0 + errors[n.trailing_zeros() as usize - 3];
+            s
+        }
+    }
+
+    /// The first ratio (12.9 here) is credited at most 3: the doubling after it converges
+    /// by 3.3, which `c / (R_MAX − 1)` would under-state.
+    #[test]
+    fn the_first_ratio_is_credited_at_most_three() {
+        let errors = [4e-3, 4e-4, 1.2e-4];
+        let at = model_sequence(errors);
+        let a = solve_auto_with(&[8, 16, 32], 1, 1e-9, |n, _| Ok(at(n))).unwrap();
+        let change = (errors[1] - errors[2]) / (1.0 + errors[2]);
+        let r = a.observed_ratio.unwrap();
+        assert!(r > R_MAX && r < R_REGULAR, "{a:?}");
+        assert!((a.error_estimate * (R_FIRST_MAX - 1.0) / change - 1.0).abs() < 1e-9);
+        assert!(a.error_estimate > errors[2], "{a:?}");
+        assert!(change / (R_MAX - 1.0) < errors[2]);
+    }
+
+    /// A first ratio from a start set by the natural frequency (16, not the smallest 8)
+    /// is credited as any other, at most 4.
+    #[test]
+    fn a_start_above_the_smallest_is_credited_four() {
+        let errors = [4e-3, 4e-4, 1.2e-4];
+        let from_8 = model_sequence(errors);
+        let at = |n: usize| from_8(n / 2);
+        let a = solve_auto_with(&[16, 32, 64], 1, 1e-9, |n, _| Ok(at(n))).unwrap();
+        let change = (errors[1] - errors[2]) / (1.0 + errors[2]);
+        assert!(
+            (a.error_estimate * (R_MAX - 1.0) / change - 1.0).abs() < 1e-9,
+            "{a:?}"
+        );
+        // with ν = 3 the smallest start is 32 (the first power of two at or above 24): its
+        // first ratio is capped; harmonic 3 is mesh order 1 there
+        let at_nu3 = |n: usize| {
+            let mut s = Series::zeros(n);
+            s.cos[2] = 1.0 + errors[n.trailing_zeros() as usize - 5];
+            s
+        };
+        let b = solve_auto_with(&[32, 64, 128], 3, 1e-9, |n, _| Ok(at_nu3(n))).unwrap();
+        assert!(
+            (b.error_estimate * (R_FIRST_MAX - 1.0) / change - 1.0).abs() < 1e-9,
+            "{b:?}"
+        );
     }
 
     /// A sequence converging exactly as `N^{-3}` is extrapolated to its limit, and the

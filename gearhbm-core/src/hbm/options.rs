@@ -36,8 +36,9 @@ impl Method {
 pub enum Order {
     /// A given `N ≥ 1`.
     Given(usize),
-    /// `N = 8, 16, 32, …, max_order` until the change of mesh orders 0..4 between
-    /// successive orders, relative to `|δ_1|`, is below `tolerance` (Galerkin, exact).
+    /// Orders doubling from a start set by the natural frequency (at least `8ν`) up to
+    /// `max_order`, until the error estimate of mesh orders 0..4, relative to `|δ_1|`,
+    /// is below `tolerance` (Galerkin, exact; the rule of [`crate::hbm::auto`]).
     Auto {
         /// Relative tolerance on the error estimate.
         tolerance: f64,
@@ -48,8 +49,11 @@ pub enum Order {
 
 /// Default tolerance of the automatic order.
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;
-/// Default largest automatic order.
-pub const DEFAULT_MAX_ORDER: usize = 256;
+/// Default largest automatic order. 512, not 256: stiff pairs at a few hundred rpm, whose
+/// natural frequency lies 56–170 mesh harmonics up, stopped at 256 with estimates of
+/// 1.1e-4 to 4.2e-4 and converge at 512; the example cases need 512 only below about
+/// 110 rpm (docs/performance.md "The largest order").
+pub const DEFAULT_MAX_ORDER: usize = 512;
 
 /// Every choice that defines a solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
