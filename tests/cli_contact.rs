@@ -288,3 +288,43 @@ fn continue_point_limit() {
         );
     }
 }
+
+/// Where the motion settles on no orbit of the mesh period (tests/data/unsettled-pair.toml
+/// at 15,630.1 rpm: no period-1 orbit is stable, and the transient from the linear state
+/// reaches none), the shooting reference still reports the periodic solution, unstable,
+/// as the harmonic balance does (INTERFACE: every method reports it): Newton from the
+/// harmonic balance's solution. Both give the same orbit: mesh orders 1–4 within 1e-4 of
+/// `|δ₁|` (the automatic order's tolerance), the largest multiplier within 1e-3 of each
+/// other (the harmonic balance's multipliers come from its own truncated orbit; an
+/// independent integrator found 3.22).
+#[test]
+fn the_reference_reports_an_unstable_orbit_where_nothing_settles() {
+    let case = "tests/data/unsettled-pair.toml";
+    let speed = ["solve", "--speed-rpm", "15630.1", "--format", "json"];
+    let time = json(
+        &[&speed[..], &["--method", "time", "--order", "16"]].concat(),
+        case,
+    );
+    let hbm = json(&speed, case);
+    let cplx = |v: &serde_json::Value, q: usize| {
+        let d = &v["dte"];
+        (d["cos"][q].as_f64().unwrap(), d["sin"][q].as_f64().unwrap())
+    };
+    let d1 = time["dte"]["amplitude"][0].as_f64().unwrap();
+    for q in 0..4 {
+        let (a, b) = (cplx(&time, q), cplx(&hbm, q));
+        let err = (a.0 - b.0).hypot(a.1 - b.1);
+        assert!(err < 1e-4 * d1, "order {}: {err:e} of {d1:e}", q + 1);
+    }
+    for v in [&time, &hbm] {
+        assert_eq!(v["stable"], false);
+    }
+    let mu = |v: &serde_json::Value| v["max_floquet_multiplier"].as_f64().unwrap();
+    assert!(mu(&time) > 3.0, "{}", mu(&time));
+    assert!(
+        (mu(&time) / mu(&hbm) - 1.0).abs() < 1e-3,
+        "{} {}",
+        mu(&time),
+        mu(&hbm)
+    );
+}

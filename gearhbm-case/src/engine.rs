@@ -106,7 +106,11 @@ impl<'a> Engine<'a> {
 /// model's periodic state (stable or not); where Newton does not converge from there —
 /// near a fold or inside the range where the resonance leans over, the linear state is
 /// far from every orbit — the stable orbit the motion from that state settles on
-/// ([`BacklashReference::settle`], at most [`MAX_SETTLE_CYCLES`] mesh cycles).
+/// ([`BacklashReference::settle`], at most [`MAX_SETTLE_CYCLES`] mesh cycles); where the
+/// motion settles on no orbit of this period (it is chaotic or of a longer period: no
+/// such orbit is stable), Newton from the harmonic balance's solution, which finds the
+/// unstable orbit there as the default method does, so that every method reports the
+/// periodic solution, flagged unstable.
 pub(crate) fn reference_orbit(
     reference: &BacklashReference<'_>,
     rpm: f64,
@@ -126,9 +130,29 @@ pub(crate) fn reference_orbit(
                 | TimeError::TooManyEvents { .. }
                 | TimeError::Eigenvalues,
             ),
-        ) => reference.settle(rpm, &OrbitGuess::Linear, subharmonic, MAX_SETTLE_CYCLES),
+        ) => match reference.settle(rpm, &OrbitGuess::Linear, subharmonic, MAX_SETTLE_CYCLES) {
+            Err(unsettled @ Error::Convergence { .. }) => {
+                from_harmonic_balance(reference, rpm, subharmonic).map_err(|_| unsettled)
+            }
+            settled => settled,
+        },
         found => found,
     }
+}
+
+/// Newton on the orbit from the default harmonic balance's solution at `rpm`.
+fn from_harmonic_balance(
+    reference: &BacklashReference<'_>,
+    rpm: f64,
+    subharmonic: usize,
+) -> Result<ContactOrbit> {
+    let options = SolverOptions {
+        subharmonic,
+        ..SolverOptions::default()
+    };
+    let hbm = BacklashSolver::new(reference.model(), reference.law(), &options)?;
+    let guess = OrbitGuess::Series(hbm.solve(rpm)?.solution.dte);
+    reference.orbit(rpm, &guess, subharmonic)
 }
 
 /// The shooting reference of the backlash model reporting `order` harmonics.
@@ -168,6 +192,7 @@ pub(crate) fn orbit_solution(
         error_estimate: None,
         converged: None,
         stability: Some(orbit.stability.clone()),
+        orbit: None,
     };
     (solution, orbit.contact(law))
 }
