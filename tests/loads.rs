@@ -111,3 +111,60 @@ fn loads_and_friction_match_pointwise_quadrature() {
         );
     }
 }
+
+/// The shooting reference's loads come from its orbit, not from its `N` harmonics of
+/// `δ`: with `μ = 0` the equation of motion, `m_e δ̈ + Σ_i N_i = F_e`, fixes every
+/// harmonic of the pairs' summed load, `(Σ N)_n = m_e Ω_n² δ_n` (`Ω_n = 2πn/t_c`) and a
+/// mean of `F_e`, a closed form independent of how the loads are formed. At 500 rpm
+/// that sum is a small difference of large loads (0.4 N of 1,000 N at `n = 1`), so
+/// products with a truncated `δ` break it: at `--order 8` by 0.18 N, 45 % of the sum
+/// (the harmonics of `δ` above 8 are missing from them; asserted above 10 %). On the orbit it
+/// holds to 1e-9 of the largest load: the integrator's accuracy (about 1e-10 relative,
+/// docs/model.md "Accuracy to expect") amplified by nothing, and the loads are the same
+/// at orders 8 and 32 to that level.
+#[test]
+fn the_references_loads_balance_the_inertia_at_any_order() {
+    let base = Case::load(Path::new("examples/cases/nasa-like.toml"))
+        .unwrap()
+        .with("mesh.friction_coefficient", 0.0)
+        .unwrap();
+    let rpm = 500.0;
+    let at = |n: i64| {
+        base.with_all([("solver.method", "time".into()), ("solver.order", n.into())])
+            .unwrap()
+            .solve(rpm)
+            .unwrap()
+    };
+    let (r8, r32) = (at(8), at(32));
+    let m = base.model();
+    let tc = r8.solution.mesh_period;
+    let scale = r8.loads.iter().map(|l| l.max_abs()).fold(0.0, f64::max);
+    let summed = |loads: &[gearhbm::core::series::Series], n: i64| {
+        loads
+            .iter()
+            .map(|l| l.complex(n))
+            .sum::<num_complex::Complex64>()
+    };
+    let inertia = |n: i64| {
+        let w = std::f64::consts::TAU * n as f64 / tc;
+        r32.solution.dte.complex(n) * (m.m_e * w * w)
+    };
+    assert!((summed(&r8.loads, 0).re - m.f_e).abs() < 1e-9 * scale);
+    for n in 1..=8 {
+        let err = (summed(&r8.loads, n) - inertia(n)).norm();
+        assert!(err < 1e-9 * scale, "harmonic {n}: {err:e} N of {scale:e}");
+    }
+    for (a, b) in r8.loads.iter().zip(&r32.loads) {
+        for n in 0..=16 {
+            assert!((a.complex(n) - b.complex(n)).norm() < 1e-9 * scale, "{n}");
+        }
+    }
+    // the same solution's loads as products with its 8 harmonics of δ
+    let truncated = LoadSeries::new(m, 8).unwrap().mesh_loads(&r8.solution);
+    let err = (summed(&truncated, 1) - inertia(1)).norm();
+    assert!(
+        err > 0.1 * inertia(1).norm(),
+        "{err:e} N of {:e}",
+        inertia(1).norm()
+    );
+}

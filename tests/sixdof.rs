@@ -77,6 +77,7 @@ fn one_way(c: &Case, b: &Bearings, rpm: f64) -> BearingMotion {
         error_estimate: None,
         converged: None,
         stability: None,
+        orbit: None,
     };
     let ls = LoadSeries::new(c.model(), N).unwrap();
     b.respond(
@@ -274,6 +275,7 @@ fn bearing_statics_friction_identity_and_phase_branch() {
         error_estimate: None,
         converged: None,
         stability: None,
+        orbit: None,
     };
     let ls = LoadSeries::new(c.model(), N).unwrap();
     let loads = ls.mesh_loads(&sol);

@@ -316,6 +316,9 @@ impl Case {
 }
 
 /// One speed's solution before the derived outputs.
+// the SDOF variant is nearly every speed of a sweep: boxing it would allocate once per
+// speed to shrink the rare 6DOF one's slot
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum Solved {
     Sdof(Solution, Option<gearhbm_core::contact::ContactSummary>),
     SixDof(Box<gearhbm_core::sixdof::SixDofResponse>),

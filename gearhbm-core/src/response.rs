@@ -8,7 +8,7 @@ use crate::contact::summary::upper_half_at;
 use crate::contact::{ContactModel, ContactSummary};
 use crate::error::Result;
 use crate::hbm::{Method, SolverOptions, Variant};
-use crate::loads::{ContactLoads, LoadSeries};
+use crate::loads::{ContactLoads, LoadSeries, forces_on_orbit};
 use crate::model::GearModel;
 use crate::series::Series;
 use crate::sixdof::SixDofResponse;
@@ -230,7 +230,7 @@ impl<'a> Responder<'a> {
     /// whole.
     pub fn respond_to(
         &self,
-        solution: Solution,
+        mut solution: Solution,
         contact: Option<ContactSummary>,
         harmonics: usize,
     ) -> Result<Response> {
@@ -239,12 +239,22 @@ impl<'a> Responder<'a> {
             None => self.contact_summary(&solution)?,
         };
         let h = harmonics.min(solution.order);
-        if self.contact_loads.is_none() {
-            self.series.serves(solution.order, h)?;
-        }
-        let (loads, friction) = match &self.contact_loads {
-            Some(cl) => cl.forces(self.model, &solution),
-            None => self.series.forces_to(&solution, 2 * h, 3 * h),
+        // the shooting reference's loads come from its orbit, not from its N harmonics
+        let orbit = solution.orbit.take();
+        let (loads, friction) = match (&self.contact_loads, orbit) {
+            (Some(cl), _) => cl.forces(self.model, &solution),
+            (None, Some(nodes)) => forces_on_orbit(
+                self.model,
+                &nodes,
+                solution.mesh_period,
+                solution.subharmonic,
+                2 * h,
+                3 * h,
+            ),
+            (None, None) => {
+                self.series.serves(solution.order, h)?;
+                self.series.forces_to(&solution, 2 * h, 3 * h)
+            }
         };
         let bearings = self.bearings.map(|b| {
             b.respond(
@@ -267,13 +277,14 @@ impl<'a> Responder<'a> {
     /// a CSV sweep without bearings prints).
     pub fn dte_only(
         &self,
-        solution: Solution,
+        mut solution: Solution,
         contact: Option<ContactSummary>,
     ) -> Result<Response> {
         let contact = match contact {
             Some(c) => c,
             None => self.contact_summary(&solution)?,
         };
+        solution.orbit = None;
         Ok(Response {
             solution,
             loads: Vec::new(),
@@ -284,16 +295,22 @@ impl<'a> Responder<'a> {
         })
     }
 
-    /// A 6DOF response: the loads and friction are the exact products with the
-    /// composite `δ_c`, the bearing motion is the 6DOF model's own, the contact metrics
+    /// A 6DOF response: the loads and friction are integrated on the orbit of the
+    /// composite `δ_c` ([`forces_on_orbit`]), the bearing motion is the 6DOF model's own, the contact metrics
     /// those of `δ_c` under the linear law (the 6DOF model is linear).
     pub fn respond_sixdof(&self, r: SixDofResponse) -> Result<Response> {
-        let solution = r.solution();
-        self.series.serves(solution.order, solution.order)?;
+        let mut solution = r.solution();
+        solution.orbit = None;
         let contact = r.contact;
-        let (loads, friction) =
-            self.series
-                .forces_to(&solution, 2 * solution.order, 3 * solution.order);
+        let n = solution.order;
+        let (loads, friction) = forces_on_orbit(
+            self.model,
+            &r.orbit,
+            solution.mesh_period,
+            solution.subharmonic,
+            2 * n,
+            3 * n,
+        );
         Ok(Response {
             loads,
             friction,

@@ -20,6 +20,7 @@
 //! `y` never feeds back into the mesh; `x` does, through `δ_c`. With `x = y = 0` this is the
 //! SDOF equation of section 3.
 
+use alloc::sync::Arc;
 use alloc::vec::Vec;
 use nalgebra::{DMatrix, DVector};
 
@@ -31,7 +32,8 @@ use crate::model::GearModel;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
 use crate::time::{
-    Harmonics, Output, PeriodicLinearSystem, ShootingOptions, Watch, periodic_steady_state_watched,
+    Harmonics, OrbitNodes, Output, PeriodicLinearSystem, ShootingOptions, Watch,
+    periodic_steady_state_recorded,
 };
 
 /// State indices of the 6DOF system: displacements, then their τ-derivatives at `+5`.
@@ -194,6 +196,10 @@ pub struct SixDofResponse {
     /// on the orbit rather than on its `N` harmonics
     /// ([`crate::time::periodic_steady_state_watched`]).
     pub contact: ContactSummary,
+    /// The orbit at the integrator's nodes, `δ_c` and `δ_c′ = dδ_c/dτ` (m), on which the
+    /// mesh loads and friction forces are integrated ([`crate::loads::forces_on_orbit`];
+    /// [`Solution::orbit`]).
+    pub orbit: Arc<OrbitNodes>,
 }
 
 impl SixDofResponse {
@@ -211,6 +217,7 @@ impl SixDofResponse {
             error_estimate: None,
             converged: None,
             stability: Some(self.stability.clone()),
+            orbit: Some(self.orbit.clone()),
         }
     }
 }
@@ -263,7 +270,12 @@ pub fn solve_sixdof(
         output: 0,
         offset: &offset,
     };
-    let (sol, watched) = periodic_steady_state_watched(&sys, &o, &outs, &watch)?;
+    let mut vc = alloc::vec![0.0; 10];
+    vc[VEL + DELTA_T] = 1.0;
+    vc[VEL + XP] = 1.0;
+    vc[VEL + XG] = -1.0;
+    let recorded = [outs[0].clone(), Output::Linear(vc)];
+    let (sol, watched, nodes) = periodic_steady_state_recorded(&sys, &o, &outs, &recorded, &watch)?;
     let h = &sol.harmonics;
     Ok(SixDofResponse {
         speed_rpm: rpm,
@@ -279,5 +291,6 @@ pub fn solve_sixdof(
         },
         stability: Stability::linear(sol.multipliers().to_vec(), sol.max_multiplier()),
         contact: ContactSummary::of_linear_orbit(watched.min.value, watched.nonpositive_fraction),
+        orbit: Arc::new(nodes),
     })
 }

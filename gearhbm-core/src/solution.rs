@@ -6,6 +6,8 @@ use num_complex::Complex64;
 use crate::error::{Error, Result};
 use crate::hbm::{Method, Variant};
 use crate::series::Series;
+use crate::time::OrbitNodes;
+use alloc::sync::Arc;
 
 /// How far above 1 the largest Floquet multiplier of the linear model may lie and still
 /// count as stable: an undamped equation's multipliers lie on the unit circle (the
@@ -62,6 +64,15 @@ pub struct Solution {
     pub converged: Option<bool>,
     /// Floquet stability, when computed.
     pub stability: Option<Stability>,
+    /// Method `time` (from [`crate::solver::Solver::solve_with_contact`]): the orbit at
+    /// the integrator's quadrature nodes, `δ` (m) and `δ′ = dδ/dτ` (m) at each, over one
+    /// mesh period. The loads are integrated on it
+    /// ([`crate::loads::forces_on_orbit`]): products with `dte`, which holds only `N`
+    /// harmonics of `δ`, would miss those above `N`, and at low speed the sum of the
+    /// pairs' loads is a small difference of large ones (its harmonics were off by 50 %
+    /// at `N = 32` on a generated pair at 484 rpm). `None` for the other methods, and
+    /// once a [`crate::response::Responder`] has used it.
+    pub orbit: Option<Arc<OrbitNodes>>,
 }
 
 impl Solution {

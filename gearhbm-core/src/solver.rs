@@ -2,6 +2,7 @@
 
 use alloc::format;
 use alloc::string::String;
+use alloc::sync::Arc;
 use alloc::vec::Vec;
 
 use crate::contact::summary::ContactSummary;
@@ -15,8 +16,12 @@ use crate::reference::SdofSystem;
 use crate::series::Series;
 use crate::solution::{Solution, Stability};
 use crate::time::{
-    Output, ShootingOptions, Watch, Watched, periodic_steady_state, periodic_steady_state_watched,
+    OrbitNodes, Output, ShootingOptions, Watch, Watched, periodic_steady_state,
+    periodic_steady_state_recorded,
 };
+
+/// The shooting reference's DTE, stability, watched minimum and orbit nodes (δ, δ′).
+type TimeReference = (Series, Stability, Option<Watched>, Option<Arc<OrbitNodes>>);
 
 /// What is prepared once per case.
 enum Prepared<'a> {
@@ -171,6 +176,7 @@ impl<'a> Solver<'a> {
             error_estimate: None,
             converged: None,
             stability: None,
+            orbit: None,
         };
         let mut watched = None;
         match (&self.prepared, o.order) {
@@ -191,9 +197,10 @@ impl<'a> Solver<'a> {
             }
             (Prepared::Time, Order::Given(n)) => {
                 sol.order = n;
-                let (dte, stab, w) = self.time_reference(t_c, n, watch)?;
+                let (dte, stab, w, nodes) = self.time_reference(t_c, n, watch)?;
                 sol.dte = dte;
                 sol.stability = Some(stab);
+                sol.orbit = nodes;
                 watched = w;
             }
             (_, Order::Auto { .. }) | (Prepared::Auto(..), Order::Given(_)) => {
@@ -323,12 +330,7 @@ impl<'a> Solver<'a> {
     }
 
     /// Shooting: `δ` harmonics (ϑ-harmonic `q` = mesh harmonic `q/ν`) and stability.
-    fn time_reference(
-        &self,
-        t_c: f64,
-        n: usize,
-        watch: bool,
-    ) -> Result<(Series, Stability, Option<Watched>)> {
+    fn time_reference(&self, t_c: f64, n: usize, watch: bool) -> Result<TimeReference> {
         let nu = self.options.subharmonic;
         let sys = SdofSystem::new(self.model, t_c);
         let mut opts = self.shooting.clone();
@@ -337,18 +339,21 @@ impl<'a> Solver<'a> {
         // model's periodic response has the mesh period whatever ν)
         let offset = |tau: f64| self.model.static_error_at(tau);
         let outputs = [Output::State(0)];
-        let (sol, watched) = if watch {
+        let (sol, watched, nodes) = if watch {
             let w = Watch {
                 output: 0,
                 offset: &offset,
             };
-            let (sol, watched) = periodic_steady_state_watched(&sys, &opts, &outputs, &w)
-                .map_err(|e| self.named_time_error(e.into()))?;
-            (sol, Some(watched))
+            // δ and δ′ at the nodes, for the loads (Solution::orbit)
+            let recorded = [Output::State(0), Output::State(1)];
+            let (sol, watched, nodes) =
+                periodic_steady_state_recorded(&sys, &opts, &outputs, &recorded, &w)
+                    .map_err(|e| self.named_time_error(e.into()))?;
+            (sol, Some(watched), Some(Arc::new(nodes)))
         } else {
             let sol = periodic_steady_state(&sys, &opts, &outputs)
                 .map_err(|e| self.named_time_error(e.into()))?;
-            (sol, None)
+            (sol, None, None)
         };
         let h = &sol.harmonics[0];
         let mut dte = Series::zeros(n);
@@ -358,7 +363,7 @@ impl<'a> Solver<'a> {
             dte.sin[q - 1] = h.b[q / nu];
         }
         let stab = Stability::linear(sol.multipliers().to_vec(), sol.max_multiplier());
-        Ok((dte, stab, watched))
+        Ok((dte, stab, watched, nodes))
     }
 }
 

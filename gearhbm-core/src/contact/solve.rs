@@ -191,6 +191,7 @@ impl<'a> BacklashSolver<'a> {
                 error_estimate: estimate.map(|e| e.0),
                 converged: estimate.map(|e| e.1),
                 stability: None,
+                orbit: None,
             },
             contact,
             iterations,

@@ -36,7 +36,10 @@ pub struct LoadSeries {
     samples: SampleCache,
 }
 
+mod orbit;
 mod product;
+
+pub use orbit::forces_on_orbit;
 
 use product::{Product, SampleCache, Spectrum, modulate, modulate_all, sub};
 

@@ -807,6 +807,7 @@ impl Context<'_> {
                 error_estimate: auto.as_ref().map(|a| a.error_estimate),
                 converged: auto.as_ref().map(|a| a.converged),
                 stability: None,
+                orbit: None,
             },
             loads: (0..pairs).map(|i| series(1 + i)).collect(),
             friction: (0..pairs).map(|i| series(1 + pairs + i)).collect(),

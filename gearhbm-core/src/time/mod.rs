@@ -38,8 +38,8 @@ pub use gauss::{GaussLegendre, MAX_STAGES};
 pub use options::ShootingOptions;
 pub use second_order::monodromy_second_order;
 pub use shooting::{
-    Harmonics, Monodromy, PeriodicSolution, monodromy, periodic_steady_state,
-    periodic_steady_state_watched, sample,
+    Harmonics, Monodromy, OrbitNodes, PeriodicSolution, monodromy, periodic_steady_state,
+    periodic_steady_state_recorded, periodic_steady_state_watched, sample,
 };
 pub use system::{Output, PeriodicLinearSystem};
 pub use transient::{TransientSolution, transient_fft};

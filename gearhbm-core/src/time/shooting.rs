@@ -62,6 +62,47 @@ impl Harmonics {
     }
 }
 
+/// The second pass's quadrature nodes over the period, with the values of some outputs
+/// there ([`periodic_steady_state_recorded`]): node `j` lies at `τ_j`, inside one grid
+/// step (never on a breakpoint of the system), and
+///
+/// ```text
+/// Σ_j w_j f(τ_j) = ∫₀¹ f dτ
+/// ```
+///
+/// to the order `2s` of the Gauss–Legendre rule on every step, for `f` smooth on each
+/// step. So the Fourier integrals of any smooth function of the state and `τ` (a load
+/// `k(τ) x_0 + c(τ) x_1`) follow to the integrator's accuracy, not only those of the
+/// outputs whose harmonics the pass computes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct OrbitNodes {
+    /// `τ_j`, increasing.
+    pub tau: Vec<f64>,
+    /// `w_j` (their sum is 1).
+    pub weight: Vec<f64>,
+    /// Values of the recorded outputs: `values[j * outputs + o]`.
+    pub values: Vec<f64>,
+    /// Recorded outputs per node.
+    pub outputs: usize,
+}
+
+impl OrbitNodes {
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.tau.len()
+    }
+
+    /// No nodes.
+    pub fn is_empty(&self) -> bool {
+        self.tau.is_empty()
+    }
+
+    /// The recorded outputs at node `j`.
+    pub fn at(&self, j: usize) -> &[f64] {
+        &self.values[j * self.outputs..(j + 1) * self.outputs]
+    }
+}
+
 /// The one-period affine map of the ODE: `x(1) = Φ x(0) + ψ`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Monodromy {
@@ -113,6 +154,8 @@ struct StepCache {
     outs: Vec<f64>,
     /// Per step, per stage: quadrature weight `b_j d_j` and `e^{−2πiτ_j}`.
     quad: Vec<(f64, Complex<f64>)>,
+    /// Per step, per stage: `τ_j`.
+    taus: Vec<f64>,
     /// The Gauss–Legendre method of the pass (for a [`Watch`]'s polynomials).
     method: super::GaussLegendre,
 }
@@ -155,6 +198,7 @@ fn first_pass<S: PeriodicLinearSystem + ?Sized>(
         maps: Vec::with_capacity(nsteps * (n * n + n)),
         outs: vec![0.0; nsteps * w.len() * s * (n + 1)],
         quad: Vec::with_capacity(nsteps * s),
+        taus: Vec::with_capacity(nsteps * s),
         method: st.method().clone(),
     });
     let per_step_out = weights.map_or(0, |w| w.len() * s * (n + 1));
@@ -173,6 +217,7 @@ fn first_pass<S: PeriodicLinearSystem + ?Sized>(
                 st.stage_output(w, &mut c.outs[off..off + s * (n + 1)]);
             }
             for j in 0..s {
+                c.taus.push(st.tau(j));
                 let ang = -2.0 * PI * st.tau(j);
                 c.quad.push((
                     st.quad_weight(j),
@@ -244,7 +289,7 @@ pub fn periodic_steady_state<S: PeriodicLinearSystem + ?Sized>(
     opts: &ShootingOptions,
     outputs: &[Output],
 ) -> Result<PeriodicSolution, TimeError> {
-    Ok(steady_state(sys, opts, outputs, None)?.0)
+    Ok(steady_state(sys, opts, outputs, &[], None)?.0)
 }
 
 /// [`periodic_steady_state`] with the minimum of `d(τ) = v(τ) − e(τ)` over the orbit, `v`
@@ -257,28 +302,53 @@ pub fn periodic_steady_state_watched<S: PeriodicLinearSystem + ?Sized>(
     outputs: &[Output],
     watch: &Watch<'_>,
 ) -> Result<(PeriodicSolution, Watched), TimeError> {
-    let (sol, watched) = steady_state(sys, opts, outputs, Some(watch))?;
+    let (sol, watched, _) = steady_state(sys, opts, outputs, &[], Some(watch))?;
     match watched {
         Some(w) => Ok((sol, w)),
         None => unreachable!("steady_state watches whenever a watch is given"),
     }
 }
 
+/// [`periodic_steady_state_watched`] that also returns the second pass's quadrature
+/// nodes with the values of the `recorded` outputs there ([`OrbitNodes`]; no harmonics
+/// are computed for these), so that the caller can integrate functions of the state
+/// and `τ` over the orbit to the integrator's accuracy.
+pub fn periodic_steady_state_recorded<S: PeriodicLinearSystem + ?Sized>(
+    sys: &S,
+    opts: &ShootingOptions,
+    outputs: &[Output],
+    recorded: &[Output],
+    watch: &Watch<'_>,
+) -> Result<(PeriodicSolution, Watched, OrbitNodes), TimeError> {
+    let (sol, watched, nodes) = steady_state(sys, opts, outputs, recorded, Some(watch))?;
+    match (watched, nodes) {
+        (Some(w), Some(nodes)) => Ok((sol, w, nodes)),
+        _ => unreachable!("steady_state watches and records whenever asked"),
+    }
+}
+
+type SteadyState = (PeriodicSolution, Option<Watched>, Option<OrbitNodes>);
+
 fn steady_state<S: PeriodicLinearSystem + ?Sized>(
     sys: &S,
     opts: &ShootingOptions,
     outputs: &[Output],
+    recorded: &[Output],
     watch: Option<&Watch<'_>>,
-) -> Result<(PeriodicSolution, Option<Watched>), TimeError> {
+) -> Result<SteadyState, TimeError> {
     let n = sys.dim();
     let grid = grid::build(sys, opts, &[])?;
-    let weights = output_weights(outputs, n)?;
+    // the recorded outputs after the Fourier ones: their stage values are formed the same
+    // way, only not transformed
+    let mut weights = output_weights(outputs, n)?;
+    let nout = weights.len();
+    weights.extend(output_weights(recorded, n)?);
     if let Some(w) = watch
-        && w.output >= weights.len()
+        && w.output >= nout
     {
         return Err(TimeError::Dimension {
             what: "watched output (an index into the outputs)",
-            expected: weights.len(),
+            expected: nout,
             got: w.output,
         });
     }
@@ -292,15 +362,36 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
     // Second pass: x ← S_k x + g_k and the Fourier quadrature at the stages.
     let s = opts.stages;
     let h = opts.harmonics;
-    let nout = weights.len();
+    let nall = weights.len();
+    let nrec = nall - nout;
     let mut acc = vec![Complex::new(0.0, 0.0); nout * (h + 1)];
+    let mut nodes = (!recorded.is_empty()).then(|| OrbitNodes {
+        tau: cache.taus.clone(),
+        weight: cache.quad.iter().map(|q| q.0).collect(),
+        values: vec![0.0; cache.taus.len() * nrec],
+        outputs: nrec,
+    });
     let mut x: Vec<f64> = x0.iter().copied().collect();
     let mut tmp = vec![0.0; n];
-    let per_step_out = nout * s * (n + 1);
+    let per_step_out = nall * s * (n + 1);
     let w = n + 1;
     let mut recorder = watch.map(|w| Recorder::new(&weights[w.output], s, grid.steps.len()));
     let mut stage_values = [0.0; super::MAX_STAGES];
     for k in 0..grid.steps.len() {
+        if let Some(nd) = nodes.as_mut() {
+            for o in nout..nall {
+                let outs =
+                    &cache.outs[k * per_step_out + o * s * w..k * per_step_out + (o + 1) * s * w];
+                for j in 0..s {
+                    let coef = &outs[j * w..(j + 1) * w];
+                    let mut v = coef[n];
+                    for q in 0..n {
+                        v += coef[q] * x[q];
+                    }
+                    nd.values[(k * s + j) * nrec + (o - nout)] = v;
+                }
+            }
+        }
         for o in 0..nout {
             let outs =
                 &cache.outs[k * per_step_out + o * s * w..k * per_step_out + (o + 1) * s * w];
@@ -354,6 +445,7 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
             closure,
         },
         watched,
+        nodes,
     ))
 }
 
