@@ -274,8 +274,10 @@ pub fn solve_sixdof(
     vc[VEL + DELTA_T] = 1.0;
     vc[VEL + XP] = 1.0;
     vc[VEL + XG] = -1.0;
-    let recorded = [outs[0].clone(), Output::Linear(vc)];
+    let recorded = [Output::Linear(vc)];
     let (sol, watched, nodes) = periodic_steady_state_recorded(&sys, &o, &outs, &recorded, &watch)?;
+    // δ_c (output 0) and δ_c′ (the recorded one, after the six)
+    let nodes = nodes.select(&[0, outs.len()]);
     let h = &sol.harmonics;
     Ok(SixDofResponse {
         speed_rpm: rpm,

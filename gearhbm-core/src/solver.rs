@@ -344,8 +344,8 @@ impl<'a> Solver<'a> {
                 output: 0,
                 offset: &offset,
             };
-            // δ and δ′ at the nodes, for the loads (Solution::orbit)
-            let recorded = [Output::State(0), Output::State(1)];
+            // δ′ beside δ at the nodes, for the loads (Solution::orbit)
+            let recorded = [Output::State(1)];
             let (sol, watched, nodes) =
                 periodic_steady_state_recorded(&sys, &opts, &outputs, &recorded, &w)
                     .map_err(|e| self.named_time_error(e.into()))?;

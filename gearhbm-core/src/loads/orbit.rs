@@ -3,10 +3,10 @@
 
 use alloc::vec;
 use alloc::vec::Vec;
-use core::f64::consts::TAU;
 use num_complex::Complex64;
 
 use crate::model::GearModel;
+use crate::periodic::Cursor;
 use crate::series::Series;
 use crate::time::OrbitNodes;
 
@@ -47,6 +47,16 @@ pub fn forces_on_orbit(
     let mut load = vec![0.0; 2 * pairs];
     let mu = model.input.friction_coefficient;
     let inv_tc = 1.0 / mesh_period;
+    // the nodes increase in τ: every function is walked once
+    let mut cursors: Vec<[Cursor<'_>; 3]> = model
+        .pairs
+        .iter()
+        .map(|p| [p.k.cursor(), p.c.cursor(), p.s.cursor()])
+        .collect();
+    let mut eps = model
+        .static_error
+        .as_ref()
+        .map(|(e, de)| (e.cursor(), de.cursor()));
     for j in 0..nodes.len() {
         let tau = nodes.tau[j];
         let w = nodes.weight[j];
@@ -54,16 +64,23 @@ pub fn forces_on_orbit(
             [d, dd, ..] => (*d, *dd),
             _ => (0.0, 0.0),
         };
-        let (e, de) = model.static_error_at(tau);
-        for (i, p) in model.pairs.iter().enumerate() {
-            let n = p.k.eval(tau) * (d - e) + p.c.eval(tau) * (dd - de) * inv_tc;
+        let (e, de) = eps
+            .as_mut()
+            .map_or((0.0, 0.0), |(e, de)| (e.eval(tau), de.eval(tau)));
+        for (i, [k, c, s]) in cursors.iter_mut().enumerate() {
+            let n = k.eval(tau) * (d - e) + c.eval(tau) * (dd - de) * inv_tc;
             load[i] = w * n;
-            load[pairs + i] = w * mu * p.s.eval(tau) * n;
+            load[pairs + i] = w * mu * s.eval(tau) * n;
         }
-        let z = Complex64::from_polar(1.0, -TAU * tau);
+        let z = nodes.phase[j];
         let mut zq = Complex64::new(1.0, 0.0);
-        for row in acc.chunks_exact_mut(2 * pairs) {
-            for (a, v) in row.iter_mut().zip(&load) {
+        for (r, row) in acc.chunks_exact_mut(2 * pairs).enumerate() {
+            // a row holds the loads' harmonic r, then the friction forces'
+            let (lo, hi) = (
+                if r <= rm { 0 } else { pairs },
+                if r <= rf { 2 * pairs } else { pairs },
+            );
+            for (a, v) in row[lo..hi].iter_mut().zip(&load[lo..hi]) {
                 *a += zq * *v;
             }
             zq *= z;

@@ -127,6 +127,29 @@ pub struct PeriodicFn {
     index: KnotIndex,
 }
 
+/// Evaluation of a [`PeriodicFn`] at increasing `τ` ([`PeriodicFn::cursor`]).
+#[derive(Clone, Debug)]
+pub struct Cursor<'a> {
+    f: &'a PeriodicFn,
+    /// The segment of the last point.
+    j: usize,
+}
+
+impl Cursor<'_> {
+    /// The value at `τ ∈ [0, 1)`, the limit from the right at a knot (as
+    /// [`PeriodicFn::eval`]); a `τ` below the last point's costs a search.
+    pub fn eval(&mut self, tau: f64) -> f64 {
+        let f = self.f;
+        if tau < f.knots[self.j] {
+            self.j = f.locate(tau);
+        }
+        while self.j + 1 < f.segs.len() && f.knots[self.j + 1] <= tau {
+            self.j += 1;
+        }
+        f.segs[self.j].eval(tau - f.knots[self.j])
+    }
+}
+
 /// Buckets of equal width over `[0, 1]` for a function of many knots (a measured table):
 /// entry `b` counts the knots `≤ b/M`, so the knots `≤ τ` number between the entries of
 /// the buckets around `τ` and a search among those few replaces one over all knots. The
@@ -303,6 +326,13 @@ impl PeriodicFn {
         let t = wrap(tau);
         let j = self.locate(t);
         self.segs[j].eval(t - self.knots[j])
+    }
+
+    /// [`PeriodicFn::eval`] for points in `[0, 1)` taken in increasing order: each call
+    /// walks on from the segment of the last one instead of searching the knots, so a
+    /// pass over many sorted points costs one walk over the knots.
+    pub fn cursor(&self) -> Cursor<'_> {
+        Cursor { f: self, j: 0 }
     }
 
     /// Limit from the left at `τ` (taken modulo 1; at `τ = 0` the value as `τ → 1⁻`).

@@ -167,3 +167,26 @@ fn knot_index_counts_as_a_binary_search() {
     }
     assert!(KnotIndex::of(&knots[..10]).0.is_empty());
 }
+
+/// A cursor gives `eval`'s value, to the bit, at sorted points (on and between knots,
+/// through a jump), and after a point out of order.
+#[test]
+fn cursor_matches_eval() {
+    let k = PeriodicFn::from_table("k", &[0.0, 0.4, 0.6, 0.6, 0.9], &[2.0, 0.0, 3.0, 1.0, 5.0])
+        .unwrap();
+    let f = k
+        .sqrt_scaled(2.0)
+        .unwrap()
+        .mul(&PeriodicFn::step(0.3, -1.0, 1.0))
+        .unwrap();
+    let mut pts: Vec<f64> = (0..200).map(|i| i as f64 / 200.0).collect();
+    pts.extend([0.3, 0.4, 0.6, 0.9, 0.999_999]);
+    pts.sort_by(f64::total_cmp);
+    let mut c = f.cursor();
+    for &t in &pts {
+        assert_eq!(c.eval(t).to_bits(), f.eval(t).to_bits(), "{t}");
+    }
+    for t in [0.1, 0.65, 0.2] {
+        assert_eq!(c.eval(t).to_bits(), f.eval(t).to_bits(), "{t}");
+    }
+}

@@ -62,7 +62,7 @@ impl Harmonics {
     }
 }
 
-/// The second pass's quadrature nodes over the period, with the values of some outputs
+/// The second pass's quadrature nodes over the period, with the values of the outputs
 /// there ([`periodic_steady_state_recorded`]): node `j` lies at `τ_j`, inside one grid
 /// step (never on a breakpoint of the system), and
 ///
@@ -80,9 +80,12 @@ pub struct OrbitNodes {
     pub tau: Vec<f64>,
     /// `w_j` (their sum is 1).
     pub weight: Vec<f64>,
-    /// Values of the recorded outputs: `values[j * outputs + o]`.
+    /// `e^{−2πiτ_j}`, for Fourier integrals without a sine and cosine per node.
+    pub phase: Vec<Complex<f64>>,
+    /// Values of the outputs, those with harmonics first, then the recorded ones:
+    /// `values[j * outputs + o]`.
     pub values: Vec<f64>,
-    /// Recorded outputs per node.
+    /// Outputs per node.
     pub outputs: usize,
 }
 
@@ -97,9 +100,25 @@ impl OrbitNodes {
         self.tau.is_empty()
     }
 
-    /// The recorded outputs at node `j`.
+    /// The outputs at node `j`.
     pub fn at(&self, j: usize) -> &[f64] {
         &self.values[j * self.outputs..(j + 1) * self.outputs]
+    }
+
+    /// The same nodes with only the outputs `keep` (indices, in that order).
+    pub fn select(&self, keep: &[usize]) -> OrbitNodes {
+        let mut values = Vec::with_capacity(self.len() * keep.len());
+        for j in 0..self.len() {
+            let v = self.at(j);
+            values.extend(keep.iter().map(|&o| v[o]));
+        }
+        OrbitNodes {
+            tau: self.tau.clone(),
+            weight: self.weight.clone(),
+            phase: self.phase.clone(),
+            values,
+            outputs: keep.len(),
+        }
     }
 }
 
@@ -310,9 +329,10 @@ pub fn periodic_steady_state_watched<S: PeriodicLinearSystem + ?Sized>(
 }
 
 /// [`periodic_steady_state_watched`] that also returns the second pass's quadrature
-/// nodes with the values of the `recorded` outputs there ([`OrbitNodes`]; no harmonics
-/// are computed for these), so that the caller can integrate functions of the state
-/// and `τ` over the orbit to the integrator's accuracy.
+/// nodes with the values there of the `outputs` and then of the `recorded` outputs
+/// ([`OrbitNodes`]; no harmonics are computed for the recorded ones), so that the caller
+/// can integrate functions of the state and `τ` over the orbit to the integrator's
+/// accuracy.
 pub fn periodic_steady_state_recorded<S: PeriodicLinearSystem + ?Sized>(
     sys: &S,
     opts: &ShootingOptions,
@@ -363,13 +383,13 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
     let s = opts.stages;
     let h = opts.harmonics;
     let nall = weights.len();
-    let nrec = nall - nout;
     let mut acc = vec![Complex::new(0.0, 0.0); nout * (h + 1)];
     let mut nodes = (!recorded.is_empty()).then(|| OrbitNodes {
         tau: cache.taus.clone(),
         weight: cache.quad.iter().map(|q| q.0).collect(),
-        values: vec![0.0; cache.taus.len() * nrec],
-        outputs: nrec,
+        phase: cache.quad.iter().map(|q| q.1).collect(),
+        values: vec![0.0; cache.taus.len() * nall],
+        outputs: nall,
     });
     let mut x: Vec<f64> = x0.iter().copied().collect();
     let mut tmp = vec![0.0; n];
@@ -388,7 +408,7 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
                     for q in 0..n {
                         v += coef[q] * x[q];
                     }
-                    nd.values[(k * s + j) * nrec + (o - nout)] = v;
+                    nd.values[(k * s + j) * nall + o] = v;
                 }
             }
         }
@@ -403,6 +423,9 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
                     v += coef[q] * x[q];
                 }
                 stage_values[j] = v;
+                if let Some(nd) = nodes.as_mut() {
+                    nd.values[(k * s + j) * nall + o] = v;
+                }
                 let (bw, z) = cache.quad[k * s + j];
                 let mut term = Complex::new(bw * v, 0.0);
                 a[0] += term;
