@@ -328,3 +328,56 @@ fn the_reference_reports_an_unstable_orbit_where_nothing_settles() {
         mu(&hbm)
     );
 }
+
+/// Where the backlash orbit keeps contact (nasa-like-backlash at 500 rpm) it is the
+/// linear orbit, and the time reference's loads and bearing motion are the linear
+/// reference's, integrated on that orbit (within 1e-12 of the largest harmonic: the two
+/// runs differ only in how the orbit was found). Formed from the 16 harmonics of `δ`
+/// instead, `x_p` was off by 14 % of its largest harmonic (docs/model.md).
+#[test]
+fn the_backlash_references_loads_where_contact_is_kept_are_the_linear_ones() {
+    let args = [
+        "solve",
+        "--speed-rpm",
+        "500",
+        "--method",
+        "time",
+        "--order",
+        "16",
+        "--format",
+        "json",
+    ];
+    let (b, l) = (json(&args, BACKLASH), json(&args, LINEAR));
+    assert!(b["contact"]["min_deflection"].as_f64().unwrap() > 0.0);
+    let values = |v: &serde_json::Value| -> Vec<f64> {
+        let mut out = Vec::new();
+        for key in ["cos", "sin"] {
+            out.extend(
+                v[key]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap()),
+            );
+        }
+        out
+    };
+    for (key, pairs) in [
+        ("mesh_load", true),
+        ("friction_force", true),
+        ("xp", false),
+        ("yp", false),
+    ] {
+        let (bs, ls) = if pairs {
+            (b[key][0].clone(), l[key][0].clone())
+        } else {
+            (b[key].clone(), l[key].clone())
+        };
+        let (bv, lv) = (values(&bs), values(&ls));
+        assert_eq!(bv.len(), lv.len(), "{key}");
+        let scale = lv.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for (x, y) in bv.iter().zip(&lv) {
+            assert!((x - y).abs() <= 1e-12 * scale, "{key}: {x:e} vs {y:e}");
+        }
+    }
+}

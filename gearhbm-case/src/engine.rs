@@ -25,6 +25,9 @@ pub(crate) enum Engine<'a> {
         reference: Box<BacklashReference<'a>>,
         order: usize,
         subharmonic: usize,
+        /// The linear model's shooting reference, whose orbit an orbit that keeps
+        /// contact is ([`with_linear_orbit`]).
+        linear: Box<Solver<'a>>,
     },
 }
 
@@ -49,6 +52,10 @@ impl<'a> Engine<'a> {
                     reference: Box::new(reference(model, *law, order)?),
                     order,
                     subharmonic: options.subharmonic,
+                    linear: Box::new(Solver::new(
+                        model,
+                        SolverOptions::given(Method::Time, order, options.variant),
+                    )?),
                 })
             }
             ContactModel::Backlash(law) => Ok(Engine::Backlash(Box::new(BacklashSolver::new(
@@ -93,9 +100,11 @@ impl<'a> Engine<'a> {
                 reference,
                 order,
                 subharmonic,
+                linear,
             } => {
                 let orbit = reference_orbit(reference, rpm, *subharmonic)?;
-                let (s, c) = orbit_solution(&orbit, reference.law(), *order);
+                let (mut s, c) = orbit_solution(&orbit, reference.law(), *order);
+                with_linear_orbit(linear, &mut s, &c)?;
                 Ok((s, Some(c)))
             }
         }
@@ -153,6 +162,25 @@ fn from_harmonic_balance(
     let hbm = BacklashSolver::new(reference.model(), reference.law(), &options)?;
     let guess = OrbitGuess::Series(hbm.solve(rpm)?.solution.dte);
     reference.orbit(rpm, &guess, subharmonic)
+}
+
+/// Attaches to a backlash orbit that keeps contact (`min d > 0`: the drive flank all the
+/// period, where the backlash model is the linear one, so the orbit is the linear
+/// periodic orbit) the linear reference's orbit nodes ([`Solution::orbit`]), so that its
+/// loads are integrated on the orbit rather than formed from its `N` harmonics of `δ`.
+/// At 500 rpm on nasa-like-backlash those harmonics left `x_p` off by 14 % at
+/// `--order 16`; where contact is lost (at higher speed, where the series converges
+/// quickly) the contact forces stay the series' (docs/model.md).
+pub(crate) fn with_linear_orbit(
+    linear: &Solver<'_>,
+    solution: &mut Solution,
+    contact: &ContactSummary,
+) -> Result<()> {
+    if contact.min_deflection > 0.0 {
+        let (orbit, _) = linear.solve_with_contact(solution.speed_rpm, false)?;
+        solution.orbit = orbit.orbit;
+    }
+    Ok(())
 }
 
 /// The shooting reference of the backlash model reporting `order` harmonics.

@@ -12,7 +12,7 @@ use gearhbm_core::response::{Responder, Response};
 use gearhbm_core::solution::Solution;
 
 use crate::case::Case;
-use crate::engine::{Engine, orbit_solution, reference};
+use crate::engine::{Engine, orbit_solution, reference, with_linear_orbit};
 use crate::error::{CaseError, Result};
 
 /// Harmonics of the shooting orbits that seed the harmonic balance after a jump (Newton
@@ -71,14 +71,18 @@ impl Case {
                     (s.solution, Some(s.contact))
                 }
                 Engine::BacklashTime {
-                    reference, order, ..
+                    reference,
+                    order,
+                    linear,
+                    ..
                 } => {
                     let prev = match &carried {
                         Some(Carried::Orbit(o)) => Some(o.as_ref()),
                         _ => None,
                     };
                     let o = time_step(reference, rpm, nu, prev).map_err(err)?;
-                    let (s, c) = orbit_solution(&o, reference.law(), *order);
+                    let (mut s, c) = orbit_solution(&o, reference.law(), *order);
+                    with_linear_orbit(linear, &mut s, &c).map_err(err)?;
                     carried = Some(Carried::Orbit(Box::new(o)));
                     (s, Some(c))
                 }

@@ -240,10 +240,11 @@ impl<'a> Responder<'a> {
         };
         let h = harmonics.min(solution.order);
         // the shooting reference's loads come from its orbit, not from its N harmonics
+        // (under the backlash law it carries one only where it keeps contact: the
+        // linear orbit, whose loads are the drive flank's)
         let orbit = solution.orbit.take();
         let (loads, friction) = match (&self.contact_loads, orbit) {
-            (Some(cl), _) => cl.forces(self.model, &solution),
-            (None, Some(nodes)) => forces_on_orbit(
+            (_, Some(nodes)) => forces_on_orbit(
                 self.model,
                 &nodes,
                 solution.mesh_period,
@@ -251,6 +252,7 @@ impl<'a> Responder<'a> {
                 2 * h,
                 3 * h,
             ),
+            (Some(cl), None) => cl.forces(self.model, &solution),
             (None, None) => {
                 self.series.serves(solution.order, h)?;
                 self.series.forces_to(&solution, 2 * h, 3 * h)
