@@ -8,15 +8,15 @@
 //! of the product from aliasing onto `0..N`, so the product is exact, not a collocation.
 //! A product costs `O(N log N)` instead of `O(N²)`, and nothing of size `N²` is stored.
 //!
-//! The preconditioner is the part of `K_h` that couples harmonics at most [`BAND`]
-//! apart (the entries `(m, n)` with `|m − n| ≤ BAND` of `P[K] + w P[C] D − m_e w² D²`),
-//! factored once per solve by a banded LU with partial pivoting in `O(N BAND²)`. Near a
-//! resonance of a high harmonic `q` the diagonal block of `q` is nearly singular and the
-//! parametric coupling to `q ± 1, q ± 2` (through the first harmonics of the mesh
-//! stiffness) decides the response, which a block-diagonal (mean-part) preconditioner
-//! leaves to the iterations: on nasa-like at 150 rpm (N = 128 and 256) BiCGStab did not
-//! converge in 400 iterations with it, and takes 7 with the band. Should the banded
-//! factorisation meet a zero pivot, the mean part is used:
+//! The preconditioner is the part of `K_h` that couples harmonics at most [`BAND`] apart
+//! (the entries `(m, n)` with `|m − n| ≤ BAND` of `P[K] + w P[C] D + m_e w² D²`,
+//! `D² = −diag(ω_q²)`), factored once per solve by a banded LU with partial pivoting in
+//! `O(N BAND²)`. Near a resonance of a high harmonic `q` the diagonal block of `q` is
+//! nearly singular and the parametric coupling to `q ± 1, q ± 2` (through the first
+//! harmonics of the mesh stiffness) decides the response, which a block-diagonal
+//! (mean-part) preconditioner leaves to the iterations: on nasa-like at 150 rpm (N = 128
+//! and 256) BiCGStab did not converge in 400 iterations with it, and takes 7 with the
+//! band. Should the banded factorisation meet a zero pivot, the mean part is used:
 //! `[[k̄ − m_e w² q², w q c̄], [−w q c̄, k̄ − m_e w² q²]]` on `(A_q, B_q)`, `k̄` on `A_0`.
 
 use alloc::sync::Arc;
