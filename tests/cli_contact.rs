@@ -330,10 +330,11 @@ fn the_reference_reports_an_unstable_orbit_where_nothing_settles() {
 }
 
 /// Where the backlash orbit keeps contact (nasa-like-backlash at 500 rpm) it is the
-/// linear orbit, and the time reference's loads and bearing motion are the linear
-/// reference's, integrated on that orbit (within 1e-12 of the largest harmonic: the two
-/// runs differ only in how the orbit was found). Formed from the 16 harmonics of `δ`
-/// instead, `x_p` was off by 14 % of its largest harmonic (docs/model.md).
+/// linear orbit, and the time reference's loads and bearing motion, integrated on its
+/// own orbit by the event-located integrator, are the linear reference's (within 1e-12
+/// of the largest harmonic: two integrators of the same orbit, each to about 1e-13).
+/// Formed from the 16 harmonics of `δ` instead, `x_p` was off by 14 % of its largest
+/// harmonic (docs/model.md).
 #[test]
 fn the_backlash_references_loads_where_contact_is_kept_are_the_linear_ones() {
     let args = [

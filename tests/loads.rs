@@ -168,3 +168,80 @@ fn the_references_loads_balance_the_inertia_at_any_order() {
         inertia(1).norm()
     );
 }
+
+/// The backlash reference's loads come from its orbit too, under the contact law: with
+/// `μ = 0` the equation of motion on every flank and in free flight,
+/// `m_e δ̈ + Σ_i N_i = F_e` (`N_i = k_i h(d) + w c_i ḋ`, docs/model.md §11), fixes the
+/// summed load's harmonics, `(Σ N)_n = m_e Ω_n² δ_n` and a mean of `F_e`. On an orbit
+/// that strikes the back flank (nasa-like-backlash with 5 µm of backlash at 15,500 rpm:
+/// about 28 % of the period on the back flank and 10 % separated with contact damping)
+/// it holds to 1e-13 of the largest load (asserted to 1e-9, as on the linear orbit: the
+/// integrator's accuracy), for both damping laws and at orders 8 and 32 alike. Products
+/// of the restricted coefficient series with the 8 harmonics of `δ` (`ContactLoads`,
+/// what the reference reported before) miss it by 6.4e-5 (contact damping) and 2.3e-5
+/// (always) of the largest load; asserted above 1e-6.
+#[test]
+fn the_backlash_references_loads_balance_the_inertia_on_every_flank() {
+    use gearhbm::core::contact::{Backlash, ContactDamping};
+    use gearhbm::core::loads::ContactLoads;
+    for (damping, law) in [
+        ("contact", ContactDamping::Contact),
+        ("always", ContactDamping::Always),
+    ] {
+        let base = Case::load(Path::new("examples/cases/nasa-like-backlash.toml"))
+            .unwrap()
+            .with_all([
+                ("mesh.friction_coefficient", 0.0.into()),
+                ("contact.backlash", 5e-6.into()),
+                ("contact.damping", damping.into()),
+            ])
+            .unwrap();
+        let rpm = 15_500.0;
+        let at = |n: i64| {
+            base.with_all([("solver.method", "time".into()), ("solver.order", n.into())])
+                .unwrap()
+                .solve(rpm)
+                .unwrap()
+        };
+        let (r8, r32) = (at(8), at(32));
+        let contact = &r8.contact;
+        assert!(
+            contact.back_fraction > 0.1 && contact.separated_fraction > 0.02,
+            "{damping}: {contact:?}"
+        );
+        let m = base.model();
+        let tc = r8.solution.mesh_period;
+        let scale = r8.loads.iter().map(|l| l.max_abs()).fold(0.0, f64::max);
+        let summed = |loads: &[gearhbm::core::series::Series], n: i64| {
+            loads
+                .iter()
+                .map(|l| l.complex(n))
+                .sum::<num_complex::Complex64>()
+        };
+        let inertia = |n: i64| {
+            let w = std::f64::consts::TAU * n as f64 / tc;
+            r32.solution.dte.complex(n) * (m.m_e * w * w)
+        };
+        assert!((summed(&r8.loads, 0).re - m.f_e).abs() < 1e-9 * scale);
+        for n in 1..=16 {
+            let err = (summed(&r8.loads, n) - inertia(n)).norm();
+            assert!(
+                err < 1e-9 * scale,
+                "{damping}, harmonic {n}: {err:e} N of {scale:e}"
+            );
+        }
+        for (a, b) in r8.loads.iter().zip(&r32.loads) {
+            for n in 0..=16 {
+                assert!((a.complex(n) - b.complex(n)).norm() < 1e-9 * scale, "{n}");
+            }
+        }
+        let series = ContactLoads::new(m, Backlash::new(5e-6, law).unwrap())
+            .unwrap()
+            .forces(m, &r8.solution)
+            .0;
+        let worst = (1..=8)
+            .map(|n| (summed(&series, n) - inertia(n)).norm())
+            .fold(0.0, f64::max);
+        assert!(worst > 1e-6 * scale, "{damping}: {worst:e} N of {scale:e}");
+    }
+}

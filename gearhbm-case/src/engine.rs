@@ -13,6 +13,7 @@ use gearhbm_core::solution::Solution;
 use gearhbm_core::solver::Solver;
 use gearhbm_core::time::ShootingOptions;
 use gearhbm_core::time::switched::OrbitOptions;
+use std::sync::Arc;
 
 /// One prepared solver.
 pub(crate) enum Engine<'a> {
@@ -25,9 +26,6 @@ pub(crate) enum Engine<'a> {
         reference: Box<BacklashReference<'a>>,
         order: usize,
         subharmonic: usize,
-        /// The linear model's shooting reference, whose orbit an orbit that keeps
-        /// contact is ([`with_linear_orbit`]).
-        linear: Box<Solver<'a>>,
     },
 }
 
@@ -52,10 +50,6 @@ impl<'a> Engine<'a> {
                     reference: Box::new(reference(model, *law, order)?),
                     order,
                     subharmonic: options.subharmonic,
-                    linear: Box::new(Solver::new(
-                        model,
-                        SolverOptions::given(Method::Time, order, options.variant),
-                    )?),
                 })
             }
             ContactModel::Backlash(law) => Ok(Engine::Backlash(Box::new(BacklashSolver::new(
@@ -100,11 +94,10 @@ impl<'a> Engine<'a> {
                 reference,
                 order,
                 subharmonic,
-                linear,
             } => {
                 let orbit = reference_orbit(reference, rpm, *subharmonic)?;
                 let (mut s, c) = orbit_solution(&orbit, reference.law(), *order);
-                with_linear_orbit(linear, &mut s, &c)?;
+                with_orbit_nodes(reference, &orbit, &mut s)?;
                 Ok((s, Some(c)))
             }
         }
@@ -164,22 +157,17 @@ fn from_harmonic_balance(
     reference.orbit(rpm, &guess, subharmonic)
 }
 
-/// Attaches to a backlash orbit that keeps contact (`min d > 0`: the drive flank all the
-/// period, where the backlash model is the linear one, so the orbit is the linear
-/// periodic orbit) the linear reference's orbit nodes ([`Solution::orbit`]), so that its
-/// loads are integrated on the orbit rather than formed from its `N` harmonics of `δ`.
-/// At 500 rpm on nasa-like-backlash those harmonics left `x_p` off by 14 % at
-/// `--order 16`; where contact is lost (at higher speed, where the series converges
-/// quickly) the contact forces stay the series' (docs/model.md).
-pub(crate) fn with_linear_orbit(
-    linear: &Solver<'_>,
+/// Attaches to the solution of a backlash orbit the orbit's quadrature nodes
+/// ([`Solution::orbit`], [`BacklashReference::orbit_nodes`]), so that its loads, friction
+/// forces and bearing motion are integrated on the orbit under the contact law rather
+/// than formed from its `N` harmonics of `δ` (at 500 rpm on nasa-like-backlash those
+/// harmonics left `x_p` off by 14 % at `--order 16`; docs/model.md).
+pub(crate) fn with_orbit_nodes(
+    reference: &BacklashReference<'_>,
+    orbit: &ContactOrbit,
     solution: &mut Solution,
-    contact: &ContactSummary,
 ) -> Result<()> {
-    if contact.min_deflection > 0.0 {
-        let (orbit, _) = linear.solve_with_contact(solution.speed_rpm, false)?;
-        solution.orbit = orbit.orbit;
-    }
+    solution.orbit = Some(Arc::new(reference.orbit_nodes(orbit)?));
     Ok(())
 }
 

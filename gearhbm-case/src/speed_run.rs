@@ -12,7 +12,7 @@ use gearhbm_core::response::{Responder, Response};
 use gearhbm_core::solution::Solution;
 
 use crate::case::Case;
-use crate::engine::{Engine, orbit_solution, reference, with_linear_orbit};
+use crate::engine::{Engine, orbit_solution, reference, with_orbit_nodes};
 use crate::error::{CaseError, Result};
 
 /// Harmonics of the shooting orbits that seed the harmonic balance after a jump (Newton
@@ -71,10 +71,7 @@ impl Case {
                     (s.solution, Some(s.contact))
                 }
                 Engine::BacklashTime {
-                    reference,
-                    order,
-                    linear,
-                    ..
+                    reference, order, ..
                 } => {
                     let prev = match &carried {
                         Some(Carried::Orbit(o)) => Some(o.as_ref()),
@@ -82,7 +79,7 @@ impl Case {
                     };
                     let o = time_step(reference, rpm, nu, prev).map_err(err)?;
                     let (mut s, c) = orbit_solution(&o, reference.law(), *order);
-                    with_linear_orbit(linear, &mut s, &c).map_err(err)?;
+                    with_orbit_nodes(reference, &o, &mut s).map_err(err)?;
                     carried = Some(Carried::Orbit(Box::new(o)));
                     (s, Some(c))
                 }

@@ -240,17 +240,16 @@ impl<'a> Responder<'a> {
         };
         let h = harmonics.min(solution.order);
         // the shooting reference's loads come from its orbit, not from its N harmonics
-        // (under the backlash law it carries one only where it keeps contact: the
-        // linear orbit, whose loads are the drive flank's)
         let orbit = solution.orbit.take();
         let (loads, friction) = match (&self.contact_loads, orbit) {
-            (_, Some(nodes)) => forces_on_orbit(
+            (cl, Some(nodes)) => forces_on_orbit(
                 self.model,
                 &nodes,
                 solution.mesh_period,
                 solution.subharmonic,
                 2 * h,
                 3 * h,
+                cl.as_ref().map(|cl| cl.law()),
             ),
             (Some(cl), None) => cl.forces(self.model, &solution),
             (None, None) => {
@@ -312,6 +311,7 @@ impl<'a> Responder<'a> {
             solution.subharmonic,
             2 * n,
             3 * n,
+            None,
         );
         Ok(Response {
             loads,

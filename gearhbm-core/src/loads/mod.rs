@@ -311,6 +311,11 @@ impl ContactLoads {
         })
     }
 
+    /// The contact law.
+    pub fn law(&self) -> crate::contact::Backlash {
+        self.law
+    }
+
     /// `N_i` (`2N` harmonics) and `F_fi` (`3N`) of every pair for the solution `sol` of
     /// `model` (harmonics of its fundamental `1/(ν t_c)`), N.
     pub fn forces(&self, model: &GearModel, sol: &Solution) -> (Vec<Series>, Vec<Series>) {

@@ -76,17 +76,21 @@ impl Harmonics {
 /// outputs whose harmonics the pass computes.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct OrbitNodes {
-    /// `τ_j`, increasing.
+    /// `τ_j ∈ [0, P)`, increasing, in mesh periods.
     pub tau: Vec<f64>,
-    /// `w_j` (their sum is 1).
+    /// `w_j` (their sum is 1: the mean over the `P` periods).
     pub weight: Vec<f64>,
-    /// `e^{−2πiτ_j}`, for Fourier integrals without a sine and cosine per node.
+    /// `e^{−2πiτ_j/P}`, for Fourier integrals without a sine and cosine per node.
     pub phase: Vec<Complex<f64>>,
     /// Values of the outputs, those with harmonics first, then the recorded ones:
     /// `values[j * outputs + o]`.
     pub values: Vec<f64>,
     /// Outputs per node.
     pub outputs: usize,
+    /// `P`, the mesh periods the nodes span: 1 for the linear model's orbit (whose
+    /// period is one mesh cycle whatever `ν`), `ν` for a period-`ν` orbit of the backlash
+    /// model; 0 (the default) counts as 1.
+    pub periods: usize,
 }
 
 impl OrbitNodes {
@@ -118,6 +122,7 @@ impl OrbitNodes {
             phase: self.phase.clone(),
             values,
             outputs: keep.len(),
+            periods: self.periods,
         }
     }
 }
@@ -390,6 +395,7 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
         phase: cache.quad.iter().map(|q| q.1).collect(),
         values: vec![0.0; cache.taus.len() * nall],
         outputs: nall,
+        periods: 1,
     });
     let mut x: Vec<f64> = x0.iter().copied().collect();
     let mut tmp = vec![0.0; n];

@@ -348,3 +348,50 @@ fn progress_counts_the_starts_and_can_stop_the_census() {
     assert!(stopped.is_none());
     assert_eq!(calls.load(Ordering::Relaxed), 3);
 }
+
+/// A period-2 orbit's loads have every harmonic of `1/(2 t_c)`, the odd ones too: its
+/// nodes span both mesh cycles. With `μ = 0` the equation of motion on both flanks and in
+/// free flight, `m_e δ̈ + Σ_i N_i = F_e`, fixes the summed load,
+/// `(Σ N)_q = m_e (2π q / (2 t_c))² δ_q` and a mean of `F_e`; on the double-sided
+/// period-2 attractor of nasa-like with 0.1 mm backlash at 19,000 rpm (26 % of its
+/// period on the back flank, 37 % separated) it holds to 7.9e-14 of the largest load
+/// (asserted to 1e-9, the integrator's accuracy, as on the linear orbit) at each of the
+/// 16 harmonics the orbit reports, where the odd harmonics of the summed load are of the
+/// order of the largest load (asserted above 1e-3 of it).
+#[test]
+fn a_period_two_orbits_loads_balance_the_inertia() {
+    use crate::loads::forces_on_orbit;
+    let mut input = nasa_input();
+    input.friction_coefficient = 0.0;
+    let model = GearModel::new(&input).unwrap();
+    let r = reference(&model, 1e-4);
+    let grid = r.default_grid(19_000.0, 5).unwrap();
+    let c = r
+        .census(19_000.0, &grid, &CensusOptions::default())
+        .unwrap();
+    let a = c
+        .attractors
+        .iter()
+        .find(|a| a.orbit.subharmonic == 2 && a.orbit.back_fraction > 0.0)
+        .expect("the double-sided period-2 attractor");
+    let orbit = &a.orbit;
+    let nodes = r.orbit_nodes(orbit).unwrap();
+    assert_eq!(nodes.periods, 2);
+    let h = orbit.dte.harmonics();
+    let (loads, _) = forces_on_orbit(&model, &nodes, orbit.mesh_period, 2, h, h, Some(r.law()));
+    let scale = loads.iter().map(|l| l.max_abs()).fold(0.0, f64::max);
+    let summed =
+        |q: usize| -> num_complex::Complex64 { loads.iter().map(|l| l.complex(q as i64)).sum() };
+    assert!((summed(0).re - model.f_e).abs() < 1e-9 * scale);
+    let mut odd: f64 = 0.0;
+    for q in 1..=h {
+        let w = core::f64::consts::TAU * q as f64 / (2.0 * orbit.mesh_period);
+        let inertia = orbit.dte.complex(q as i64) * (model.m_e * w * w);
+        let err = (summed(q) - inertia).norm();
+        assert!(err < 1e-9 * scale, "harmonic {q}: {err:e} N of {scale:e}");
+        if q % 2 == 1 {
+            odd = odd.max(summed(q).norm());
+        }
+    }
+    assert!(odd > 1e-3 * scale, "{odd:e} of {scale:e}");
+}

@@ -50,7 +50,7 @@ use crate::model::{GearModel, check_speed};
 use crate::periodic::PeriodicFn;
 use crate::reference::SdofSystem;
 use crate::time::switched::{Engine, OrbitOptions};
-use crate::time::{Floquet, ShootingOptions, periodic_steady_state};
+use crate::time::{Floquet, OrbitNodes, ShootingOptions, periodic_steady_state};
 
 /// The backlash model of one gear pair, ready to shoot at any speed: the model, the
 /// contact law, `Σ k_i` and `Σ c_i` (the back flank's coefficients, `G_i = 1`), the
@@ -154,6 +154,18 @@ impl<'m> BacklashReference<'m> {
             &orbit::dte_output(),
         )?;
         Ok(self.orbit_result(rpm, t_c, sys, orbit))
+    }
+
+    /// The quadrature nodes of `orbit` ([`OrbitNodes`] over its `ν` mesh cycles, from
+    /// one more flow from its `x0`) with `δ` and `δ′ = dδ/dτ` at each: the forces of any
+    /// law of the state integrate on them to the integrator's accuracy
+    /// ([`crate::loads::forces_on_orbit`]), not to that of the orbit's harmonics.
+    pub fn orbit_nodes(&self, orbit: &ContactOrbit) -> Result<OrbitNodes> {
+        let sys = self.system(orbit.speed_rpm)?;
+        let mut engine = Engine::new(&sys, &self.shooting)?;
+        let outputs = [alloc::vec![1.0, 0.0], alloc::vec![0.0, 1.0]];
+        let (_, nodes) = engine.run_recorded(&orbit.x0, orbit.subharmonic, &outputs)?;
+        Ok(nodes)
     }
 
     /// The flow over `periods` mesh cycles from `x0 = (δ(0), δ′(0))` at `rpm`: its end

@@ -6,7 +6,7 @@ use super::super::floquet::spectral_radius;
 use super::super::gauss::MAX_STAGES;
 use super::super::grid::{self, Grid, Step};
 use super::super::integrate::{Stepper, apply, mat_mul_left};
-use super::super::shooting::{Harmonics, check_x0};
+use super::super::shooting::{Harmonics, OrbitNodes, check_x0};
 use super::super::{GaussLegendre, PeriodicLinearSystem, ShootingOptions, TimeError};
 use super::events::{Exit, StepPoly, first_exit, poly_min, poly_root, saltation};
 use super::flow::{Extremum, SwitchedFlow, SwitchingEvent};
@@ -79,6 +79,8 @@ struct Acc {
     fourier: Vec<Complex<f64>>,
     min: Option<MinRecord>,
     steps: usize,
+    /// The stages' nodes and output values, when asked for ([`Engine::run_recorded`]).
+    nodes: Option<OrbitNodes>,
 }
 
 /// Integrator state for one switched system, reused across flows (Newton iterations).
@@ -340,8 +342,16 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
                 let bw = self.steppers[j].quad_weight(jj) / nu;
                 let ang = -2.0 * PI * (period as f64 + tau) / nu;
                 let z = Complex::new(libm::cos(ang), libm::sin(ang));
+                if let Some(nd) = acc.nodes.as_mut() {
+                    nd.tau.push(period as f64 + tau);
+                    nd.weight.push(bw);
+                    nd.phase.push(z);
+                }
                 for (o, wo) in outputs.iter().enumerate() {
                     let v: f64 = wo.iter().zip(&stage).map(|(a, b)| a * b).sum();
+                    if let Some(nd) = acc.nodes.as_mut() {
+                        nd.values.push(v);
+                    }
                     let row = &mut acc.fourier[o * (harmonics + 1)..(o + 1) * (harmonics + 1)];
                     let mut term = Complex::new(bw * v, 0.0);
                     row[0] += term;
@@ -381,7 +391,7 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
         outputs: &[Vec<f64>],
         harmonics: usize,
     ) -> Result<SwitchedFlow, TimeError> {
-        let (x, mut acc) = self.integrate(x0, periods, outputs, harmonics)?;
+        let (x, mut acc) = self.integrate(x0, periods, outputs, harmonics, false)?;
         let n = self.n;
         let min_switching = self.refine_min(acc.min.take())?;
         let harmonics = (0..outputs.len())
@@ -407,7 +417,25 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
     /// without the refined minimum of the switching variable (a solve and a search per
     /// call, a sixth of an attractor census that follows starts period by period).
     pub(crate) fn advance(&mut self, x0: &[f64], periods: usize) -> Result<Vec<f64>, TimeError> {
-        Ok(self.integrate(x0, periods, &[], 0)?.0)
+        Ok(self.integrate(x0, periods, &[], 0, false)?.0)
+    }
+
+    /// The end state after `periods` periods from `x0` and the quadrature nodes of the
+    /// flow with the values of `outputs` there ([`OrbitNodes`], spanning `periods`
+    /// periods): every stage of every (sub)step, so the nodes lie strictly inside one
+    /// contact state and between the breakpoints, where a force law of the state is
+    /// smooth and the Gauss–Legendre rule integrates it to the integrator's order.
+    pub(crate) fn run_recorded(
+        &mut self,
+        x0: &[f64],
+        periods: usize,
+        outputs: &[Vec<f64>],
+    ) -> Result<(Vec<f64>, OrbitNodes), TimeError> {
+        let (x, acc) = self.integrate(x0, periods, outputs, 0, true)?;
+        let mut nodes = acc.nodes.unwrap_or_default();
+        nodes.outputs = outputs.len();
+        nodes.periods = periods;
+        Ok((x, nodes))
     }
 
     /// The end state and the accumulators of the flow over `periods` periods from `x0`.
@@ -417,6 +445,7 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
         periods: usize,
         outputs: &[Vec<f64>],
         harmonics: usize,
+        record: bool,
     ) -> Result<(Vec<f64>, Acc), TimeError> {
         let n = self.n;
         check_x0(n, x0)?;
@@ -434,6 +463,7 @@ impl<'a, S: SwitchedSystem + ?Sized> Engine<'a, S> {
             fourier: vec![Complex::new(0.0, 0.0); outputs.len() * (harmonics + 1)],
             min: None,
             steps: 0,
+            nodes: record.then(OrbitNodes::default),
         };
         let mut x = x0.to_vec();
         let mut mode = mode_at(&self.thr, self.switching_value(&x, 0.0));
