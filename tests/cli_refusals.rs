@@ -54,14 +54,24 @@ fn the_base_case_is_accepted() {
 
 #[test]
 fn geometry_rules() {
-    // contact ratio below 1 (short teeth)
+    // contact ratio below 1 (short teeth: about 0.49)
     case_refused(
         "sigma",
         &edit(
             "outside_radius_pinion = 0.047625\noutside_radius_gear = 0.047625",
-            "outside_radius_pinion = 0.0430\noutside_radius_gear = 0.0430",
+            "outside_radius_pinion = 0.0453\noutside_radius_gear = 0.0453",
         ),
-        "contact ratio",
+        "is below 1: contact is lost between pairs",
+    );
+    // tip circles that do not overlap on the line of action (the contact ratio formula
+    // gives -0.29 here): named as such, not as a negative contact ratio
+    case_refused(
+        "no_path",
+        &edit(
+            "outside_radius_pinion = 0.047625\noutside_radius_gear = 0.047625",
+            "outside_radius_pinion = 0.0440\noutside_radius_gear = 0.0440",
+        ),
+        "no path of contact: the tip circles do not overlap",
     );
     case_refused(
         "pitch",

@@ -169,7 +169,14 @@ impl Geometry {
         if sigma.is_nan() || sigma < 1.0 {
             return Err(Error::invalid(
                 "pair",
-                format!("contact ratio {sigma:.6} is below 1: contact is lost between pairs"),
+                if sigma > 0.0 {
+                    format!("contact ratio {sigma:.6} is below 1: contact is lost between pairs")
+                } else {
+                    // L_XD <= L_XA: the tip circles do not overlap on the line of action
+                    format!(
+                        "no path of contact: the tip circles do not overlap on the line of action (L_XD = {l_xd:.6e} m <= L_XA = {l_xa:.6e} m; contact ratio {sigma:.6}): the outside radii are too small"
+                    )
+                },
             ));
         }
         let l_ap = l_ya - u * l_xy / (u + 1.0);
@@ -327,14 +334,24 @@ pub(crate) mod tests {
                 .to_string()
                 .contains("center_distance")
         );
+        // contact ratio about 0.49
         let mut p = nasa();
+        p.outside_radius_pinion = 0.0453;
+        p.outside_radius_gear = 0.0453;
+        assert!(
+            Geometry::new(&p)
+                .unwrap_err()
+                .to_string()
+                .contains("contact ratio 0.4")
+        );
+        // the formula's contact ratio is -1.06: no path of contact
         p.outside_radius_pinion = 0.0430;
         p.outside_radius_gear = 0.0430;
         assert!(
             Geometry::new(&p)
                 .unwrap_err()
                 .to_string()
-                .contains("below 1")
+                .contains("no path of contact")
         );
         let mut p = nasa();
         p.outside_radius_pinion = 0.06;
