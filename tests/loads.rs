@@ -8,9 +8,13 @@ use std::path::Path;
 use gearhbm::case::Case;
 use gearhbm::core::hbm::{Method, Order, SolverOptions, Variant};
 use gearhbm::core::loads::LoadSeries;
+use gearhbm::core::model::GearModel;
 use gearhbm::core::periodic::merge_knots;
 use gearhbm::core::quadrature::gauss_legendre;
+use gearhbm::core::response::Response;
+use gearhbm::core::series::Series;
 use gearhbm::core::solver::Solver;
+use num_complex::Complex64;
 
 /// `(A_q, B_q)` of `f` for `q = 0..=h` by 24-point Gauss–Legendre on 64 panels per
 /// smooth segment: the integrand is smooth there (k_i > 0 on nasa-like, so c_i is too),
@@ -112,6 +116,56 @@ fn loads_and_friction_match_pointwise_quadrature() {
     }
 }
 
+/// The time reference (`--method time`) of `base` at `rpm`, at orders 8 and 32.
+fn time_at_8_and_32(base: &Case, rpm: f64) -> (Response, Response) {
+    let at = |n: i64| {
+        base.with_all([("solver.method", "time".into()), ("solver.order", n.into())])
+            .unwrap()
+            .solve(rpm)
+            .unwrap()
+    };
+    (at(8), at(32))
+}
+
+/// Harmonic `n` of the pairs' summed load, complex.
+fn summed(loads: &[Series], n: i64) -> Complex64 {
+    loads.iter().map(|l| l.complex(n)).sum()
+}
+
+/// `m_e Ω_n² δ_n` (`Ω_n = 2πn/t_c`) of the solution of `r`: harmonic `n` of the summed
+/// load that balances the inertia where `μ = 0`.
+fn inertia(m: &GearModel, r: &Response, n: i64) -> Complex64 {
+    let w = std::f64::consts::TAU * n as f64 / r.solution.mesh_period;
+    r.solution.dte.complex(n) * (m.m_e * w * w)
+}
+
+/// Asserts that the loads of `r8` balance the inertia of `r32`'s solution (`F_e` at the
+/// mean, [`inertia`] at harmonics `1..=top`) and equal those of `r32` to harmonic 16,
+/// each to 1e-9 of the largest load (the integrator's accuracy); returns that load.
+fn assert_balanced(m: &GearModel, r8: &Response, r32: &Response, top: i64, what: &str) -> f64 {
+    let scale = r8.loads.iter().map(|l| l.max_abs()).fold(0.0, f64::max);
+    assert!(
+        (summed(&r8.loads, 0).re - m.f_e).abs() < 1e-9 * scale,
+        "{what}"
+    );
+    for n in 1..=top {
+        let err = (summed(&r8.loads, n) - inertia(m, r32, n)).norm();
+        assert!(
+            err < 1e-9 * scale,
+            "{what}, harmonic {n}: {err:e} N of {scale:e}"
+        );
+    }
+    for (a, b) in r8.loads.iter().zip(&r32.loads) {
+        for n in 0..=16 {
+            assert!(
+                (a.complex(n) - b.complex(n)).norm() < 1e-9 * scale,
+                "{what}: {n}"
+            );
+        }
+    }
+    scale
+}
+
 /// The shooting reference's loads come from its orbit, not from its `N` harmonics of
 /// `δ`: with `μ = 0` the equation of motion, `m_e δ̈ + Σ_i N_i = F_e`, fixes every
 /// harmonic of the pairs' summed load, `(Σ N)_n = m_e Ω_n² δ_n` (`Ω_n = 2πn/t_c`) and a
@@ -128,37 +182,10 @@ fn the_references_loads_balance_the_inertia_at_any_order() {
         .unwrap()
         .with("mesh.friction_coefficient", 0.0)
         .unwrap();
-    let rpm = 500.0;
-    let at = |n: i64| {
-        base.with_all([("solver.method", "time".into()), ("solver.order", n.into())])
-            .unwrap()
-            .solve(rpm)
-            .unwrap()
-    };
-    let (r8, r32) = (at(8), at(32));
+    let (r8, r32) = time_at_8_and_32(&base, 500.0);
     let m = base.model();
-    let tc = r8.solution.mesh_period;
-    let scale = r8.loads.iter().map(|l| l.max_abs()).fold(0.0, f64::max);
-    let summed = |loads: &[gearhbm::core::series::Series], n: i64| {
-        loads
-            .iter()
-            .map(|l| l.complex(n))
-            .sum::<num_complex::Complex64>()
-    };
-    let inertia = |n: i64| {
-        let w = std::f64::consts::TAU * n as f64 / tc;
-        r32.solution.dte.complex(n) * (m.m_e * w * w)
-    };
-    assert!((summed(&r8.loads, 0).re - m.f_e).abs() < 1e-9 * scale);
-    for n in 1..=8 {
-        let err = (summed(&r8.loads, n) - inertia(n)).norm();
-        assert!(err < 1e-9 * scale, "harmonic {n}: {err:e} N of {scale:e}");
-    }
-    for (a, b) in r8.loads.iter().zip(&r32.loads) {
-        for n in 0..=16 {
-            assert!((a.complex(n) - b.complex(n)).norm() < 1e-9 * scale, "{n}");
-        }
-    }
+    assert_balanced(m, &r8, &r32, 8, "nasa-like");
+    let inertia = |n: i64| inertia(m, &r32, n);
     // the same solution's loads as products with its 8 harmonics of δ
     let truncated = LoadSeries::new(m, 8).unwrap().mesh_loads(&r8.solution);
     let err = (summed(&truncated, 1) - inertia(1)).norm();
@@ -196,45 +223,15 @@ fn the_backlash_references_loads_balance_the_inertia_on_every_flank() {
                 ("contact.damping", damping.into()),
             ])
             .unwrap();
-        let rpm = 15_500.0;
-        let at = |n: i64| {
-            base.with_all([("solver.method", "time".into()), ("solver.order", n.into())])
-                .unwrap()
-                .solve(rpm)
-                .unwrap()
-        };
-        let (r8, r32) = (at(8), at(32));
+        let (r8, r32) = time_at_8_and_32(&base, 15_500.0);
         let contact = &r8.contact;
         assert!(
             contact.back_fraction > 0.1 && contact.separated_fraction > 0.02,
             "{damping}: {contact:?}"
         );
         let m = base.model();
-        let tc = r8.solution.mesh_period;
-        let scale = r8.loads.iter().map(|l| l.max_abs()).fold(0.0, f64::max);
-        let summed = |loads: &[gearhbm::core::series::Series], n: i64| {
-            loads
-                .iter()
-                .map(|l| l.complex(n))
-                .sum::<num_complex::Complex64>()
-        };
-        let inertia = |n: i64| {
-            let w = std::f64::consts::TAU * n as f64 / tc;
-            r32.solution.dte.complex(n) * (m.m_e * w * w)
-        };
-        assert!((summed(&r8.loads, 0).re - m.f_e).abs() < 1e-9 * scale);
-        for n in 1..=16 {
-            let err = (summed(&r8.loads, n) - inertia(n)).norm();
-            assert!(
-                err < 1e-9 * scale,
-                "{damping}, harmonic {n}: {err:e} N of {scale:e}"
-            );
-        }
-        for (a, b) in r8.loads.iter().zip(&r32.loads) {
-            for n in 0..=16 {
-                assert!((a.complex(n) - b.complex(n)).norm() < 1e-9 * scale, "{n}");
-            }
-        }
+        let scale = assert_balanced(m, &r8, &r32, 16, damping);
+        let inertia = |n: i64| inertia(m, &r32, n);
         let series = ContactLoads::new(m, Backlash::new(5e-6, law).unwrap())
             .unwrap()
             .forces(m, &r8.solution)
