@@ -233,7 +233,7 @@ impl Case {
                 };
                 let (branch, estimate) = match first {
                     Err(e @ Error::Convergence { .. }) if start.is_none() => {
-                        let Ok((start, _)) = self.engine()?.solve(from_rpm, false) else {
+                        let Ok((start, _)) = self.engine()?.solve(from_rpm, false, false) else {
                             return Err(err(e));
                         };
                         run(Some(&start.dte)).map_err(err)?

@@ -74,8 +74,15 @@ impl<'a> Engine<'a> {
     /// harmonic balance, and of a backlash one that keeps contact, are derived by the
     /// caller from the solution, `Responder::contact_summary`). With
     /// `stability` the Floquet multipliers are added where the method did not compute
-    /// them.
-    pub fn solve(&self, rpm: f64, stability: bool) -> Result<(Solution, Option<ContactSummary>)> {
+    /// them. With `loads` the backlash shooting reference's solution carries its orbit's
+    /// nodes for the loads ([`with_orbit_nodes`], one more flow); a caller that reports
+    /// only the DTE passes false.
+    pub fn solve(
+        &self,
+        rpm: f64,
+        stability: bool,
+        loads: bool,
+    ) -> Result<(Solution, Option<ContactSummary>)> {
         match self {
             Engine::Linear(s) => Ok(s.solve_with_contact(rpm, stability)?),
             Engine::Backlash(s) => {
@@ -97,7 +104,9 @@ impl<'a> Engine<'a> {
             } => {
                 let orbit = reference_orbit(reference, rpm, *subharmonic)?;
                 let (mut s, c) = orbit_solution(&orbit, reference.law(), *order);
-                with_orbit_nodes(reference, &orbit, &mut s)?;
+                if loads {
+                    with_orbit_nodes(reference, &orbit, &mut s)?;
+                }
                 Ok((s, Some(c)))
             }
         }

@@ -128,7 +128,7 @@ impl Case {
     pub fn solve(&self, rpm: f64) -> Result<Response> {
         let engine = self.engine()?;
         let err = |source| CaseError::Solve { rpm, source };
-        let (sol, contact) = engine.solve(rpm, true).map_err(err)?;
+        let (sol, contact) = engine.solve(rpm, true, true).map_err(err)?;
         let r = Responder::new(self.model(), self.bearings(), self.contact(), sol.order)
             .map_err(|e| self.model_error(e))?;
         let r = r.respond(sol, contact).map_err(err)?;
@@ -356,7 +356,8 @@ fn solve_one(
                 .map_err(err)?,
         ))),
         _ => {
-            let (sol, contact) = engine.solve(rpm, options.stability).map_err(err)?;
+            let loads = options.outputs != Outputs::Dte;
+            let (sol, contact) = engine.solve(rpm, options.stability, loads).map_err(err)?;
             Ok(Solved::Sdof(sol, contact))
         }
     }

@@ -53,7 +53,7 @@ impl Case {
         for &rpm in speeds {
             let err = |source| CaseError::Solve { rpm, source };
             let (sol, contact) = match &engine {
-                Engine::Linear(_) => engine.solve(rpm, true).map_err(err)?,
+                Engine::Linear(_) => engine.solve(rpm, true, true).map_err(err)?,
                 Engine::Backlash(solver) => {
                     let r = match &transient {
                         Some(r) => r,

@@ -297,8 +297,8 @@ impl<'a> Responder<'a> {
     }
 
     /// A 6DOF response: the loads and friction are integrated on the orbit of the
-    /// composite `δ_c` ([`forces_on_orbit`]), the bearing motion is the 6DOF model's own, the contact metrics
-    /// those of `δ_c` under the linear law (the 6DOF model is linear).
+    /// composite `δ_c` ([`forces_on_orbit`]), the bearing motion is the 6DOF model's own,
+    /// the contact metrics those of `δ_c` under the linear law (the 6DOF model is linear).
     pub fn respond_sixdof(&self, r: SixDofResponse) -> Result<Response> {
         let mut solution = r.solution();
         solution.orbit = None;

@@ -64,9 +64,11 @@ pub struct Solution {
     pub converged: Option<bool>,
     /// Floquet stability, when computed.
     pub stability: Option<Stability>,
-    /// Method `time` (from [`crate::solver::Solver::solve_with_contact`]): the orbit at
-    /// the integrator's quadrature nodes, `δ` (m) and `δ′ = dδ/dτ` (m) at each, over one
-    /// mesh period. The loads are integrated on it
+    /// Method `time` (from [`crate::solver::Solver::solve_with_contact`], or
+    /// [`crate::contact::shooting::BacklashReference::orbit_nodes`] under the backlash
+    /// law): the orbit at the integrator's quadrature nodes, `δ` (m) and `δ′ = dδ/dτ` (m)
+    /// at each, over one mesh period (the linear orbit) or the orbit's `ν` periods
+    /// ([`OrbitNodes::periods`]). The loads are integrated on it
     /// ([`crate::loads::forces_on_orbit`]): products with `dte`, which holds only `N`
     /// harmonics of `δ`, would miss those above `N`, and at low speed the sum of the
     /// pairs' loads is a small difference of large ones (its harmonics were off by 50 %

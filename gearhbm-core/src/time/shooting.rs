@@ -352,6 +352,13 @@ pub fn periodic_steady_state_recorded<S: PeriodicLinearSystem + ?Sized>(
     }
 }
 
+/// An output's value at a stage from its affine map of the step's start state,
+/// `coef = [c_0, …, c_{n−1}, c_n]`: `c_n + Σ_q c_q x_q`.
+fn stage_value(coef: &[f64], x: &[f64]) -> f64 {
+    let (lin, constant) = coef.split_at(x.len());
+    lin.iter().zip(x).fold(constant[0], |v, (c, xq)| v + c * xq)
+}
+
 type SteadyState = (PeriodicSolution, Option<Watched>, Option<OrbitNodes>);
 
 fn steady_state<S: PeriodicLinearSystem + ?Sized>(
@@ -409,12 +416,7 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
                 let outs =
                     &cache.outs[k * per_step_out + o * s * w..k * per_step_out + (o + 1) * s * w];
                 for j in 0..s {
-                    let coef = &outs[j * w..(j + 1) * w];
-                    let mut v = coef[n];
-                    for q in 0..n {
-                        v += coef[q] * x[q];
-                    }
-                    nd.values[(k * s + j) * nall + o] = v;
+                    nd.values[(k * s + j) * nall + o] = stage_value(&outs[j * w..(j + 1) * w], &x);
                 }
             }
         }
@@ -423,11 +425,7 @@ fn steady_state<S: PeriodicLinearSystem + ?Sized>(
                 &cache.outs[k * per_step_out + o * s * w..k * per_step_out + (o + 1) * s * w];
             let a = &mut acc[o * (h + 1)..(o + 1) * (h + 1)];
             for j in 0..s {
-                let coef = &outs[j * w..(j + 1) * w];
-                let mut v = coef[n];
-                for q in 0..n {
-                    v += coef[q] * x[q];
-                }
+                let v = stage_value(&outs[j * w..(j + 1) * w], &x);
                 stage_values[j] = v;
                 if let Some(nd) = nodes.as_mut() {
                     nd.values[(k * s + j) * nall + o] = v;
