@@ -4,7 +4,7 @@
 use alloc::vec::Vec;
 
 use crate::bearings::{BearingMotion, Bearings};
-use crate::contact::summary::upper_half_at;
+use crate::contact::summary::upper_half_envelope_at;
 use crate::contact::{ContactModel, ContactSummary};
 use crate::error::Result;
 use crate::hbm::{Method, SolverOptions, Variant};
@@ -107,10 +107,10 @@ pub struct Responder<'a> {
     orbit: Solver<'a>,
 }
 
-/// A harmonic balance series of the linear model whose upper half of harmonics adds more
-/// than this fraction of the mean deflection at its minimum
-/// ([`crate::contact::summary::upper_half_at`]) has its contact metrics taken on the
-/// orbit instead (1e-3 of the mean is the accuracy promised for `min_deflection`).
+/// A harmonic balance series of the linear model whose upper half of harmonics has an
+/// envelope of more than this fraction of the mean deflection at its minimum
+/// ([`crate::contact::summary::upper_half_envelope_at`]) has its contact metrics taken on
+/// the orbit instead (1e-3 of the mean is the accuracy promised for `min_deflection`).
 pub const TAIL_LIMIT: f64 = 1e-3;
 /// Gauss–Legendre stages of the orbit those metrics are taken on.
 const ORBIT_STAGES: usize = 4;
@@ -177,8 +177,8 @@ impl<'a> Responder<'a> {
     /// method other than `time`, `ν = 1`) is too short for them. Its minimum carries the
     /// truncated tail, which a mesh stiffness with jumps makes slow to fall off: at low
     /// speed 1.1e-3 to 2.8e-3 of the mean deflection at `N = 64–256` on generated
-    /// pairs. Where the upper half of its harmonics adds more than [`TAIL_LIMIT`] of the
-    /// mean at the minimum, the metrics are taken on the orbit of the shooting reference
+    /// pairs. Where the envelope of its upper half of harmonics is more than
+    /// [`TAIL_LIMIT`] of the mean at the minimum, the metrics are taken on the orbit of the shooting reference
     /// ([`Solver::solve_with_contact`]), as `--method time` reports them. The same for a
     /// backlash solution that keeps contact (it is the linear solution) where the linear
     /// orbit keeps contact too.
@@ -192,7 +192,7 @@ impl<'a> Responder<'a> {
         if solution.method == Method::Time
             || solution.subharmonic != 1
             || !(linear || summary.min_deflection > 0.0)
-            || upper_half_at(dte, at) <= TAIL_LIMIT * dte.mean.abs()
+            || upper_half_envelope_at(dte, at) <= TAIL_LIMIT * dte.mean.abs()
         {
             return Ok(summary);
         }

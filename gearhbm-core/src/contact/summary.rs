@@ -153,13 +153,22 @@ impl ContactSummary {
     }
 }
 
-/// `|Σ_{N/2 < q ≤ N} δ_q(τ*)|`, m: what the upper half of the `N` harmonics of `dte`
-/// contribute at `τ*` (a fraction of the period), the size of the truncated tail's effect
-/// on the minimum there. A series whose harmonics fall off only algebraically (a mesh
-/// stiffness with jumps makes `δ″` jump, and the harmonics fall as `q⁻³`) has its
-/// minimum off by about this much or less: on the cases measured (docs/contact.md, "When
-/// the series is too short for its minimum") it was 0.6–25 times the minimum's true error.
-pub fn upper_half_at(dte: &Series, at: f64) -> f64 {
+/// `|Σ_{N/2 < q ≤ N} (a_q − i b_q) e^{2πi q τ*}|`, m: the envelope at `τ*` (a fraction
+/// of the period) of what the upper half of the `N` harmonics of `dte` contribute there,
+/// the size of the truncated tail's effect on the minimum. A series whose harmonics fall
+/// off only algebraically (a mesh stiffness with jumps makes `δ″` jump, and the harmonics
+/// fall as `q⁻³`) has its minimum off by less than this: on 1,395 speeds of 45 pairs at
+/// 250–2,000 rpm the envelope was at least 1.46 times the minimum's true error wherever
+/// that error exceeded 3e-4 of the mean deflection (3.7 times on 1,845 speeds at
+/// 2,000–30,000 rpm) (docs/contact.md, "When the series is
+/// too short for its minimum").
+///
+/// The envelope rather than the value: the upper half's own value at `τ*`,
+/// `Σ δ_q(τ*)`, is the real part of this sum and passes through zero with the phase of
+/// its carrier, while the tail beyond `N` (other frequencies) does not. As the indicator
+/// it fell to 0.004 of the true error, and let two minima off by 1.2e-3 and 2.8e-3 of
+/// the mean through.
+pub fn upper_half_envelope_at(dte: &Series, at: f64) -> f64 {
     let n = dte.harmonics();
     let first = n / 2 + 1;
     // every speed of a sweep takes this: one rotation per harmonic instead of a sincos
@@ -167,40 +176,53 @@ pub fn upper_half_at(dte: &Series, at: f64) -> f64 {
     let angle = |q: usize| libm::sincos(core::f64::consts::TAU * q as f64 * at);
     let (s1, c1) = angle(1);
     let (mut s, mut c) = angle(first);
-    let mut sum = 0.0;
+    let (mut re, mut im) = (0.0, 0.0);
     for q in first..=n {
-        sum += dte.cos[q - 1] * c + dte.sin[q - 1] * s;
+        let (a, b) = (dte.cos[q - 1], dte.sin[q - 1]);
+        re += a * c + b * s;
+        im += a * s - b * c;
         (s, c) = (s * c1 + c * s1, c * c1 - s * s1);
     }
-    sum.abs()
+    libm::hypot(re, im)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The rotated sum equals the sum of each harmonic's own cosine and sine, for odd and
-    /// even `N` and a point of no symmetry.
+    /// The rotated sum equals the modulus of the sum of each harmonic's own phasor, for
+    /// odd and even `N` and a point of no symmetry, and bounds the upper half's value at
+    /// every point of a period.
     #[test]
-    fn upper_half_is_the_sum_of_the_upper_harmonics() {
+    fn upper_half_envelope_is_the_modulus_of_the_upper_harmonics() {
         for n in [7, 64, 257] {
             let mut s = Series::zeros(n);
             for q in 1..=n {
                 s.cos[q - 1] = 1.0 / (q as f64).powi(2);
                 s.sin[q - 1] = (-1.0f64).powi(q as i32) / (q as f64).powi(3);
             }
-            let at = 0.2917;
-            let direct: f64 = (n / 2 + 1..=n)
-                .map(|q| {
+            let value = |at: f64| -> (f64, f64) {
+                (n / 2 + 1..=n).fold((0.0, 0.0), |(re, im), q| {
                     let th = core::f64::consts::TAU * q as f64 * at;
-                    s.cos[q - 1] * libm::cos(th) + s.sin[q - 1] * libm::sin(th)
+                    let (a, b) = (s.cos[q - 1], s.sin[q - 1]);
+                    (
+                        re + a * libm::cos(th) + b * libm::sin(th),
+                        im + a * libm::sin(th) - b * libm::cos(th),
+                    )
                 })
-                .sum();
+            };
+            let at = 0.2917;
+            let (re, im) = value(at);
             // N rotations: about N ulps of the largest term
             assert!(
-                (upper_half_at(&s, at) - direct.abs()).abs() < 1e-14,
+                (upper_half_envelope_at(&s, at) - libm::hypot(re, im)).abs() < 1e-14,
                 "N = {n}"
             );
+            for j in 0..200 {
+                let at = j as f64 / 200.0;
+                let (re, _) = value(at);
+                assert!(re.abs() <= upper_half_envelope_at(&s, at) * (1.0 + 1e-12) + 1e-15);
+            }
         }
     }
 }
