@@ -13,9 +13,8 @@ use gearhbm::core::hbm::Method;
 
 const RPM: f64 = 565.7;
 
-#[test]
-fn a_series_tail_does_not_move_the_reported_minimum() {
-    let case = Case::load(Path::new("tests/data/tail-pair.toml")).unwrap();
+/// `min_deflection` of the shooting reference (`--method time`), taken on its orbit.
+fn orbit_minimum(case: &Case, rpm: f64) -> f64 {
     let time = case
         .with_solver(&SolverOverrides {
             method: Some(Method::Time),
@@ -23,7 +22,13 @@ fn a_series_tail_does_not_move_the_reported_minimum() {
             ..Default::default()
         })
         .unwrap();
-    let exact = time.solve(RPM).unwrap().contact.min_deflection;
+    time.solve(rpm).unwrap().contact.min_deflection
+}
+
+#[test]
+fn a_series_tail_does_not_move_the_reported_minimum() {
+    let case = Case::load(Path::new("tests/data/tail-pair.toml")).unwrap();
+    let exact = orbit_minimum(&case, RPM);
     let r = case.solve(RPM).unwrap();
     let mean = r.solution.dte.mean.abs();
     let series = ContactSummary::of(case.model(), case.contact(), &r.solution.dte, 1)
@@ -55,14 +60,7 @@ fn the_envelope_catches_a_tail_whose_value_vanishes_at_the_minimum() {
         ("tests/data/tail-pair.toml", 689.8),
     ] {
         let case = Case::load(Path::new(path)).unwrap();
-        let time = case
-            .with_solver(&SolverOverrides {
-                method: Some(Method::Time),
-                order: Some(OrderValue::Number(8)),
-                ..Default::default()
-            })
-            .unwrap();
-        let exact = time.solve(rpm).unwrap().contact.min_deflection;
+        let exact = orbit_minimum(&case, rpm);
         let r = case.solve(rpm).unwrap();
         let dte = &r.solution.dte;
         let mean = dte.mean.abs();
