@@ -159,9 +159,8 @@ impl ContactSummary {
 /// off only algebraically (a mesh stiffness with jumps makes `δ″` jump, and the harmonics
 /// fall as `q⁻³`) has its minimum off by less than this: on 1,395 speeds of 45 pairs at
 /// 250–2,000 rpm the envelope was at least 1.46 times the minimum's true error wherever
-/// that error exceeded 3e-4 of the mean deflection (3.7 times on 1,845 speeds at
-/// 2,000–30,000 rpm) (docs/contact.md, "When the series is
-/// too short for its minimum").
+/// that error exceeded 3e-4 of the mean deflection, and 3.7 times on 1,845 speeds at
+/// 2,000–30,000 rpm (docs/contact.md, "When the series is too short for its minimum").
 ///
 /// The envelope rather than the value: the upper half's own value at `τ*`,
 /// `Σ δ_q(τ*)`, is the real part of this sum and passes through zero with the phase of
