@@ -310,56 +310,29 @@ pub(crate) mod tests {
 
     #[test]
     fn refusals_name_the_key() {
-        let mut p = nasa();
-        p.outside_radius_gear = 0.04;
-        assert!(
-            Geometry::new(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("outside_radius_gear")
-        );
-        let mut p = nasa();
-        p.base_radius_gear *= 1.001;
-        assert!(
-            Geometry::new(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("base pitches")
-        );
-        let mut p = nasa();
-        p.center_distance = 0.0891;
-        assert!(
-            Geometry::new(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("center_distance")
-        );
-        // contact ratio about 0.49
-        let mut p = nasa();
-        p.outside_radius_pinion = 0.0453;
-        p.outside_radius_gear = 0.0453;
-        assert!(
-            Geometry::new(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("contact ratio 0.4")
-        );
-        // the formula's contact ratio is -1.06: no path of contact
-        p.outside_radius_pinion = 0.0430;
-        p.outside_radius_gear = 0.0430;
-        assert!(
-            Geometry::new(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("no path of contact")
-        );
-        let mut p = nasa();
-        p.outside_radius_pinion = 0.06;
-        assert!(
-            Geometry::new(&p)
-                .unwrap_err()
-                .to_string()
-                .contains("interference")
-        );
+        // one change of the NASA pair each, and what its refusal must name
+        type Change = fn(&mut PairInput);
+        let cases: [(Change, &str); 6] = [
+            (|p| p.outside_radius_gear = 0.04, "outside_radius_gear"),
+            (|p| p.base_radius_gear *= 1.001, "base pitches"),
+            (|p| p.center_distance = 0.0891, "center_distance"),
+            // contact ratio about 0.49
+            (
+                |p| (p.outside_radius_pinion, p.outside_radius_gear) = (0.0453, 0.0453),
+                "contact ratio 0.4",
+            ),
+            // the formula's contact ratio is -1.06: no path of contact
+            (
+                |p| (p.outside_radius_pinion, p.outside_radius_gear) = (0.0430, 0.0430),
+                "no path of contact",
+            ),
+            (|p| p.outside_radius_pinion = 0.06, "interference"),
+        ];
+        for (change, expected) in cases {
+            let mut p = nasa();
+            change(&mut p);
+            let message = Geometry::new(&p).unwrap_err().to_string();
+            assert!(message.contains(expected), "{expected}: {message}");
+        }
     }
 }

@@ -178,10 +178,10 @@ impl<'a> Responder<'a> {
     /// truncated tail, which a mesh stiffness with jumps makes slow to fall off: at low
     /// speed 1.1e-3 to 2.8e-3 of the mean deflection at `N = 64–256` on generated
     /// pairs. Where the envelope of its upper half of harmonics is more than
-    /// [`TAIL_LIMIT`] of the mean at the minimum, the metrics are taken on the orbit of the shooting reference
-    /// ([`Solver::solve_with_contact`]), as `--method time` reports them. The same for a
-    /// backlash solution that keeps contact (it is the linear solution) where the linear
-    /// orbit keeps contact too.
+    /// [`TAIL_LIMIT`] of the mean at the minimum, the metrics are taken on the orbit of
+    /// the shooting reference ([`Solver::solve_with_contact`]), as `--method time`
+    /// reports them. The same for a backlash solution that keeps contact (it is the
+    /// linear solution) where the linear orbit keeps contact too.
     pub fn contact_summary(&self, solution: &Solution) -> Result<ContactSummary> {
         let dte = &solution.dte;
         let (summary, at) =
