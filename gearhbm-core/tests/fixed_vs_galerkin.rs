@@ -15,9 +15,10 @@ use std::f64::consts::{PI, TAU};
 use gearhbm_core::fixed::{
     BUILT_IN_ORDERS, FixedError, GearInputs, MAX_PAIRS, SERIES_LEN, Variant, solve_gear,
 };
-use gearhbm_core::hbm::HarmonicOperator;
-use gearhbm_core::hbm::projection::{multiplication_matrix, projection_vector, times_derivative};
-use gearhbm_core::series::Series;
+
+#[path = "common/runtime_galerkin.rs"]
+mod runtime_galerkin;
+use runtime_galerkin::runtime_galerkin;
 
 /// Deterministic uniform numbers in `[-1, 1)` (SplitMix64).
 struct Rng(u64);
@@ -133,54 +134,9 @@ fn reference(order: usize, variant: Variant, g: &GearInputs) -> (Vec<Vec<f64>>, 
     (mat, rhs)
 }
 
-fn series(s: &[f64], h: usize) -> Series {
-    Series::from_slice(&s[..2 * h + 1])
-}
-
 /// The run-time Galerkin assembly of `gearhbm_core::hbm` for the same inputs.
 fn galerkin(order: usize, variant: Variant, g: &GearInputs) -> (Vec<Vec<f64>>, Vec<f64>) {
-    let (hf, hp) = (order, 2 * order);
-    let mut k = Series::zeros(hp);
-    let mut c = Series::zeros(hp);
-    for i in 0..MAX_PAIRS {
-        match variant {
-            Variant::Truncated => {
-                let gi = Series::constant(1.0, hf)
-                    .add_scaled(g.a[i], &series(&g.s[i], hf))
-                    .add_scaled(g.b, &series(&g.fs[i], hf));
-                k = k.add_scaled(1.0, &series(&g.k[i], hf).product(&gi, hp));
-                c = c.add_scaled(1.0, &series(&g.c[i], hf).product(&gi, hp));
-            }
-            Variant::Exact => {
-                k = k
-                    .add_scaled(1.0, &series(&g.k[i], hp))
-                    .add_scaled(g.a[i], &series(&g.sk[i], hp))
-                    .add_scaled(g.b, &series(&g.fsk[i], hp));
-                c = c
-                    .add_scaled(1.0, &series(&g.c[i], hp))
-                    .add_scaled(g.a[i], &series(&g.sc[i], hp))
-                    .add_scaled(g.b, &series(&g.fsc[i], hp));
-            }
-        }
-    }
-    let (k_eps, c_deps) = match variant {
-        Variant::Truncated => (
-            k.product(&series(&g.eps, hf), hf),
-            c.product(&series(&g.deps, hf), hf),
-        ),
-        Variant::Exact => (series(&g.qk, hf), series(&g.qc, hf)),
-    };
-    let mut rhs_static = projection_vector(order, &|q| k_eps.coef(q));
-    rhs_static[0] += g.f_e;
-    let op = HarmonicOperator {
-        order,
-        subharmonic: 1,
-        m_e: g.m_e,
-        stiffness: multiplication_matrix(order, &|q| k.coef(q)),
-        damping: times_derivative(&multiplication_matrix(order, &|q| c.coef(q))),
-        rhs_static,
-        rhs_rate: projection_vector(order, &|q| c_deps.coef(q)),
-    };
+    let op = runtime_galerkin(order, variant, g);
     let sys = op.at(g.t_c);
     let dim = 2 * order + 1;
     let mat = (0..dim)
