@@ -25,9 +25,11 @@ use gearhbm::core::solver::{Solver, speed_grid};
 use gearhbm::core::time::ShootingOptions;
 
 const CASE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/cases/nasa-like.toml");
-/// Speeds of the per-speed comparison (auto HBM vs time vs scipy).
-const SPEEDS: [f64; 9] = [
-    500.0, 1000.0, 1500.0, 2000.0, 3000.0, 4000.0, 6000.0, 10000.0, 20000.0,
+/// Speeds of the per-speed comparison (auto HBM vs time vs scipy); 2,150 rpm lies in the
+/// band (2,064–2,232 rpm) where the automatic order takes N = 64 after a first ratio
+/// just above `R_REGULAR` (docs/performance.md, "A stall after a drop").
+const SPEEDS: [f64; 10] = [
+    500.0, 1000.0, 1500.0, 2000.0, 2150.0, 3000.0, 4000.0, 6000.0, 10000.0, 20000.0,
 ];
 /// Order of every `time` solve (harmonics reported).
 const TIME_ORDER: usize = 8;

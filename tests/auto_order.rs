@@ -71,6 +71,19 @@ fn generated_pair_with_a_misleading_first_ratio() {
     assert_honest("first-ratio-pair", &[4980.0, 4985.039, 4990.0]);
 }
 
+/// The generated pair whose error stalls from N = 16 to 32 after a drop from 8 (the
+/// change at 32 is 0.4–0.8 of its error; `docs/performance.md`, "A stall after a drop"):
+/// the rule of before 2026-12-25 stopped at 32 with estimates of 9.9e-5 and 2.2e-5
+/// against errors of 1.24e-4 and 5.1e-5 at these two speeds.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "time-domain references and automatic orders up to N = 64: run with --release"
+)]
+fn generated_pair_whose_error_stalls_after_a_drop() {
+    assert_honest("stall-pair", &[776.961, 1067.026]);
+}
+
 /// A stiff generated pair at a few hundred rpm (natural frequency 110–170 mesh harmonics
 /// up), which the former default `max_order` of 256 left unconverged (estimates 1.2e-4
 /// to 4.2e-4): with the default of 512 it converges, within the tolerance and the

@@ -15,7 +15,8 @@ the complex mesh harmonics 0-4 of each.
 exactly (orders from the natural-frequency harmonic, which is the first critical speed
 over the speed; changes c_N over harmonics 0-4 relative to |delta_1|; ratio r; credit
 min(r, R_MAX) where 2 < r <= R_REGULAR, R_FIRST_MAX in place of R_MAX at the first ratio from a start at 8,
---first-change times the first change; Richardson extrapolation when the ratio is stable), checks that it picks the
+AFTER_DROP_FACTOR times the change where r > R_REGULAR, --first-change times the first change; Richardson
+extrapolation when the ratio is stable), checks that it picks the
 order the CLI's default picked, and prints, at the order where it stops: the true error
 (harmonics 0-4 against the reference, relative to |delta_1| of the reference), the ratio
 error / estimate, how often that ratio exceeds 1, and the largest true error. Candidate
@@ -86,7 +87,7 @@ def change(a, b):
 
 
 def rule(seq, ords, tol, r_max=4.0, r_regular=32.0, r_extrapolation=8.0, stable_log2=0.5,
-         first_change=1.0, r_first_max=3.0, first_min=8):
+         first_change=1.0, r_first_max=3.0, first_min=8, after_drop=3.0):
     """hbm::auto::solve_auto_with on solutions known by their harmonics 0-4."""
     prev, c_prev, r_prev = None, None, None
     for n in ords:
@@ -99,6 +100,8 @@ def rule(seq, ords, tol, r_max=4.0, r_regular=32.0, r_extrapolation=8.0, stable_
                 est = first_change * c
             elif 2 < r <= r_regular:
                 est = c / (min(r, credit) - 1)
+            elif r > r_regular:
+                est = after_drop * c
             else:
                 est = c
             stable = (r is not None and r_prev is not None and r > 2 and r_prev > 2 and math.isfinite(r)
@@ -122,7 +125,8 @@ def evaluate(o):
         top = min(o.max_order, max(int(k) for k in d["seq"]))
         ords = orders(d["critical_rpm"] / d["rpm"], max_order=top, first_min=o.first_order)
         n, est, z = rule(d["seq"], ords, o.tolerance, r_regular=o.r_regular,
-                         first_change=o.first_change, r_first_max=o.r_first_max, first_min=o.first_order)
+                         first_change=o.first_change, r_first_max=o.r_first_max, first_min=o.first_order,
+                         after_drop=o.after_drop)
         if o.tolerance == 1e-4 and n != d["default"]["order"]:
             mismatched += 1
         levels += ords.index(n) + 1
@@ -159,6 +163,8 @@ def main():
     e.add_argument("--first-change", type=float, default=1.0,
                    help="a factor on the first change (1 in the rule; 1.5 was measured and not kept)")
     e.add_argument("--r-first-max", type=float, default=3.0, help="R_FIRST_MAX (4 before 2026-12-25)")
+    e.add_argument("--after-drop", type=float, default=3.0,
+                   help="AFTER_DROP_FACTOR (1 before the stall pair of 2026-12-25)")
     o = ap.parse_args()
     collect(o) if o.cmd == "collect" else evaluate(o)
 

@@ -7,6 +7,7 @@
 //!
 //! ```text
 //! e_N = c_N / (min(r, R_MAX) − 1)   if 2 < r ≤ R_REGULAR (regular convergence),
+//! e_N = AFTER_DROP_FACTOR · c_N      if r > R_REGULAR (a drop),
 //! e_N = c_N                          otherwise,
 //! ```
 //!
@@ -16,15 +17,17 @@
 //! `N^{−p}` the error of `Δ_N` is `c_N / (2^p − 1)`; variant E converges as `N^{−3}`
 //! (`r → 8`) once `N` is past the harmonic of the natural frequency, and `R_MAX = 4`
 //! (that is, `p ≥ 2` credited at most) keeps `e_N` above the error where `r` is still
-//! settling. Before the asymptotic regime (`r ≤ 2`), and after a drop far faster than it
-//! (`r > R_REGULAR = 32`, faster than `N^{−5}`), and at the first change, which has no
-//! ratio to go by, the change itself is the estimate; a first ratio that compares the
+//! settling. Before the asymptotic regime (`r ≤ 2`), and at the first change, which has
+//! no ratio to go by, the change itself is the estimate. After a drop far faster than it
+//! (`r > R_REGULAR = 32`, faster than `N^{−5}`) the error may stall over the next
+//! doubling, so that the change understates it: the estimate is three times the change
+//! ([`AFTER_DROP_FACTOR`]). A first ratio that compares the
 //! order-`8ν` solution, which may not resolve the stiffness steps, is credited at most
 //! `p = log₂ 3`. It is an estimate, not a bound: near
 //! critical speeds the errors of successive doublings alternate between fast and slow
-//! steps, and on 3,826 speeds of generated pairs it fell below the error at 0.24 % of
-//! them, by at most 1.39×, with every error within the tolerance (docs/performance.md
-//! "Automatic order").
+//! steps, and on 2,070 speeds of generated pairs it fell below the error at 0.39 % of
+//! them, by at most 2.9× (at errors of at most 1.65e-5 but one), with every error within
+//! the tolerance (docs/performance.md "Automatic order").
 //!
 //! When the ratio is stable over three steps (`|log₂ r − log₂ r_prev| < 1/2`), the
 //! result is Richardson-extrapolated, `Δ_N + (Δ_N − Δ_{N/2})/(r̂ − 1)` with
@@ -61,9 +64,19 @@ pub const R_FIRST_MAX: f64 = 3.0;
 /// Largest observed ratio taken as a sign of regular convergence: far above variant E's
 /// asymptotic 8, a ratio says that the order before was not yet converging (a drop as
 /// the order passes what the solution needs), not how fast the next doubling will; the
-/// change itself is then the estimate. On generated pairs a ratio of 20–100 was followed
+/// change times [`AFTER_DROP_FACTOR`] is then the estimate. On generated pairs a ratio of 20–100 was followed
 /// by doublings that converged by 0.8–3 (docs/performance.md "Automatic order").
 pub const R_REGULAR: f64 = 32.0;
+/// The factor on the change `c_N` that is the estimate after a drop faster than
+/// [`R_REGULAR`]: there the order before the drop may have been accurate by chance (its
+/// error at a node of the beat between the stiffness jumps' harmonics), so that `c_N`
+/// understates the error of `Δ_N` when the error stalls over that doubling. On 127 such
+/// doublings of generated pairs (error above 1e-7) the error was up to 2.33 times `c_N`
+/// (a profile with a jump inside the contact, at 1,000–1,500 rpm: errors 1.7e-4 and
+/// 1.2e-4 at `N = 16, 32`, then 1.3e-5 at 64), above `c_N` at 13 of them; 3 keeps
+/// the estimate above every one with a margin of 1.3 (docs/performance.md "Automatic
+/// order").
+pub const AFTER_DROP_FACTOR: f64 = 3.0;
 /// Largest ratio used by the Richardson extrapolation (`p = 3`, variant E's rate).
 pub const R_EXTRAPOLATION_MAX: f64 = 8.0;
 /// Largest difference of `log₂ r` between two steps for the ratio to count as stable.
@@ -174,6 +187,7 @@ pub fn solve_auto_with(
             };
             let est = match ratio {
                 Some(r) if r > 2.0 && r <= R_REGULAR => c / (r.min(credit) - 1.0),
+                Some(r) if r > R_REGULAR => AFTER_DROP_FACTOR * c,
                 _ => c,
             };
             let stable = match (ratio, ratio_prev) {
@@ -237,8 +251,8 @@ mod tests {
 
     /// After a drop far faster than `N^{-3}` (ratio 165 > `R_REGULAR`) the next doubling
     /// converges by only 2.5 here, as it did on generated pairs near a critical speed: the
-    /// change itself is the estimate, which bounds the error, where crediting the ratio
-    /// (`c / 3`) would not.
+    /// estimate is three times the change, which bounds the error, where crediting the
+    /// ratio (`c / 3`) would not.
     #[test]
     fn no_credit_after_a_drop_far_faster_than_regular() {
         let error = |n: usize| match n {
@@ -256,9 +270,29 @@ mod tests {
         let change = (error(16) - error(32)) / (1.0 + error(32));
         assert_eq!(a.order, 32);
         assert!(a.observed_ratio.unwrap() > R_REGULAR, "{a:?}");
-        assert!((a.error_estimate - change).abs() < 1e-15, "{a:?}");
+        assert!(
+            (a.error_estimate - AFTER_DROP_FACTOR * change).abs() < 1e-15,
+            "{a:?}"
+        );
         assert!(a.error_estimate > error(32), "{a:?}");
         assert!(change / (R_MAX - 1.0) < error(32));
+    }
+
+    /// The stall measured on a generated pair (a stiffness profile with a jump inside the
+    /// contact, at 1,067 rpm): after the drop from order 8 (ratio 61) the error does not
+    /// fall from 16 to 32 (5.2e-5, 5.1e-5; 5.3e-6 at 64), and the change (2.2e-5) is less
+    /// than half the error at 32. Here in one real harmonic: the error grows from 2.9e-5
+    /// to 5.1e-5 by a change of 2.2e-5 after a ratio of 60. Three times the change stays
+    /// above the error; the change alone would not.
+    #[test]
+    fn a_stall_after_a_drop_is_not_taken_for_convergence() {
+        let errors = [1.35e-3, 2.9e-5, 5.1e-5];
+        let at = model_sequence(errors);
+        let a = solve_auto_with(&[8, 16, 32], 1, 1e-9, |n, _| Ok(at(n))).unwrap();
+        let change = (errors[2] - errors[1]) / (1.0 + errors[2]);
+        assert!(a.observed_ratio.unwrap() > R_REGULAR, "{a:?}");
+        assert!(change < errors[2] / 2.0);
+        assert!(a.error_estimate > errors[2], "{a:?}");
     }
 
     /// The errors of `Δ_N` at the orders `8, 16, 32` of a model sequence (mesh order 1
