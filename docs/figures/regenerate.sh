@@ -4,7 +4,7 @@
 # tests/figures_current.rs checks that the committed CSVs are what this produces.
 set -e
 cargo build --release --quiet
-g=target/release/gearhbm
+g=${CARGO_TARGET_DIR:-target}/release/gearhbm
 out=docs/figures
 $g figures examples/cases/nasa-like.toml --out $out --png --quiet \
   --fig11 examples/cases/fig11-involute.toml examples/cases/fig11-long-relief.toml

@@ -107,7 +107,7 @@ impl Case {
         let rpm = given.or(self.speed_rpm()).ok_or_else(|| {
             self.model_error(Error::invalid(
                 "load.speed_rpm",
-                "no speed given: set [load] speed_rpm in the case file or pass a speed",
+                "no speed given: set [load] speed_rpm in the case file or pass one (--speed-rpm on the command line)",
             ))
         })?;
         let key = if given.is_some() {

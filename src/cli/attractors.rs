@@ -73,7 +73,8 @@ pub struct AttractorsArgs {
     #[arg(long)]
     pub output: Option<PathBuf>,
     /// Write every start and where it went as CSV to FILE
-    /// (delta0_m, velocity0_m_s, attractor, cycles; attractor empty when unsettled).
+    /// (delta0_m, velocity0_m_s, attractor, cycles, outcome; attractor and cycles empty
+    /// when the start settled on none; outcome settled, unsettled or failed).
     #[arg(long, value_name = "FILE.csv")]
     pub basins: Option<PathBuf>,
     /// Draw the basins (each start coloured by its attractor, the attractors' own states

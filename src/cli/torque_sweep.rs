@@ -30,8 +30,8 @@ pub struct TorqueSweepArgs {
     /// Write to this file instead of stdout.
     #[arg(long)]
     pub output: Option<PathBuf>,
-    /// Also draw |y_p,n|/|x_p,n| against torque (Fig. 11) to FILE (SVG, or PNG when it
-    /// ends in .png), with its data in FILE's stem .csv; needs [bearings].
+    /// Also draw |x_p,n| and |y_p,n|/|x_p,n| against torque (Fig. 11) to FILE (SVG, or
+    /// PNG when it ends in .png), with its data in FILE's stem .csv; needs [bearings].
     #[arg(long, value_name = "FILE.svg")]
     pub plot: Option<PathBuf>,
     #[command(flatten)]

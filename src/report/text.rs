@@ -123,7 +123,8 @@ pub fn solve_text(model: &GearModel, r: &Response) -> String {
             "pair {i}: mean load {:.6e} N, |N_1| = {:.6e} N, mean friction {:.6e} N",
             l.mean,
             l.amplitude(1),
-            r.friction.get(i).map_or(0.0, |f| f.mean)
+            // + 0.0: a friction force of μ = 0 is −0.0 times a load, printed as 0
+            r.friction.get(i).map_or(0.0, |f| f.mean) + 0.0
         );
     }
     if let Some(b) = &r.bearings {
