@@ -84,6 +84,19 @@ fn generated_pair_whose_error_stalls_after_a_drop() {
     assert_honest("stall-pair", &[776.961, 1067.026]);
 }
 
+/// The generated pair whose stiffness table has a plateau that changes only in its last
+/// digits, which put its damping harmonics off by 0.1–0.3 % before the square-root
+/// integrals were taken without cancellation (docs/model.md §4, "Damping"): errors of
+/// 7.1e-4 and 1.7e-4 against estimates of 2.7e-5 and 7.7e-5 at these two speeds.
+#[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "time-domain references and automatic orders up to N = 64: run with --release"
+)]
+fn generated_pair_with_a_plateau_in_its_last_digits() {
+    assert_honest("plateau-pair", &[1177.63, 2123.76]);
+}
+
 /// A stiff generated pair at a few hundred rpm (natural frequency 110–170 mesh harmonics
 /// up), which the former default `max_order` of 256 left unconverged (estimates 1.2e-4
 /// to 4.2e-4): with the default of 512 it converges, within the tolerance and the

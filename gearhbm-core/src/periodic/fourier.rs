@@ -492,10 +492,11 @@ impl Points {
 ///
 /// A short segment whose radicand stays away from zero (every segment of a finely
 /// sampled table) takes a direct Gauss–Legendre rule of [`direct_points`] points. Others
-/// take the substitution `u = sqrt(l0 + l1 x)`, which makes the integrand
-/// `q(x(u)) u · (2u/l1) e^{−iω x(u)}` smooth even where the radicand vanishes at an end
-/// (a stiffness falling linearly to zero), where plain quadrature in `x` would converge
-/// only algebraically, on panels of bounded phase. The points go to `points`; the
+/// take the substitution `u = sqrt(l0 + l1 x)` (in the cancellation-free form of
+/// [`RootMap`]), which makes the integrand `q(x(u)) u (dx/du) e^{−iω x(u)}` smooth even
+/// where the radicand vanishes at an end (a stiffness falling linearly to zero), where
+/// plain quadrature in `x` would converge only algebraically, on panels of bounded phase.
+/// The points go to `points`; the
 /// polynomial case of a constant radicand goes to `acc` directly.
 fn accumulate_root(
     root: &super::RootTerm,
@@ -532,50 +533,122 @@ fn accumulate_root(
         }
         return;
     }
-    let ua = libm::sqrt(l0.max(0.0));
-    let ub = libm::sqrt((l0 + l1 * len).max(0.0));
-    // Panels uniform in u; the phase per panel is bounded by max |dx/du| Δu ω.
-    let dxdu_max = 2.0 * ua.max(ub) / l1.abs();
-    let span = (ub - ua).abs();
-    let panels = (libm::ceil(wmax * dxdu_max * span / PANEL_PHASE) as usize).max(2);
-    let du = (ub - ua) / panels as f64;
+    let map = RootMap::new(root.lin, len);
+    let panels = map.panels(wmax);
     for p in 0..panels {
-        let u0 = ua + du * p as f64;
-        let (taus, weights) = panel_nodes(root, start, u0, u0 + du);
+        let t0 = p as f64 / panels as f64;
+        let t1 = (p + 1) as f64 / panels as f64;
+        let (taus, weights) = panel_nodes(root, &map, start, t0, t1);
         for (t, w) in taus.iter().zip(&weights) {
             points.push(*t, *w);
         }
     }
 }
 
-/// The points `τ = start + x(u)` and weights of one 16-point Gauss–Legendre panel in `u`
-/// over `[u0, u1]` for `∫ q(x(u)) u (2u/l1) e^{−iω (start + x(u))} du`, `x = (u² − l0)/l1`.
-fn panel_nodes(root: &super::RootTerm, start: f64, u0: f64, u1: f64) -> ([f64; 16], [f64; 16]) {
-    let [l0, l1] = root.lin;
-    let du = u1 - u0;
+/// The substitution `u = sqrt(l0 + l1 x)` of a square-root term on `[0, len]`, written
+/// without cancellation. With `u_a`, `u_b` the end values, `S = u_a + u_b` and the
+/// parameter `t ∈ [0, 1]`:
+///
+/// ```text
+/// u = u_a + t D,   D = u_b − u_a = l1 len / S,
+/// x = t len (u + u_a) / S,   dx/dt = 2 u len / S.
+/// ```
+///
+/// The plain form `x = (u² − l0)/l1` loses every digit where the radicand hardly changes
+/// over the segment (a stiffness plateau whose ends differ in the 14th digit, as a
+/// sampled profile gives): `u² − l0` cancels and `1/l1` is huge. Measured before this
+/// form: damping harmonics off by 0.1–0.3 % of their mean for a relative change of
+/// 2e-14, and the harmonic matrix by 1.9e-9 at 1e-8 (docs/model.md §4, "Damping").
+#[derive(Clone, Copy, Debug)]
+pub(super) struct RootMap {
+    ua: f64,
+    d: f64,
+    /// `len / S` (zero where the radicand vanishes at both ends: the term is zero).
+    len_over_s: f64,
+    /// `max(u_a, u_b)`.
+    umax: f64,
+}
+
+impl RootMap {
+    pub(super) fn new(lin: [f64; 2], len: f64) -> Self {
+        let [l0, l1] = lin;
+        let ua = libm::sqrt(l0.max(0.0));
+        let ub = libm::sqrt((l0 + l1 * len).max(0.0));
+        let s = ua + ub;
+        let (d, len_over_s) = if s > 0.0 {
+            (l1 * len / s, len / s)
+        } else {
+            (0.0, 0.0)
+        };
+        RootMap {
+            ua,
+            d,
+            len_over_s,
+            umax: ua.max(ub),
+        }
+    }
+
+    fn u(&self, t: f64) -> f64 {
+        self.ua + t * self.d
+    }
+
+    fn x(&self, t: f64) -> f64 {
+        t * self.len_over_s * (self.u(t) + self.ua)
+    }
+
+    fn dxdt(&self, t: f64) -> f64 {
+        2.0 * self.u(t) * self.len_over_s
+    }
+
+    /// The parameter `t` of `x`, where the radicand is `r = l0 + l1 x`:
+    /// `t = x S / ((sqrt(r) + u_a) len)`.
+    pub(super) fn t_of(&self, x: f64, lin: [f64; 2]) -> f64 {
+        let u = libm::sqrt((lin[0] + lin[1] * x).max(0.0));
+        let den = (u + self.ua) * self.len_over_s;
+        if den > 0.0 { x / den } else { 0.0 }
+    }
+
+    /// Panels uniform in `t` whose phase `ω max|dx/dt| Δt` is at most [`PANEL_PHASE`] up
+    /// to `ω = wmax`, at least two.
+    pub(super) fn panels(&self, wmax: f64) -> usize {
+        let dxdt_max = 2.0 * self.umax * self.len_over_s;
+        (libm::ceil(wmax * dxdt_max / PANEL_PHASE) as usize).max(2)
+    }
+}
+
+/// The points `τ = start + x(t)` and weights of one 16-point Gauss–Legendre panel in `t`
+/// over `[t0, t1]` for `∫ q(x(t)) u(t) (dx/dt) e^{−iω (start + x(t))} dt` ([`RootMap`]).
+fn panel_nodes(
+    root: &super::RootTerm,
+    map: &RootMap,
+    start: f64,
+    t0: f64,
+    t1: f64,
+) -> ([f64; 16], [f64; 16]) {
+    let dt = t1 - t0;
     let mut taus = [0.0; 16];
     let mut weights = [0.0; 16];
     for (j, (x01, w01)) in GL16_X.iter().zip(&GL16_W).enumerate() {
-        let u = u0 + du * x01;
-        let x = (u * u - l0) / l1;
-        weights[j] = w01 * du * super::poly::eval(&root.poly, x) * u * 2.0 * u / l1;
+        let t = t0 + dt * x01;
+        let x = map.x(t);
+        weights[j] = w01 * dt * super::poly::eval(&root.poly, x) * map.u(t) * map.dxdt(t);
         taus[j] = start + x;
     }
     (taus, weights)
 }
 
-/// Adds `∫_{u0}^{u1} q(x(u)) u (2u/l1) e^{−iω_n (start + x(u))} du` with `x = (u² − l0)/l1`
-/// — the piece `x(u0)..x(u1)` of `∫ q(x) sqrt(l0 + l1 x) e^{−iω_n (start + x)} dx` — by one
-/// 16-point Gauss–Legendre panel in `u`, for `n = 0..acc.len()`.
+/// Adds the piece `x(t0)..x(t1)` of `∫ q(x) sqrt(l0 + l1 x) e^{−iω_n (start + x)} dx`
+/// ([`RootMap`]) by one 16-point Gauss–Legendre panel in `t`, for `n = 0..acc.len()`.
 pub(super) fn root_panel(
     root: &super::RootTerm,
+    map: &RootMap,
     start: f64,
     omega1: f64,
-    u0: f64,
-    u1: f64,
+    t0: f64,
+    t1: f64,
     acc: &mut [Complex64],
 ) {
-    let (taus, weights) = panel_nodes(root, start, u0, u1);
+    let (taus, weights) = panel_nodes(root, map, start, t0, t1);
     add_exponentials(acc, 1, omega1, &taus, &weights);
 }
 

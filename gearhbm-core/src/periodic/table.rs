@@ -5,25 +5,25 @@
 //! model evaluates them at every Newton iterate (docs/model.md §11).
 //!
 //! On a segment `[τ_j, τ_{j+1})` a term `q(x) sqrt(l0 + l1 x)` (`x = τ − τ_j`) is
-//! integrated in `u = sqrt(l0 + l1 x)` on panels uniform in `u`, as
-//! [`PeriodicFn::fourier`] does; the table stores `I_n(x_p) = ∫_0^{x_p} … e^{−iω_n τ} dx`
-//! at every panel edge, and `I_n(x)` at any `x` adds the partial panel from the edge
-//! below. Polynomial parts keep their closed form.
+//! integrated in `u = sqrt(l0 + l1 x)` (through the parameter of `fourier::RootMap`) on
+//! panels uniform in `u`, as [`PeriodicFn::fourier`] does; the table stores
+//! `I_n(x_p) = ∫_0^{x_p} … e^{−iω_n τ} dx` at every panel edge, and `I_n(x)` at any `x`
+//! adds the partial panel from the edge below. Polynomial parts keep their closed form.
 
 use alloc::vec::Vec;
 use num_complex::Complex64;
 
 use super::cycles::cycle_pieces;
-use super::fourier::{self, PANEL_PHASE, root_panel};
+use super::fourier::{self, RootMap, root_panel};
 use super::{PeriodicFn, RootTerm, Segment, poly};
 use crate::series::Series;
 
 struct RootTable {
     term: RootTerm,
-    ua: f64,
-    du: f64,
+    map: RootMap,
     panels: usize,
-    /// `(panels + 1) × (h + 1)` cumulative integrals, row `p` at the panel edge `u_p`.
+    /// `(panels + 1) × (h + 1)` cumulative integrals, row `p` at the panel edge
+    /// `t_p = p / panels`.
     cum: Vec<Complex64>,
 }
 
@@ -56,28 +56,21 @@ impl RootTable {
             out.copy_from_slice(&self.cum[row..row + m]);
             return;
         }
-        let [l0, l1] = self.term.lin;
-        let u = libm::sqrt((l0 + l1 * x).max(0.0));
-        let t = (u - self.ua) / self.du;
-        let p = (libm::floor(t).max(0.0) as usize).min(self.panels - 1);
+        let n = self.panels as f64;
+        let t = self.map.t_of(x, self.term.lin).clamp(0.0, 1.0);
+        let p = (libm::floor(t * n).max(0.0) as usize).min(self.panels - 1);
         let row = p * (h + 1);
         out.copy_from_slice(&self.cum[row..row + m]);
-        let up = self.ua + self.du * p as f64;
-        root_panel(&self.term, start, omega1, up, u, out);
+        root_panel(&self.term, &self.map, start, omega1, p as f64 / n, t, out);
     }
 }
 
 /// The panels of a square-root term `r` on a segment of length `len` for harmonics up to
-/// `ω_h = wmax`: `(u_a, Δu, panels)`, panels uniform in `u = sqrt(l0 + l1 x)` of phase at
-/// most [`PANEL_PHASE`], at least two.
-fn panels_of(r: &RootTerm, len: f64, wmax: f64) -> (f64, f64, usize) {
-    let [l0, l1] = r.lin;
-    let ua = libm::sqrt(l0.max(0.0));
-    let ub = libm::sqrt((l0 + l1 * len).max(0.0));
-    let dxdu_max = 2.0 * ua.max(ub) / l1.abs();
-    let span = (ub - ua).abs();
-    let panels = (libm::ceil(wmax * dxdu_max * span / PANEL_PHASE) as usize).max(2);
-    (ua, (ub - ua) / panels as f64, panels)
+/// `ω_h = wmax`: the substitution and the number of panels uniform in its parameter
+/// ([`RootMap::panels`]).
+fn panels_of(r: &RootTerm, len: f64, wmax: f64) -> (RootMap, usize) {
+    let map = RootMap::new(r.lin, len);
+    (map, map.panels(wmax))
 }
 
 /// Whether a square-root term is constant on a segment of length `len` (folded into the
@@ -96,7 +89,7 @@ impl FourierTable {
         for (j, s) in f.segs.iter().enumerate() {
             let len = f.knots[j + 1] - f.knots[j];
             for r in s.roots.iter().filter(|r| !is_constant(r, len)) {
-                edges = edges.saturating_add(panels_of(r, len, wmax).2 + 1);
+                edges = edges.saturating_add(panels_of(r, len, wmax).1 + 1);
             }
         }
         edges.saturating_mul((h + 1) * core::mem::size_of::<Complex64>())
@@ -118,19 +111,26 @@ impl FourierTable {
                     p = poly::add(&p, &poly::scale(&r.poly, libm::sqrt(r.lin[0].max(0.0))));
                     continue;
                 }
-                let (ua, du, panels) = panels_of(r, len, wmax);
+                let (map, panels) = panels_of(r, len, wmax);
                 let mut cum = alloc::vec![Complex64::new(0.0, 0.0); (panels + 1) * (h + 1)];
+                let n = panels as f64;
                 for k in 0..panels {
                     let (lo, hi) = cum.split_at_mut((k + 1) * (h + 1));
                     let next = &mut hi[..h + 1];
                     next.copy_from_slice(&lo[k * (h + 1)..]);
-                    let u0 = ua + du * k as f64;
-                    root_panel(r, start, omega1, u0, u0 + du, next);
+                    root_panel(
+                        r,
+                        &map,
+                        start,
+                        omega1,
+                        k as f64 / n,
+                        (k + 1) as f64 / n,
+                        next,
+                    );
                 }
                 roots.push(RootTable {
                     term: r.clone(),
-                    ua,
-                    du,
+                    map,
                     panels,
                     cum,
                 });

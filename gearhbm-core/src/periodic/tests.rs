@@ -106,6 +106,38 @@ fn fourier_of_square_roots() {
     check(&c.mul(&g).unwrap(), 48, 1e-12);
 }
 
+/// A damping plateau whose ends differ only in the last digits (a sampled profile gives
+/// them: an independent check's table had 336052047.55593425 and 336052047.5559287):
+/// its square root's coefficients equal brute force, as a plateau that is exactly
+/// constant does, for relative changes from round-off to 1e-4. Before the substitution
+/// without cancellation (`RootMap`), a change of 3e-14 put the damping harmonics off by
+/// 0.1 % of the mean, 1e-11 by 1e-6.
+#[test]
+fn square_root_of_a_nearly_constant_segment() {
+    let k0 = 336052047.55593425;
+    for r in [2e-14, 3e-14, 1e-13, 1e-12, 1e-11, 1e-8, 1e-6, 1e-4] {
+        let k = PeriodicFn::from_table(
+            "k",
+            &[0.0, 0.3, 0.3, 0.8766, 1.0],
+            &[2.1e8, 3.0e8, 1.9e8, k0, k0 * (1.0 + r)],
+        )
+        .unwrap();
+        let c = k.sqrt_scaled(2.0 * 0.05 * libm::sqrt(0.4)).unwrap();
+        check(&c, 64, 1e-12);
+        // the table of restricted coefficients, through the same substitution
+        let t = super::table::FourierTable::new(&c, 1, 64);
+        for iv in [alloc::vec![(0.0, 1.0)], alloc::vec![(0.5, 0.95)]] {
+            let a = t.series(&iv, 64);
+            let b = c.fourier_restricted(1, &iv, 64);
+            let scale = b.max_abs();
+            for n in 0..=64 {
+                let d = (a.complex(n as i64) - b.complex(n as i64)).norm();
+                assert!(d <= 1e-13 * scale, "r {r:e} {iv:?} n {n}: {d:e}");
+            }
+        }
+    }
+}
+
 #[test]
 fn table_refusals() {
     assert!(PeriodicFn::from_table("k", &[0.0, 0.5, 0.4], &[1.0, 1.0, 1.0]).is_err());
