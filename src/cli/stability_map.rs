@@ -133,8 +133,12 @@ pub fn run(a: &StabilityMapArgs) -> Result<String> {
         Some(p) => {
             let files = plot_files(&a.case, &map, &text, p, a.output.as_deref())?;
             if a.output.is_none() {
-                // the plot's CSV is the table; nothing for stdout
+                // the plot's CSV is the table; nothing for stdout, the files named on
+                // stderr as `sweep --plot` names them
                 write_files(&files)?;
+                for (p, _) in &files {
+                    eprintln!("wrote {}", p.display());
+                }
                 return Ok(String::new());
             }
             deliver_with(text, a.output.as_deref(), files)
