@@ -21,11 +21,10 @@
 //! no ratio to go by, the change itself is the estimate. After a drop far faster than it
 //! (`r > R_REGULAR = 32`, faster than `N^{−5}`) the error may stall over the next
 //! doubling, so that the change understates it: the estimate is three times the change
-//! ([`AFTER_DROP_FACTOR`]). A first ratio that compares the
-//! order-`8ν` solution, which may not resolve the stiffness steps, is credited at most
-//! `p = log₂ 3`. It is an estimate, not a bound: near
-//! critical speeds the errors of successive doublings alternate between fast and slow
-//! steps, and on 2,070 speeds of generated pairs it fell below the error at 0.39 % of
+//! ([`AFTER_DROP_FACTOR`]). A first ratio that compares the order-`8ν` solution, which
+//! may not resolve the stiffness steps, is credited at most `p = log₂ 3`. It is an
+//! estimate, not a bound: near critical speeds the errors of successive doublings
+//! alternate between fast and slow steps, and on 2,070 speeds of generated pairs it fell below the error at 0.39 % of
 //! them, by at most 2.9× (at errors of at most 1.65e-5 but one), with every error within
 //! the tolerance (docs/performance.md "Automatic order").
 //!
@@ -64,18 +63,19 @@ pub const R_FIRST_MAX: f64 = 3.0;
 /// Largest observed ratio taken as a sign of regular convergence: far above variant E's
 /// asymptotic 8, a ratio says that the order before was not yet converging (a drop as
 /// the order passes what the solution needs), not how fast the next doubling will; the
-/// change times [`AFTER_DROP_FACTOR`] is then the estimate. On generated pairs a ratio of 20–100 was followed
-/// by doublings that converged by 0.8–3 (docs/performance.md "Automatic order").
+/// change times [`AFTER_DROP_FACTOR`] is then the estimate. On generated pairs a ratio
+/// of 20–100 was followed by doublings that converged by 0.8–3 (docs/performance.md
+/// "Automatic order").
 pub const R_REGULAR: f64 = 32.0;
 /// The factor on the change `c_N` that is the estimate after a drop faster than
 /// [`R_REGULAR`]: there the order before the drop may have been accurate by chance (its
 /// error at a node of the beat between the stiffness jumps' harmonics), so that `c_N`
-/// understates the error of `Δ_N` when the error stalls over that doubling. On 127 such
-/// doublings of generated pairs (error above 1e-7) the error was up to 2.33 times `c_N`
-/// (a profile with a jump inside the contact, at 1,000–1,500 rpm: errors 1.7e-4 and
-/// 1.2e-4 at `N = 16, 32`, then 1.3e-5 at 64), above `c_N` at 13 of them; 3 keeps
-/// the estimate above every one with a margin of 1.3 (docs/performance.md "Automatic
-/// order").
+/// understates the error of `Δ_N` when the error stalls over that doubling. On the 83
+/// such doublings with an error above 1e-6 among 2,070 speeds of generated pairs the
+/// error was above `c_N` at 13, by up to 2.33 times (all on one profile with a jump
+/// inside the contact; at 777 rpm errors 1.7e-4 and 1.2e-4 at `N = 16, 32`, then 1.3e-5
+/// at 64); 3 keeps the estimate above every one with a margin of 1.3 (docs/performance.md
+/// "A stall after a drop").
 pub const AFTER_DROP_FACTOR: f64 = 3.0;
 /// Largest ratio used by the Richardson extrapolation (`p = 3`, variant E's rate).
 pub const R_EXTRAPOLATION_MAX: f64 = 8.0;

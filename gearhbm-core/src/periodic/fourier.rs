@@ -496,8 +496,8 @@ impl Points {
 /// [`RootMap`]), which makes the integrand `q(x(u)) u (dx/du) e^{−iω x(u)}` smooth even
 /// where the radicand vanishes at an end (a stiffness falling linearly to zero), where
 /// plain quadrature in `x` would converge only algebraically, on panels of bounded phase.
-/// The points go to `points`; the
-/// polynomial case of a constant radicand goes to `acc` directly.
+/// The points go to `points`; the polynomial case of a constant radicand goes to `acc`
+/// directly.
 fn accumulate_root(
     root: &super::RootTerm,
     start: f64,
@@ -510,7 +510,7 @@ fn accumulate_root(
     let [l0, l1] = root.lin;
     let hmax = acc.len().saturating_sub(1) as f64;
     let wmax = omega1 * hmax.max(1.0);
-    if l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs() {
+    if radicand_is_constant(root.lin, len) {
         let c = libm::sqrt(l0.max(0.0));
         let mut moments = Vec::new();
         accumulate_poly(
@@ -543,6 +543,14 @@ fn accumulate_root(
             points.push(*t, *w);
         }
     }
+}
+
+/// Whether the radicand `l0 + l1 x` of a square-root term is constant on `[0, len]` to
+/// round-off (its change below 1e-14 of `l0`): the term is then `sqrt(l0)` times its
+/// polynomial.
+pub(super) fn radicand_is_constant(lin: [f64; 2], len: f64) -> bool {
+    let [l0, l1] = lin;
+    l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs()
 }
 
 /// The substitution `u = sqrt(l0 + l1 x)` of a square-root term on `[0, len]`, written

@@ -73,13 +73,6 @@ fn panels_of(r: &RootTerm, len: f64, wmax: f64) -> (RootMap, usize) {
     (map, map.panels(wmax))
 }
 
-/// Whether a square-root term is constant on a segment of length `len` (folded into the
-/// polynomial part instead of tabulated).
-fn is_constant(r: &RootTerm, len: f64) -> bool {
-    let [l0, l1] = r.lin;
-    l1 == 0.0 || (l1 * len).abs() <= 1e-14 * l0.abs()
-}
-
 impl FourierTable {
     /// The bytes [`FourierTable::new`] would store for `f`, `nu` and `h`: 16 per harmonic
     /// and panel edge of every square-root term (the rest is small beside it).
@@ -88,7 +81,11 @@ impl FourierTable {
         let mut edges = 0usize;
         for (j, s) in f.segs.iter().enumerate() {
             let len = f.knots[j + 1] - f.knots[j];
-            for r in s.roots.iter().filter(|r| !is_constant(r, len)) {
+            for r in s
+                .roots
+                .iter()
+                .filter(|r| !fourier::radicand_is_constant(r.lin, len))
+            {
                 edges = edges.saturating_add(panels_of(r, len, wmax).1 + 1);
             }
         }
@@ -107,7 +104,8 @@ impl FourierTable {
             let mut p = s.poly.clone();
             let mut roots = Vec::new();
             for r in &s.roots {
-                if is_constant(r, len) {
+                // constant to round-off: folded into the polynomial part, not tabulated
+                if fourier::radicand_is_constant(r.lin, len) {
                     p = poly::add(&p, &poly::scale(&r.poly, libm::sqrt(r.lin[0].max(0.0))));
                     continue;
                 }
